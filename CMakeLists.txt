@@ -1,0 +1,66 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.20)
+project(dpm_impact VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DPM_BUILD_TESTS "Build the doctest suite" ON)
+option(DPM_BUILD_DRIVERS "Build the driver programs in drivers/" ON)
+option(DPM_NATIVE "Optimise for this machine (-march=native); for benchmarks only, the default build runs on any x86-64" OFF)
+
+find_package(fmt REQUIRED)
+find_package(Boost REQUIRED COMPONENTS program_options)
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(DPM_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+# ---- core + walls: the engine ----
+add_library(dpm
+  core/BedFile.cc
+  core/DPMBase.cc
+  core/File.cc
+  core/NeighbourList.cc
+  core/Particle.cc
+  core/ParticleHandler.cc
+  core/RNG.cc
+  core/Species.cc
+  core/TextIO.cc
+  walls/BaseWall.cc
+)
+target_include_directories(dpm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dpm PUBLIC fmt::fmt)
+
+# ---- analysis: readers and reducers of the output files ----
+add_library(dpm_analysis
+  analysis/Readers.cc
+)
+target_include_directories(dpm_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dpm_analysis PUBLIC dpm Eigen3::Eigen)
+
+# Where drivers and tests find data/ and the shared bench bed.
+set(DPM_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+configure_file(core/Paths.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/dpm/Paths.h @ONLY)
+target_include_directories(dpm PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# One executable per driver: add_driver(name) builds drivers/name.cpp.
+function(add_driver name)
+  add_executable(${name} drivers/${name}.cpp)
+  target_link_libraries(${name} PRIVATE dpm dpm_analysis Boost::program_options)
+endfunction()
+
+if(DPM_BUILD_DRIVERS)
+  include(drivers/drivers.cmake)
+endif()
+
+if(DPM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,854 @@
+// SPDX-License-Identifier: MIT
+#include "DPMBase.h"
+
+#include "ContactLaw.h"
+#include "Error.h"
+#include "TextIO.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+namespace dpm {
+
+// ------------------------------------------------------------------------------------------------------------------
+// fixed-point helpers: truncation toward zero keeps (-x) -> -(x) exact, so a pair's action and reaction cancel exactly
+namespace {
+inline void addFixed(FixedVec& a, const Vec3D& v, double inv) {
+    a[0] += static_cast<std::int64_t>(v.X * inv);
+    a[1] += static_cast<std::int64_t>(v.Y * inv);
+    a[2] += static_cast<std::int64_t>(v.Z * inv);
+}
+inline void subFixed(FixedVec& a, const Vec3D& v, double inv) {
+    a[0] -= static_cast<std::int64_t>(v.X * inv);
+    a[1] -= static_cast<std::int64_t>(v.Y * inv);
+    a[2] -= static_cast<std::int64_t>(v.Z * inv);
+}
+inline Vec3D fromFixed(const FixedVec& a, double q) {
+    return {static_cast<double>(a[0]) * q, static_cast<double>(a[1]) * q, static_cast<double>(a[2]) * q};
+}
+
+/// What the pair kernel reads: raw pointers into the particle arrays and the species-pair table.
+struct Kernel {
+    const Vec3D *x, *v, *w;
+    const double *r, *invM;
+    const std::uint32_t *sp, *id;
+    FixedVec *fAcc, *tAcc;
+    const ContactParameters* table;
+    unsigned nsp;
+    double dt, invqF, invqT;
+};
+
+/// One particle pair (i, j): contact force and torques into the accumulators, the spring advanced. The arithmetic is
+/// exactly antisymmetric in (i, j), so the result does not depend on which of the two the list stores first.
+template <bool Record>
+inline void pairContact(const Kernel& k, std::uint32_t i, std::uint32_t j, Vec3D& xi, FixedVec& fi, FixedVec& ti,
+                        DissipationTally& d, std::vector<PairRecord>* rec) {
+    // geometry
+    const Vec3D dx = k.x[i] - k.x[j];
+    const double rs = k.r[i] + k.r[j];
+    const double d2 = dx.getLengthSquared();
+    if (d2 >= rs * rs) {
+        xi = Vec3D{}; // separated: the tangential history ends
+        return;
+    }
+    const double dist = std::sqrt(d2);
+    const double invd = 1.0 / dist;
+    const Vec3D n = dx * invd;
+    const double overlap = rs - dist;
+    const Vec3D armI = n * -(k.r[i] - 0.5 * overlap);
+    const Vec3D armJ = n * (k.r[j] - 0.5 * overlap);
+    // relative velocity at the contact point
+    const Vec3D uI = k.v[i] + Vec3D::cross(k.w[i], armI);
+    const Vec3D uJ = k.v[j] + Vec3D::cross(k.w[j], armJ);
+    const Vec3D vrel = uI - uJ;
+    const Vec3D vc = k.v[i] - k.v[j];
+    // contact law
+    const double meff = reducedMass(k.invM[i], k.invM[j]);
+    const ContactParameters& p = k.table[k.sp[i] * k.nsp + k.sp[j]];
+    const ContactForce c = linearSpringDashpot<true>(p, overlap, n, vrel, vc, invd, meff, k.dt, xi);
+    // action and reaction
+    const Vec3D F = c.fn * n + c.ft;
+    addFixed(fi, F, k.invqF);
+    subFixed(k.fAcc[j], F, k.invqF);
+    addFixed(ti, Vec3D::cross(armI, c.ft), k.invqT);
+    addFixed(k.tAcc[j], Vec3D::cross(armJ, -c.ft), k.invqT);
+    d.normal += c.dissipatedNormal;
+    d.tangential += c.dissipatedTangential;
+    d.sliding += c.dissipatedSliding;
+    if constexpr (Record) rec->push_back({k.id[i], k.id[j], c.fn, c.ft, xi});
+}
+} // namespace
+
+// ------------------------------------------------------------------------------------------------------------------
+DPMBase::DPMBase() : particleHandler(this), wallHandler(this), interactionHandler(this) {
+    particleHandler.setSpeciesHandler(&speciesHandler);
+    setName("out");
+}
+
+DPMBase::~DPMBase() = default;
+
+void DPMBase::setName(const std::string& name) {
+    if (name.empty()) fail("the simulation name must not be empty");
+    name_ = name;
+    dataFile.setBaseName(name + ".data");
+    fStatFile.setBaseName(name + ".fstat");
+    eneFile.setBaseName(name + ".ene");
+    restartFile.setBaseName(name + ".restart");
+}
+
+void DPMBase::setTimeStep(double dt) {
+    if (!(dt > 0) || !std::isfinite(dt)) fail("time step {} s is invalid; it must be > 0", dt);
+    dt_ = dt;
+}
+
+void DPMBase::setTimeMax(double t) {
+    if (!(t >= 0) || !std::isfinite(t)) fail("timeMax {} s is invalid; it must be >= 0", t);
+    timeMax_ = t;
+}
+
+void DPMBase::setSaveCount(unsigned n) {
+    for (File* f : {&dataFile, &fStatFile, &eneFile, &restartFile}) f->setSaveCount(n);
+}
+
+// ------------------------------------------------------------------------------------------------------------------
+// checks
+
+double DPMBase::getStabilityLimit(std::string* which) const {
+    const auto& P = particleHandler;
+    const unsigned ns = speciesHandler.getNumberOfObjects();
+    std::vector<double> mMin(ns, std::numeric_limits<double>::infinity());
+    for (std::size_t k = 0; k < P.getNumberOfObjects(); ++k)
+        if (!P.fixed[k]) mMin[P.species[k]] = std::min(mMin[P.species[k]], P.m[k]);
+    double best = std::numeric_limits<double>::infinity();
+    auto consider = [&](unsigned a, unsigned b, double meff, const char* kind) {
+        const BaseSpecies* s = speciesHandler.getMixedObject(a, b);
+        const double w0sq = std::max(s->getStiffness(), 3.5 * s->getSlidingStiffness()) / meff;
+        if (!(w0sq > 0)) return;
+        const double w0 = std::sqrt(w0sq);
+        const double zeta = s->getEffectiveDissipation(meff) / (2 * meff * w0);
+        const double limit = 2.0 / w0 * (std::sqrt(1 + zeta * zeta) - zeta);
+        if (limit < best) {
+            best = limit;
+            if (which)
+                *which = fmt::format("{} of species {} and {} (k = {} N/m, m_eff = {:.4g} kg)", kind, a, b,
+                                     s->getStiffness(), meff);
+        }
+    };
+    for (unsigned a = 0; a < ns; ++a) {
+        if (!std::isfinite(mMin[a])) continue;
+        for (unsigned b = a; b < ns; ++b)
+            if (std::isfinite(mMin[b])) consider(a, b, 1.0 / (1.0 / mMin[a] + 1.0 / mMin[b]), "particle pair");
+        for (const BaseWall* w : wallHandler) consider(a, w->getSpeciesIndex(), mMin[a], "wall contact");
+    }
+    return best;
+}
+
+double DPMBase::getSmallestCollisionTime() const {
+    const auto& P = particleHandler;
+    const unsigned ns = speciesHandler.getNumberOfObjects();
+    std::vector<double> mMin(ns, std::numeric_limits<double>::infinity());
+    for (std::size_t k = 0; k < P.getNumberOfObjects(); ++k)
+        if (!P.fixed[k]) mMin[P.species[k]] = std::min(mMin[P.species[k]], P.m[k]);
+    double best = std::numeric_limits<double>::infinity();
+    for (unsigned a = 0; a < ns; ++a)
+        for (unsigned b = a; b < ns; ++b)
+            if (std::isfinite(mMin[a]) && std::isfinite(mMin[b])) {
+                const BaseSpecies* s = speciesHandler.getMixedObject(a, b);
+                if (s->getStiffness() > 0)
+                    best = std::min(best, s->getCollisionTime(1.0 / (1.0 / mMin[a] + 1.0 / mMin[b])));
+            }
+    return best;
+}
+
+void DPMBase::checkSettings() const {
+    if (!(dt_ > 0)) fail("the time step is not set (setTimeStep)");
+    if (speciesHandler.getNumberOfObjects() == 0) fail("there is no species (speciesHandler.copyAndAddObject)");
+    const unsigned ns = speciesHandler.getNumberOfObjects();
+    for (const BaseWall* w : wallHandler) {
+        if (w->getSpeciesIndex() >= ns) fail("wall {} has species {}, but there are only {} species", w->getIndex(),
+                                             w->getSpeciesIndex(), ns);
+        w->checkSettings();
+    }
+    const auto& P = particleHandler;
+    for (std::size_t k = 0; k < P.getNumberOfObjects(); ++k) {
+        if (!(P.r[k] > 0)) fail("particle {} has radius {} m; a radius must be > 0", P.id[k], P.r[k]);
+        if (!(P.m[k] > 0)) fail("particle {} has mass {} kg; a mass must be > 0", P.id[k], P.m[k]);
+        if (!P.x[k].isFinite() || !P.v[k].isFinite())
+            fail("particle {} has a non-finite position or velocity", P.id[k]);
+    }
+    std::string which;
+    const double limit = getStabilityLimit(&which);
+    if (dt_ > limit)
+        fail("time step {:.6g} s exceeds the stability limit {:.6g} s of the stiffest contact, the {}", dt_, limit,
+             which);
+}
+
+// ------------------------------------------------------------------------------------------------------------------
+// solve
+
+void DPMBase::prepareContactTable() {
+    table_ = speciesHandler.makeContactTable();
+    nSpecies_ = speciesHandler.getNumberOfObjects();
+    if (!quantaFromRestart_) {
+        // Fixed-point quanta: 2^-48 of the force scale k r_max (the force at an overlap of one radius), i.e. a range of
+        // 2^15 k r_max; torques likewise with one more factor r_max.
+        double kMax = 0;
+        for (const auto& p : table_) kMax = std::max({kMax, p.k, p.kt});
+        const double rMax = std::max(particleHandler.getLargestRadius(), 1e-300);
+        const double fScale = std::max(kMax * rMax, 1e-300);
+        qF_ = std::ldexp(1.0, static_cast<int>(std::ceil(std::log2(fScale))) - 48);
+        qT_ = qF_ * std::ldexp(1.0, static_cast<int>(std::ceil(std::log2(std::max(rMax, 0.1 * (max_ - min_).getLength())))));
+    }
+    invqF_ = 1.0 / qF_;
+    invqT_ = 1.0 / qT_;
+}
+
+void DPMBase::initialiseSolve() {
+    start_ = lastProgress_ = std::chrono::steady_clock::now();
+    eneHeaderWritten_ = false;
+    if (!restarted_) {
+        time_ = 0;
+        step_ = 0;
+        setupInitialConditions();
+    } else {
+        for (BaseWall* w : wallHandler) w->actionsOnRestart();
+        actionsOnRestart();
+        // particles added on restart start with gravity only (their contacts appear in the first force pass)
+        for (std::size_t id = particlesFromRestart_; id < particleHandler.getNumberOfObjects(); ++id) {
+            const std::size_t k = particleHandler.slotOfId[id];
+            particleHandler.f[k] = particleHandler.fixed[k] ? Vec3D{} : particleHandler.m[k] * gravity_;
+        }
+    }
+    startStep_ = step_;
+    checkSettings();
+    wallPtrs_.assign(wallHandler.begin(), wallHandler.end());
+    prepareContactTable();
+    actionsBeforeTimeLoop();
+    if (!restarted_) {
+        stateStep_ = step_;
+        computeAllForces(true); // forces for the first half-kick (MercuryDPM does the same)
+    } else {
+        // forces, springs and records come from the restart file; build the lists and carry the history in
+        stateStep_ = step_;
+        neighbours_.build(particleHandler, wallPtrs_);
+    }
+}
+
+void DPMBase::solve() {
+    try {
+        initialiseSolve();
+        while (time_ < timeMax_ && continueSolve()) computeOneTimeStep();
+        finaliseSolve();
+    } catch (...) {
+        abortOutputs();
+        throw;
+    }
+}
+
+void DPMBase::abortOutputs() {
+    for (File* f : {&dataFile, &fStatFile, &eneFile}) f->abort();
+}
+
+bool DPMBase::outputsDueAt(std::uint64_t step) const {
+    return fStatFile.isDue(step) || eneFile.isDue(step) || restartFile.isDue(step);
+}
+
+void DPMBase::computeOneTimeStep() {
+    using clock = std::chrono::steady_clock;
+    auto t0 = clock::now();
+    writeOutputFiles();
+    auto t1 = clock::now();
+    integrateBeforeForceComputation();
+    stateStep_ = step_ + 1;
+    auto t2 = clock::now();
+    actionsBeforeTimeStep();
+    // record contact data when the next step writes it, or when this is predictably the last step
+    const bool record = recordAlways_ || outputsDueAt(step_ + 1) || time_ + dt_ >= timeMax_;
+    computeAllForces(record);
+    actionsAfterTimeStep();
+    auto t3 = clock::now();
+    integrateAfterForceComputation();
+    time_ += dt_;
+    ++step_;
+    auto t4 = clock::now();
+    if (timing_) {
+        auto s = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+        timers_.output += s(t0, t1);
+        timers_.integration += s(t1, t2) + s(t3, t4);
+        timers_.total += s(t0, t4);
+        (void)t3;
+    }
+    if (progressInterval_ > 0 && (step_ & 255) == 0) progress();
+}
+
+void DPMBase::integrateBeforeForceComputation() {
+    auto& P = particleHandler;
+    const std::size_t n = P.getNumberOfObjects();
+    const double h = 0.5 * dt_;
+    double maxSq = 0;
+    bool finite = true;
+    for (std::size_t k = 0; k < n; ++k) {
+        // half-kick, drift
+        P.v[k] += P.f[k] * (P.invM[k] * h);
+        P.x[k] += P.v[k] * dt_;
+        P.w[k] += P.t[k] * (P.invI[k] * h);
+        const double d2 = (P.x[k] - P.xRef[k]).getLengthSquared();
+        finite &= d2 < std::numeric_limits<double>::max();
+        if (k < neighbours_.nSmall) maxSq = std::max(maxSq, d2);
+    }
+    maxDispSq_ = maxSq;
+    if (!finite) {
+        for (std::size_t k = 0; k < n; ++k)
+            if (!P.x[k].isFinite() || !P.v[k].isFinite())
+                fail("the state is not finite at step {} (t = {:.9g} s): particle {} has position ({}, {}, {}) and "
+                     "velocity ({}, {}, {}); the run is unstable (check the time step against the stability limit)",
+                     step_, time_, P.id[k], P.x[k].X, P.x[k].Y, P.x[k].Z, P.v[k].X, P.v[k].Y, P.v[k].Z);
+    }
+    for (BaseWall* w : wallHandler) w->integrateBeforeForceComputation(time_, dt_);
+}
+
+void DPMBase::integrateAfterForceComputation() {
+    auto& P = particleHandler;
+    const std::size_t n = P.getNumberOfObjects();
+    const double h = 0.5 * dt_;
+    for (std::size_t k = 0; k < n; ++k) {
+        P.v[k] += P.f[k] * (P.invM[k] * h);
+        P.w[k] += P.t[k] * (P.invI[k] * h);
+    }
+    for (BaseWall* w : wallHandler) w->integrateAfterForceComputation(time_ + dt_, dt_);
+}
+
+void DPMBase::computeAllForces(bool record) {
+    using clock = std::chrono::steady_clock;
+    auto& P = particleHandler;
+    if (wallPtrs_.size() != wallHandler.getNumberOfObjects()) {
+        wallPtrs_.assign(wallHandler.begin(), wallHandler.end());
+        P.needsRebuild = true;
+    }
+    if (nSpecies_ != speciesHandler.getNumberOfObjects()) prepareContactTable();
+    auto t0 = clock::now();
+    if (neighbours_.update(P, wallPtrs_, maxDispSq_)) maxDispSq_ = 0;
+    auto t1 = clock::now();
+
+    Kernel k{P.x.data(), P.v.data(), P.w.data(), P.r.data(), P.invM.data(), P.species.data(), P.id.data(),
+             P.fAcc.data(), P.tAcc.data(), table_.data(), nSpecies_, dt_, invqF_, invqT_};
+    DissipationTally d;
+    if (record) records_.clear();
+    auto& L = neighbours_;
+    // particle pairs: grains from the half list, then the large-particle pairs
+    auto pairs = [&](auto recordTag) {
+        constexpr bool R = decltype(recordTag)::value;
+        std::vector<PairRecord>* rec = R ? &records_ : nullptr;
+        for (std::uint32_t i = 0; i < L.nSmall; ++i) {
+            FixedVec fi{0, 0, 0}, ti{0, 0, 0};
+            for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q)
+                pairContact<R>(k, i, L.partner[q], L.spring[q], fi, ti, d, rec);
+            for (int c = 0; c < 3; ++c) {
+                P.fAcc[i][c] += fi[c];
+                P.tAcc[i][c] += ti[c];
+            }
+        }
+        for (auto& b : L.bigPairs) {
+            FixedVec fi{0, 0, 0}, ti{0, 0, 0};
+            pairContact<R>(k, b.i, b.j, b.spring, fi, ti, d, rec);
+            for (int c = 0; c < 3; ++c) {
+                P.fAcc[b.i][c] += fi[c];
+                P.tAcc[b.i][c] += ti[c];
+            }
+        }
+    };
+    if (record) pairs(std::true_type{});
+    else pairs(std::false_type{});
+    auto t2 = clock::now();
+
+    // walls: each candidate against the wall's plane
+    for (BaseWall* w : wallPtrs_) {
+        const Plane pl = w->getPlane();
+        const Vec3D n = -pl.normal; // from the wall into the grain
+        auto& l = w->list;
+        FixedVec fw{0, 0, 0}, tw{0, 0, 0};
+        std::int64_t fnSum = 0, fnComp = 0;
+        unsigned contacts = 0;
+        for (std::size_t q = 0; q < l.slot.size(); ++q) {
+            const std::uint32_t j = l.slot[q];
+            const double overlap = P.r[j] - Vec3D::dot(pl.point - P.x[j], pl.normal);
+            if (overlap <= 0) {
+                l.spring[q] = Vec3D{};
+                l.fn[q] = 0;
+                l.ft[q] = Vec3D{};
+                continue;
+            }
+            ++contacts;
+            const Vec3D arm = pl.normal * (P.r[j] - 0.5 * overlap);
+            const Vec3D vrel = P.v[j] + Vec3D::cross(P.w[j], arm) - pl.velocity;
+            const ContactParameters& p = table_[P.species[j] * nSpecies_ + w->getSpeciesIndex()];
+            const ContactForce c =
+                linearSpringDashpot<true>(p, overlap, n, vrel, vrel, 0.0, 1.0 / P.invM[j], dt_, l.spring[q]);
+            const Vec3D F = c.fn * n + c.ft;
+            addFixed(P.fAcc[j], F, invqF_);
+            addFixed(P.tAcc[j], Vec3D::cross(arm, c.ft), invqT_);
+            subFixed(fw, F, invqF_);
+            subFixed(tw, Vec3D::cross(P.x[j] + arm - pl.point, F), invqT_);
+            fnSum += static_cast<std::int64_t>(c.fn * invqF_);
+            fnComp += static_cast<std::int64_t>(std::max(c.fn, 0.0) * invqF_);
+            l.fn[q] = c.fn;
+            l.ft[q] = c.ft;
+            d.normal += c.dissipatedNormal;
+            d.tangential += c.dissipatedTangential;
+            d.sliding += c.dissipatedSliding;
+        }
+        w->setResults(fromFixed(fw, qF_), fromFixed(tw, qT_), static_cast<double>(fnSum) * qF_,
+                      static_cast<double>(fnComp) * qF_, contacts);
+    }
+    auto t3 = clock::now();
+
+    // totals: fixed point back to double, plus gravity
+    const std::size_t n = P.getNumberOfObjects();
+    for (std::size_t q = 0; q < n; ++q) {
+        P.f[q] = fromFixed(P.fAcc[q], qF_);
+        if (!P.fixed[q]) P.f[q] += P.m[q] * gravity_;
+        P.t[q] = fromFixed(P.tAcc[q], qT_);
+        P.fAcc[q] = {0, 0, 0};
+        P.tAcc[q] = {0, 0, 0};
+    }
+    dissipation_.normal += d.normal;
+    dissipation_.tangential += d.tangential;
+    dissipation_.sliding += d.sliding;
+    if (record) recordsStep_ = stateStep_;
+    computeAdditionalForces();
+    auto t4 = clock::now();
+    if (timing_) {
+        auto s = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+        timers_.neighbours += s(t0, t1);
+        timers_.forces += s(t1, t2) + s(t3, t4);
+        timers_.walls += s(t2, t3);
+    }
+}
+
+void DPMBase::finaliseSolve() {
+    // final write of every file (unless this step was just written)
+    if (!pairRecordsAreCurrent()) evaluatePairRecords();
+    auto due = [&](File& f) { return f.getFileType() != FileType::NO_FILE && f.getLastSavedTimeStep() != step_; };
+    if (due(dataFile)) writeDataFrame();
+    if (due(fStatFile)) writeFstatFrame();
+    if (due(eneFile)) writeEneLine();
+    if (restartFile.getFileType() != FileType::NO_FILE) writeRestartFile();
+    actionsAfterSolve();
+    for (File* f : {&dataFile, &fStatFile, &eneFile}) f->commit();
+}
+
+void DPMBase::progress() {
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - lastProgress_).count() < progressInterval_) return;
+    lastProgress_ = now;
+    printTime();
+}
+
+void DPMBase::printTime() const {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double done = static_cast<double>(step_ - startStep_);
+    const double rate = wall > 0 ? done * particleHandler.getNumberOfObjects() / wall : 0;
+    const double frac = timeMax_ > 0 ? time_ / timeMax_ : 0;
+    const double remainingSteps = timeMax_ > time_ ? (timeMax_ - time_) / dt_ : 0;
+    const double eta = done > 0 ? remainingSteps * wall / done : 0;
+    std::cout << fmt::format("t = {:.6f} s ({:5.1f} %)  {:.3g} particle-steps/s  Ekin = {:.4g} J  ETA {:.0f} s\n",
+                             time_, 100 * frac, rate, getKineticEnergy(), eta)
+              << std::flush;
+}
+
+double DPMBase::getGravitationalEnergy() const { return -Vec3D::dot(gravity_, particleHandler.getMassTimesPosition()); }
+
+// ------------------------------------------------------------------------------------------------------------------
+// contact snapshots
+
+void DPMBase::evaluatePairRecords() const {
+    // the state's contact forces without advancing any spring (same law, UpdateSpring = false)
+    const auto& P = particleHandler;
+    records_.clear();
+    auto one = [&](std::uint32_t i, std::uint32_t j, const Vec3D& spring) {
+        const Vec3D dx = P.x[i] - P.x[j];
+        const double rs = P.r[i] + P.r[j];
+        const double d2 = dx.getLengthSquared();
+        if (d2 >= rs * rs) return;
+        const double dist = std::sqrt(d2);
+        const Vec3D n = dx / dist;
+        const double overlap = rs - dist;
+        const Vec3D armI = n * -(P.r[i] - 0.5 * overlap), armJ = n * (P.r[j] - 0.5 * overlap);
+        const Vec3D vrel = (P.v[i] + Vec3D::cross(P.w[i], armI)) - (P.v[j] + Vec3D::cross(P.w[j], armJ));
+        Vec3D xi = spring;
+        const ContactForce c = linearSpringDashpot<false>(table_[P.species[i] * nSpecies_ + P.species[j]], overlap, n,
+                                                          vrel, P.v[i] - P.v[j], 1.0 / dist,
+                                                          reducedMass(P.invM[i], P.invM[j]), dt_, xi);
+        records_.push_back({P.id[i], P.id[j], c.fn, c.ft, spring});
+    };
+    const auto& L = neighbours_;
+    if (L.rowStart.size() == L.nSmall + 1u)
+        for (std::uint32_t i = 0; i < L.nSmall; ++i)
+            for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q) one(i, L.partner[q], L.spring[q]);
+    for (const auto& b : L.bigPairs) one(b.i, b.j, b.spring);
+    recordsStep_ = stateStep_;
+}
+
+const std::vector<PairRecord>& DPMBase::getPairRecords() const {
+    if (!pairRecordsAreCurrent()) evaluatePairRecords();
+    return records_;
+}
+
+Interaction DPMBase::makePairInteraction(const PairRecord& r) const {
+    Interaction c;
+    SphericalParticle* I = particleHandler.getObject(r.idI);
+    c.P_ = particleHandler.getObject(r.idP);
+    c.I_ = I;
+    const Vec3D xP = c.P_->getPosition(), xI = I->getPosition();
+    const double rP = c.P_->getRadius(), rI = I->getRadius();
+    c.distance_ = (xP - xI).getLength();
+    c.normal_ = (xP - xI) / c.distance_;
+    c.overlap_ = rP + rI - c.distance_;
+    c.contactPoint_ = xP - c.normal_ * (rP - 0.5 * c.overlap_);
+    c.fn_ = r.fn;
+    c.ft_ = r.ft;
+    c.spring_ = r.spring;
+    return c;
+}
+
+Interaction DPMBase::makeWallInteraction(const BaseWall& w, std::size_t k) const {
+    Interaction c;
+    const std::uint32_t slot = w.list.slot[k];
+    c.P_ = particleHandler.getObject(particleHandler.id[slot]);
+    c.I_ = const_cast<BaseWall*>(&w);
+    c.wall_ = static_cast<int>(w.getIndex());
+    const Plane pl = w.getPlane();
+    const Vec3D x = particleHandler.x[slot];
+    const double r = particleHandler.r[slot];
+    c.distance_ = Vec3D::dot(pl.point - x, pl.normal);
+    c.overlap_ = r - c.distance_;
+    c.normal_ = -pl.normal;
+    c.contactPoint_ = x + pl.normal * (r - 0.5 * c.overlap_);
+    c.fn_ = w.list.fn[k];
+    c.ft_ = w.list.ft[k];
+    c.spring_ = w.list.spring[k];
+    return c;
+}
+
+std::vector<Interaction> InteractionHandler::getInteractions() const {
+    std::vector<Interaction> out;
+    for (const PairRecord& r : owner_->getPairRecords()) out.push_back(owner_->makePairInteraction(r));
+    for (const BaseWall* w : owner_->wallHandler)
+        for (const Interaction& c : w->getInteractions()) out.push_back(c);
+    return out;
+}
+
+unsigned InteractionHandler::getNumberOfObjects() const {
+    unsigned n = static_cast<unsigned>(owner_->getPairRecords().size());
+    for (const BaseWall* w : owner_->wallHandler) n += w->getNumberOfContacts();
+    return n;
+}
+
+double DPMBase::getElasticEnergy() const {
+    auto params = [&](unsigned a, unsigned b) { return speciesHandler.getMixedObject(a, b)->getContactParameters(); };
+    double e = 0;
+    for (const PairRecord& r : getPairRecords()) {
+        const Interaction c = makePairInteraction(r);
+        const auto* I = static_cast<const SphericalParticle*>(c.getI());
+        e += contactElasticEnergy(params(c.getP()->getSpeciesIndex(), I->getSpeciesIndex()), c.getOverlap(), r.spring);
+    }
+    for (const BaseWall* w : wallHandler)
+        for (const Interaction& c : w->getInteractions())
+            e += contactElasticEnergy(params(c.getP()->getSpeciesIndex(), w->getSpeciesIndex()), c.getOverlap(),
+                                      c.getTangentialOverlap());
+    return e;
+}
+
+// ------------------------------------------------------------------------------------------------------------------
+// output files (MercuryDPM layouts; see docs/file-formats.md)
+
+void DPMBase::writeOutputFiles() {
+    if (dataFile.isDue(step_)) writeDataFrame();
+    if (fStatFile.isDue(step_)) writeFstatFrame();
+    if (eneFile.isDue(step_)) writeEneLine();
+    if (restartFile.isDue(step_)) writeRestartFile();
+}
+
+void DPMBase::writeDataFrame() {
+    // xballs format 14: "N time xmin ymin zmin xmax ymax zmax", then x y z vx vy vz r alpha beta gamma wx wy wz info
+    const auto& P = particleHandler;
+    fmt::memory_buffer b;
+    fmt::format_to(std::back_inserter(b), "{} {:.10g} {} {} {} {} {} {}\n", P.getNumberOfObjects(), time_, min_.X,
+                   min_.Y, min_.Z, max_.X, max_.Y, max_.Z);
+    for (const SphericalParticle* p : P) {
+        const std::size_t k = P.slotOfId[p->getId()];
+        fmt::format_to(std::back_inserter(b), "{} {} {} {:.10g} {:.10g} {:.10g} {} 0 0 0 {:.10g} {:.10g} {:.10g} {}\n",
+                       exact(P.x[k].X), exact(P.x[k].Y), exact(P.x[k].Z), P.v[k].X, P.v[k].Y, P.v[k].Z, exact(P.r[k]),
+                       P.w[k].X, P.w[k].Y, P.w[k].Z, getInfo(*p));
+    }
+    dataFile.write(b.data(), b.size());
+    dataFile.endFrame(step_);
+}
+
+void DPMBase::writeFstatFrame() {
+    // three comment lines, then "time i j cx cy cz delta deltat fn ft nx ny nz tx ty tz" per contact; walls as
+    // j = -1 - wallIndex with the wall's own normal (from the grain into the wall); pairs once from each side.
+    const auto& P = particleHandler;
+    fmt::memory_buffer b;
+    auto out = std::back_inserter(b);
+    fmt::format_to(out, "# {:.10g} 1\n# {} {} {} {} {} {}\n# {} {} 0 0 0 0\n", time_, min_.X, min_.Y, min_.Z, max_.X,
+                   max_.Y, max_.Z, P.getSmallestRadius(), P.getLargestRadius());
+    auto line = [&](unsigned i, int j, const Vec3D& c, double overlap, double dt, double fn, const Vec3D& ft,
+                    const Vec3D& n) {
+        const double ftl = ft.getLength();
+        const Vec3D t = ftl > 0 ? ft / ftl : Vec3D{};
+        fmt::format_to(out, "{:.10g} {} {} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} "
+                            "{:.10g} {:.10g} {:.10g}\n",
+                       time_, i, j, c.X, c.Y, c.Z, overlap, dt, fn, ftl, n.X, n.Y, n.Z, t.X, t.Y, t.Z);
+    };
+    if (!fstatWallsOnly_)
+        for (const PairRecord& r : getPairRecords()) {
+            const Interaction c = makePairInteraction(r);
+            const double dt = r.spring.getLength();
+            if (!c.getP()->isFixed())
+                line(r.idP, static_cast<int>(r.idI), c.getContactPoint(), c.getOverlap(), dt, r.fn, r.ft, c.getNormal());
+            if (!static_cast<const SphericalParticle*>(c.getI())->isFixed())
+                line(r.idI, static_cast<int>(r.idP), c.getContactPoint(), c.getOverlap(), dt, r.fn, -r.ft,
+                     -c.getNormal());
+        }
+    for (const BaseWall* w : wallHandler)
+        for (const Interaction& c : w->getInteractions())
+            line(c.getP()->getId(), -1 - static_cast<int>(w->getIndex()), c.getContactPoint(), c.getOverlap(),
+                 c.getTangentialOverlap().getLength(), c.getNormalForce(), c.getTangentialForce(), -c.getNormal());
+    fStatFile.write(b.data(), b.size());
+    fStatFile.endFrame(step_);
+}
+
+void DPMBase::writeEneHeader(std::string& out) const {
+    out += fmt::format("{:>16} {:>16} {:>16} {:>16} {:>16} {:>16} {:>16} {:>16} {:>16} {:>16} {:>16}", "time",
+                       "gravitEnergy", "traKineticEnergy", "rotKineticEnergy", "elasticEnergy", "centerOfMassX",
+                       "centerOfMassY", "centerOfMassZ", "dissipatedNormal", "dissipatedTangential",
+                       "dissipatedSliding");
+}
+
+void DPMBase::writeEneTimeStep(std::string& out) const {
+    const double m = particleHandler.getMass();
+    const Vec3D com = m > 0 ? particleHandler.getMassTimesPosition() / m : Vec3D{};
+    out += fmt::format("{:>16.10g} {:>16.10g} {:>16.10g} {:>16.10g} {:>16.10g} {:>16.10g} {:>16.10g} {:>16.10g} "
+                       "{:>16.10g} {:>16.10g} {:>16.10g}",
+                       time_, getGravitationalEnergy(), getKineticEnergy(), getRotationalEnergy(), getElasticEnergy(),
+                       com.X, com.Y, com.Z, dissipation_.normal, dissipation_.tangential, dissipation_.sliding);
+}
+
+void DPMBase::writeEneLine() {
+    std::string s;
+    if (!eneHeaderWritten_) {
+        eneHeaderWritten_ = true;
+        writeEneHeader(s);
+        s += '\n';
+    }
+    writeEneTimeStep(s);
+    s += '\n';
+    eneFile.write(s);
+    eneFile.endFrame(step_);
+}
+
+// ------------------------------------------------------------------------------------------------------------------
+// restart: the complete state as keyword-value text (MercuryDPM's layout, exact decimal doubles), ended by a line
+// "end <checksum>" so that a truncated or damaged file is refused.
+
+namespace {
+std::uint64_t fnv1a(std::string_view s) {
+    std::uint64_t h = 1469598103934665603ULL;
+    for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
+    return h;
+}
+std::string fileLine(const char* name, const File& f) {
+    return fmt::format("{} fileType {} saveCount {} counter {} lastSavedTimeStep {}\n", name, toString(f.getFileType()),
+                       f.getSaveCount(), f.getCounter(), f.getLastSavedTimeStep());
+}
+void readFileLine(const KeyValueLine& l, File& f) {
+    f.setFileType(fileTypeFromString(l.after("fileType")));
+    f.setSaveCount(static_cast<unsigned>(l.getInt("saveCount")));
+    f.setCounter(static_cast<unsigned>(l.getInt("counter")));
+    f.setLastSavedTimeStep(static_cast<std::uint64_t>(l.getInt("lastSavedTimeStep")));
+}
+} // namespace
+
+std::string DPMBase::makeRestartText() const {
+    const auto& P = particleHandler;
+    std::string s = fmt::format("dpm-impact-restart 1 name {}\n", name_);
+    s += fileLine("dataFile", dataFile);
+    s += fileLine("fStatFile", fStatFile);
+    s += fileLine("eneFile", eneFile);
+    s += fileLine("restartFile", restartFile);
+    s += fmt::format("xMin {} xMax {} yMin {} yMax {} zMin {} zMax {}\n", exact(min_.X), exact(max_.X), exact(min_.Y),
+                     exact(max_.Y), exact(min_.Z), exact(max_.Z));
+    s += fmt::format("timeStep {} time {} ntimeSteps {} timeMax {}\n", exact(dt_), exact(time_), step_, exact(timeMax_));
+    const auto& rs = random.getState();
+    s += fmt::format("gravity {} random {} {} {} {} forceQuantum {} torqueQuantum {} dissipatedNormal {} "
+                     "dissipatedTangential {} dissipatedSliding {} skin {}\n",
+                     exact(gravity_), rs[0], rs[1], rs[2], rs[3], exact(qF_), exact(qT_), exact(dissipation_.normal),
+                     exact(dissipation_.tangential), exact(dissipation_.sliding), exact(neighbours_.getSkin()));
+    s += speciesHandler.write();
+    s += fmt::format("Walls {}\n", wallHandler.getNumberOfObjects());
+    for (const BaseWall* w : wallHandler) s += w->write() + '\n';
+    s += fmt::format("Particles {}\n", P.getNumberOfObjects());
+    for (const SphericalParticle* p : P) {
+        const std::size_t k = P.slotOfId[p->getId()];
+        s += fmt::format("BaseParticle id {} indSpecies {} position {} velocity {} angularVelocity {} force {} torque {} "
+                         "radius {} mass {} invInertia {} fixed {}\n",
+                         P.id[k], P.species[k], exact(P.x[k]), exact(P.v[k]), exact(P.w[k]), exact(P.f[k]),
+                         exact(P.t[k]), exact(P.r[k]), exact(P.m[k]), exact(P.invI[k]), int(P.fixed[k]));
+    }
+    const auto& recs = getPairRecords();
+    std::size_t nWall = 0;
+    for (const BaseWall* w : wallHandler) nWall += w->getInteractions().size();
+    s += fmt::format("Interactions {}\n", recs.size() + nWall);
+    for (const PairRecord& r : recs)
+        s += fmt::format("LinearViscoelasticSlidingFrictionInteraction particleIds {} {} slidingSpring {} normalForce {} "
+                         "tangentialForce {}\n",
+                         r.idP, r.idI, exact(r.spring), exact(r.fn), exact(r.ft));
+    for (const BaseWall* w : wallHandler)
+        for (const Interaction& c : w->getInteractions())
+            s += fmt::format("LinearViscoelasticSlidingFrictionInteraction particleWallIds {} {} slidingSpring {} "
+                             "normalForce {} tangentialForce {}\n",
+                             c.getP()->getId(), w->getIndex(), exact(c.getTangentialOverlap()), exact(c.getNormalForce()),
+                             exact(c.getTangentialForce()));
+    s += "UserData " + writeUserRestartData() + '\n';
+    s += fmt::format("end {:016x}\n", fnv1a(s));
+    return s;
+}
+
+void DPMBase::writeRestartFile() {
+    const std::string text = makeRestartText();
+    const std::string path = restartFile.finalName();
+    writeFileAtomically(path, text);
+    restartFile.endFrame(step_);
+}
+
+void DPMBase::readRestartFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) fail("cannot open restart file '{}': {}", path, std::strerror(errno));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    // the last line must be "end <checksum of everything before it>"
+    const std::size_t endPos = text.rfind("\nend ");
+    if (text.empty() || endPos == std::string::npos || text.back() != '\n')
+        fail("restart file '{}' is truncated or not a restart file of this code (no final 'end' line)", path);
+    const std::string body = text.substr(0, endPos + 1);
+    const std::string sum = text.substr(endPos + 5, text.size() - endPos - 6);
+    if (sum != fmt::format("{:016x}", fnv1a(body)))
+        fail("restart file '{}' is corrupt: its checksum {} does not match its content ({:016x})", path, sum,
+             fnv1a(body));
+    std::istringstream is(body);
+    parseRestart(is, path);
+}
+
+void DPMBase::parseRestart(std::istream& is, const std::string& path) {
+    auto next = [&](const char* what) {
+        std::string line;
+        if (!std::getline(is, line)) fail("restart file '{}': missing {}", path, what);
+        return KeyValueLine(tokenize(line), "restart file '" + path + "'");
+    };
+    auto head = next("header");
+    if (head.tokens().empty() || head.tokens()[0] != "dpm-impact-restart")
+        fail("restart file '{}' is not a restart file of this code (first word '{}')", path,
+             head.tokens().empty() ? "" : head.tokens()[0]);
+    const std::string name = head.after("name");
+    readFileLine(next("dataFile line"), dataFile);
+    readFileLine(next("fStatFile line"), fStatFile);
+    readFileLine(next("eneFile line"), eneFile);
+    readFileLine(next("restartFile line"), restartFile);
+    setName(name);
+    auto dom = next("domain line");
+    min_ = {dom.getDouble("xMin"), dom.getDouble("yMin"), dom.getDouble("zMin")};
+    max_ = {dom.getDouble("xMax"), dom.getDouble("yMax"), dom.getDouble("zMax")};
+    auto tl = next("time line");
+    dt_ = tl.getDouble("timeStep");
+    time_ = tl.getDouble("time");
+    step_ = static_cast<std::uint64_t>(tl.getInt("ntimeSteps"));
+    timeMax_ = tl.getDouble("timeMax");
+    auto gl = next("gravity line");
+    gravity_ = gl.getVec3D("gravity");
+    std::array<std::uint64_t, 4> st{};
+    for (int i = 0; i < 4; ++i) st[i] = parseUnsigned(gl.after("random", i), "random");
+    random.setState(st);
+    qF_ = gl.getDouble("forceQuantum");
+    qT_ = gl.getDouble("torqueQuantum");
+    quantaFromRestart_ = true;
+    dissipation_.normal = gl.getDouble("dissipatedNormal");
+    dissipation_.tangential = gl.getDouble("dissipatedTangential");
+    dissipation_.sliding = gl.getDouble("dissipatedSliding");
+    neighbours_.setSkin(gl.getDouble("skin"));
+
+    std::string line;
+    if (!std::getline(is, line)) fail("restart file '{}': missing species section", path);
+    speciesHandler.read(is, line);
+
+    auto wl = next("Walls line");
+    wallHandler.clear();
+    const auto nw = parseInt(wl.after("Walls"), "Walls");
+    for (long long i = 0; i < nw; ++i) {
+        auto l = next("wall line");
+        auto w = WallHandler::create(l.tokens().at(0));
+        w->read(l);
+        wallHandler.add(std::move(w));
+    }
+    auto pl = next("Particles line");
+    particleHandler.clear();
+    const auto np = parseInt(pl.after("Particles"), "Particles");
+    for (long long i = 0; i < np; ++i) {
+        auto l = next("particle line");
+        if (l.getInt("id") != i) fail("restart file '{}': particle {} is listed as id {}", path, i, l.getInt("id"));
+        const auto sp = l.getInt("indSpecies");
+        if (sp < 0 || sp >= speciesHandler.getNumberOfObjects())
+            fail("restart file '{}': particle {} has species {} of {}", path, i, sp, speciesHandler.getNumberOfObjects());
+        SphericalParticle p;
+        p.setSpecies(speciesHandler.getObject(static_cast<unsigned>(sp)));
+        p.setRadius(l.getDouble("radius"));
+        p.setMass(l.getDouble("mass"));
+        p.setPosition(l.getVec3D("position"));
+        p.setVelocity(l.getVec3D("velocity"));
+        p.setAngularVelocity(l.getVec3D("angularVelocity"));
+        const bool fixed = l.getInt("fixed") != 0;
+        if (fixed) p.fixParticle();
+        else if (l.getDouble("invInertia") == 0) p.setInfiniteInertia();
+        SphericalParticle* q = particleHandler.copyAndAddObject(p);
+        const std::size_t k = particleHandler.slotOfId[q->getId()];
+        particleHandler.f[k] = l.getVec3D("force");
+        particleHandler.t[k] = l.getVec3D("torque");
+    }
+    particlesFromRestart_ = particleHandler.getNumberOfObjects();
+    auto il = next("Interactions line");
+    const auto ni = parseInt(il.after("Interactions"), "Interactions");
+    records_.clear();
+    for (long long i = 0; i < ni; ++i) {
+        auto l = next("interaction line");
+        const Vec3D spring = l.getVec3D("slidingSpring");
+        const double fn = l.getDouble("normalForce");
+        const Vec3D ft = l.getVec3D("tangentialForce");
+        if (l.has("particleIds")) {
+            const auto a = parseInt(l.after("particleIds", 0), "particleIds");
+            const auto b = parseInt(l.after("particleIds", 1), "particleIds");
+            if (a < 0 || b < 0 || a >= np || b >= np) fail("restart file '{}': interaction with unknown particle", path);
+            neighbours_.addPendingPair(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), spring);
+            records_.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), fn, ft, spring});
+        } else {
+            const auto a = parseInt(l.after("particleWallIds", 0), "particleWallIds");
+            const auto w = parseInt(l.after("particleWallIds", 1), "particleWallIds");
+            if (a < 0 || w < 0 || a >= np || w >= nw) fail("restart file '{}': wall interaction out of range", path);
+            neighbours_.addPendingWall(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(w), spring, fn, ft);
+        }
+    }
+    if (!std::getline(is, line) || line.rfind("UserData", 0) != 0) fail("restart file '{}': missing UserData", path);
+    readUserRestartData(line.size() > 9 ? line.substr(9) : std::string());
+    recordsStep_ = step_;
+    stateStep_ = step_;
+    restarted_ = true;
+}
+
+} // namespace dpm

@@ -1,0 +1,219 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file DPMBase.h
+/// The base simulation (MercuryDPM: DPMBase; Mercury3D below). A driver derives from Mercury3D, sets parameters,
+/// overrides the hooks and calls solve(). One time step, in MercuryDPM's order (computeOneTimeStep):
+///   1. write the output files that are due (state at time t, forces of the last pass);
+///   2. first half-kick and drift of particles, then walls (integrateBeforeForceComputation);
+///   3. actionsBeforeTimeStep();
+///   4. update the neighbour list if needed; compute all forces (contacts, walls, gravity), computeAdditionalForces();
+///   5. actionsAfterTimeStep()  (forces are fresh here: read wall loads, write per-step logs);
+///   6. second half-kick of particles, then walls (integrateAfterForceComputation);
+///   7. time += dt.
+///
+/// Determinism: contact forces and torques are summed in 64-bit fixed point (quantum 2^-48 x k r_max, i.e. ~1e-12 N
+/// for the study), so every sum is exact and independent of the order of the contacts. A run is therefore
+/// bit-identical whatever the neighbour-list history, the particle ordering, the output settings or a restart in
+/// between; the energy diagnostics (.ene) are double sums and agree to rounding.
+#include "../walls/BaseWall.h"
+#include "File.h"
+#include "Interaction.h"
+#include "NeighbourList.h"
+#include "ParticleHandler.h"
+#include "RNG.h"
+#include "Species.h"
+#include "Vec3D.h"
+
+#include <chrono>
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace dpm {
+
+class DPMBase;
+
+/// The active contacts of the last force pass (MercuryDPM: InteractionHandler).
+class InteractionHandler {
+public:
+    explicit InteractionHandler(DPMBase* owner) : owner_(owner) {}
+    /// All active contacts (particle pairs once each, then wall contacts), as snapshots.
+    std::vector<Interaction> getInteractions() const;
+    unsigned getNumberOfObjects() const;
+
+private:
+    DPMBase* owner_;
+};
+
+/// Energy bookkeeping of the contact dissipation, accumulated every step [J].
+struct DissipationTally {
+    double normal = 0, tangential = 0, sliding = 0;
+    double total() const { return normal + tangential + sliding; }
+};
+
+/// A pair contact recorded in a force pass (for .fstat, .ene and restart output).
+struct PairRecord {
+    std::uint32_t idP, idI;
+    double fn;
+    Vec3D ft, spring;
+};
+
+class DPMBase {
+public:
+    DPMBase();
+    virtual ~DPMBase();
+    DPMBase(const DPMBase&) = delete;
+    DPMBase& operator=(const DPMBase&) = delete;
+
+    // ---- set-up (MercuryDPM names) ----
+    void setName(const std::string& name);
+    const std::string& getName() const { return name_; }
+    void setTimeStep(double dt);
+    double getTimeStep() const { return dt_; }
+    void setTimeMax(double t);
+    double getTimeMax() const { return timeMax_; }
+    double getTime() const { return time_; }
+    void setTime(double t) { time_ = t; }
+    std::uint64_t getNumberOfTimeSteps() const { return step_; }
+    /// Every output file is written every n steps.
+    void setSaveCount(unsigned n);
+    void setGravity(const Vec3D& g) { gravity_ = g; }
+    const Vec3D& getGravity() const { return gravity_; }
+    void setMin(const Vec3D& m) { min_ = m; }
+    void setMax(const Vec3D& m) { max_ = m; }
+    void setMin(double x, double y, double z) { min_ = {x, y, z}; }
+    void setMax(double x, double y, double z) { max_ = {x, y, z}; }
+    void setDomain(const Vec3D& min, const Vec3D& max) { min_ = min; max_ = max; }
+    const Vec3D& getMin() const { return min_; }
+    const Vec3D& getMax() const { return max_; }
+    void setVerletSkin(double s) { neighbours_.setSkin(s); }
+    double getVerletSkin() const { return neighbours_.getSkin(); }
+    /// Print a progress line at most every `seconds` of wall-clock time (0 = never).
+    void setProgressInterval(double seconds) { progressInterval_ = seconds; }
+    /// Record particle-pair contact forces in every force pass (otherwise only when an output needs them).
+    void setRecordContactForces(bool b) { recordAlways_ = b; }
+    /// .fstat lists only wall contacts (the study's choice: the base and wall loads at every save).
+    void setFstatWallContactsOnly(bool b) { fstatWallsOnly_ = b; }
+
+    // ---- running ----
+    void solve();
+    /// Reads a restart file written by this code; solve() then continues from it (setupInitialConditions skipped,
+    /// actionsOnRestart called). The output name is kept from the file unless setName is called afterwards.
+    void readRestartFile(const std::string& path);
+    bool isRestarted() const { return restarted_; }
+    /// Writes the restart file now (normally done by the restart File at its save count).
+    void writeRestartFile();
+
+    // ---- quantities ----
+    double getKineticEnergy() const { return particleHandler.getKineticEnergy(); }
+    double getRotationalEnergy() const { return particleHandler.getRotationalEnergy(); }
+    double getGravitationalEnergy() const;
+    /// Elastic energy of all contacts (evaluates the contacts; not for the inner loop) [J].
+    double getElasticEnergy() const;
+    const DissipationTally& getDissipation() const { return dissipation_; }
+    /// The largest stable time step of the stiffest contact pair in the system (Belytschko's critical step of a
+    /// damped oscillator, 2/w0 (sqrt(1+z^2) - z), with w0^2 = max(k, 7/2 k_t)/m_eff); also names the pair.
+    double getStabilityLimit(std::string* which = nullptr) const;
+    /// Shortest contact duration among the pair types present [s].
+    double getSmallestCollisionTime() const;
+    const NeighbourList& getNeighbourList() const { return neighbours_; }
+    /// Wall-clock seconds spent in force computation, neighbour search, integration, walls, output.
+    struct Timers {
+        double forces = 0, neighbours = 0, integration = 0, walls = 0, output = 0, total = 0;
+    };
+    const Timers& getTimers() const { return timers_; }
+    void setTiming(bool b) { timing_ = b; }
+    /// Force quantum of the fixed-point sums [N].
+    double getForceQuantum() const { return qF_; }
+
+    SpeciesHandler speciesHandler;
+    ParticleHandler particleHandler;
+    WallHandler wallHandler;
+    InteractionHandler interactionHandler;
+    RNG random;
+    File dataFile, fStatFile, eneFile, restartFile;
+
+    // engine internals used by handlers and walls
+    const std::vector<PairRecord>& getPairRecords() const;
+    bool pairRecordsAreCurrent() const { return recordsStep_ == stateStep_; }
+
+protected:
+    // ---- hooks (MercuryDPM names) ----
+    virtual void setupInitialConditions() {}
+    virtual void actionsBeforeTimeLoop() {}
+    virtual void actionsOnRestart() {}
+    virtual void actionsBeforeTimeStep() {}
+    virtual void computeAdditionalForces() {}
+    virtual void actionsAfterTimeStep() {}
+    virtual void actionsAfterSolve() {}
+    virtual bool continueSolve() const { return true; }
+    /// Progress line (called at most every setProgressInterval seconds).
+    virtual void printTime() const;
+    /// Driver state for the restart file: one line of "key value" pairs written after the standard sections.
+    virtual std::string writeUserRestartData() const { return {}; }
+    virtual void readUserRestartData(const std::string& /*line*/) {}
+    /// The .ene columns after the standard ones; override both to add quantities.
+    virtual void writeEneHeader(std::string& out) const;
+    virtual void writeEneTimeStep(std::string& out) const;
+    /// Value of the last .data column (default: species index).
+    virtual double getInfo(const SphericalParticle& p) const { return p.getSpeciesIndex(); }
+    virtual void writeOutputFiles();
+
+public:
+    // exposed for tests: one step, the force pass
+    void computeOneTimeStep();
+    void initialiseSolve();
+    void finaliseSolve();
+    /// Throws a dpm::Error naming the first problem (name, time step, species, stability limit).
+    void checkSettings() const;
+
+private:
+    friend class InteractionHandler;
+    friend class BaseWall;
+    void computeAllForces(bool record);
+    void prepareContactTable();
+    void integrateBeforeForceComputation();
+    void integrateAfterForceComputation();
+    void writeDataFrame();
+    void writeFstatFrame();
+    void writeEneLine();
+    std::string makeRestartText() const;
+    void parseRestart(std::istream& is, const std::string& path);
+    void progress();
+    void abortOutputs();
+    bool outputsDueAt(std::uint64_t step) const;
+    /// Records of the current state without advancing springs (for output when no recorded pass is available).
+    void evaluatePairRecords() const;
+    Interaction makePairInteraction(const PairRecord& r) const;
+    Interaction makeWallInteraction(const BaseWall& w, std::size_t k) const;
+
+    std::string name_ = "out";
+    double dt_ = 0, timeMax_ = 0, time_ = 0;
+    std::uint64_t step_ = 0;
+    Vec3D gravity_{0, 0, 0}, min_{0, 0, 0}, max_{1, 1, 1};
+    bool restarted_ = false;
+    bool quantaFromRestart_ = false;
+    std::size_t particlesFromRestart_ = 0;
+    double qF_ = 0, qT_ = 0, invqF_ = 0, invqT_ = 0;
+    std::vector<ContactParameters> table_;
+    unsigned nSpecies_ = 0;
+    NeighbourList neighbours_;
+    double maxDispSq_ = 0;
+    DissipationTally dissipation_;
+    std::uint64_t stateStep_ = 0; ///< the step whose state positions and forces represent
+    mutable std::vector<PairRecord> records_;
+    mutable std::uint64_t recordsStep_ = ~std::uint64_t(0);
+    bool recordAlways_ = false, fstatWallsOnly_ = false, eneHeaderWritten_ = false;
+    double progressInterval_ = 0;
+    std::chrono::steady_clock::time_point start_, lastProgress_;
+    std::uint64_t startStep_ = 0;
+    bool timing_ = false;
+    Timers timers_;
+    std::vector<BaseWall*> wallPtrs_;
+};
+
+/// MercuryDPM's 3-D simulation class; the engine is 3-D throughout.
+class Mercury3D : public DPMBase {};
+
+} // namespace dpm

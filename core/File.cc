@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: MIT
+#include "File.h"
+
+#include "Error.h"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fmt/format.h>
+
+namespace dpm {
+
+const char* toString(FileType t) {
+    switch (t) {
+    case FileType::NO_FILE: return "NO_FILE";
+    case FileType::ONE_FILE: return "ONE_FILE";
+    case FileType::MULTIPLE_FILES: return "MULTIPLE_FILES";
+    case FileType::MULTIPLE_FILES_PADDED: return "MULTIPLE_FILES_PADDED";
+    }
+    return "NO_FILE";
+}
+
+FileType fileTypeFromString(const std::string& s) {
+    if (s == "NO_FILE") return FileType::NO_FILE;
+    if (s == "ONE_FILE") return FileType::ONE_FILE;
+    if (s == "MULTIPLE_FILES") return FileType::MULTIPLE_FILES;
+    if (s == "MULTIPLE_FILES_PADDED") return FileType::MULTIPLE_FILES_PADDED;
+    fail("unknown file type '{}' (NO_FILE, ONE_FILE, MULTIPLE_FILES, MULTIPLE_FILES_PADDED)", s);
+}
+
+std::string File::finalName() const {
+    switch (type_) {
+    case FileType::MULTIPLE_FILES: return fmt::format("{}.{}", base_, counter_);
+    case FileType::MULTIPLE_FILES_PADDED: return fmt::format("{}.{:04}", base_, counter_);
+    default: return base_;
+    }
+}
+
+void File::openIfNeeded() {
+    if (fp_) return;
+    const bool stream = type_ == FileType::ONE_FILE;
+    tmp_ = finalName() + (stream ? ".part" : ".tmp");
+    fp_ = std::fopen(tmp_.c_str(), "wb");
+    if (!fp_) fail("cannot write output file {}: {}", tmp_, std::strerror(errno));
+}
+
+void File::flushBuffer() {
+    if (buf_.empty()) return;
+    openIfNeeded();
+    if (std::fwrite(buf_.data(), 1, buf_.size(), fp_) != buf_.size())
+        fail("cannot write output file {}: {}", tmp_, std::strerror(errno));
+    buf_.clear();
+}
+
+void File::write(const char* data, std::size_t n) {
+    if (type_ == FileType::NO_FILE) return;
+    buf_.append(data, n);
+}
+
+void File::endFrame(std::uint64_t step) {
+    if (type_ == FileType::NO_FILE) return;
+    written_ = true;
+    lastSaved_ = step;
+    if (type_ == FileType::ONE_FILE) {
+        ++counter_;
+        if (buf_.size() > (1u << 20)) flushBuffer();
+        return;
+    }
+    // a numbered file is complete now: write it under its temporary name, then rename
+    flushBuffer();
+    openIfNeeded();
+    if (std::fclose(fp_) != 0) fail("cannot close output file {}: {}", tmp_, std::strerror(errno));
+    fp_ = nullptr;
+    std::filesystem::rename(tmp_, finalName());
+    tmp_.clear();
+    ++counter_;
+}
+
+void File::commit() {
+    if (type_ != FileType::ONE_FILE) return;
+    if (!written_ && buf_.empty() && !fp_) return;
+    flushBuffer();
+    openIfNeeded();
+    if (std::fclose(fp_) != 0) fail("cannot close output file {}: {}", tmp_, std::strerror(errno));
+    fp_ = nullptr;
+    std::filesystem::rename(tmp_, finalName());
+    tmp_.clear();
+}
+
+void File::abort() {
+    buf_.clear();
+    if (fp_) {
+        std::fclose(fp_);
+        fp_ = nullptr;
+    }
+    if (!tmp_.empty()) {
+        std::error_code ec;
+        std::filesystem::remove(tmp_, ec);
+        tmp_.clear();
+    }
+}
+
+void writeFileAtomically(const std::string& path, const std::string& content) {
+    const std::string tmp = path + ".tmp";
+    std::FILE* fp = std::fopen(tmp.c_str(), "wb");
+    if (!fp) fail("cannot write {}: {}", tmp, std::strerror(errno));
+    const bool ok = std::fwrite(content.data(), 1, content.size(), fp) == content.size();
+    if (std::fclose(fp) != 0 || !ok) {
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+        fail("cannot write {}: {}", tmp, std::strerror(errno));
+    }
+    std::filesystem::rename(tmp, path);
+}
+
+} // namespace dpm

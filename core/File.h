@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file File.h
+/// An output file of the simulation (MercuryDPM: File), with its type and save count. Output is buffered and written
+/// under a temporary name: a stream (ONE_FILE) is written to "<name>.part" and renamed when the run finishes; a
+/// numbered or overwritten file (MULTIPLE_FILES, restart) is written to "<name>.tmp" and renamed when complete. A run
+/// that fails or is killed therefore never leaves a half-written file under a final name.
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+namespace dpm {
+
+enum class FileType { NO_FILE, ONE_FILE, MULTIPLE_FILES, MULTIPLE_FILES_PADDED };
+
+const char* toString(FileType t);
+FileType fileTypeFromString(const std::string& s);
+
+class File {
+public:
+    File() = default;
+    File(const File&) = delete;
+    File& operator=(const File&) = delete;
+    ~File() { abort(); }
+
+    void setFileType(FileType t) { type_ = t; }
+    FileType getFileType() const { return type_; }
+    void setSaveCount(unsigned n) { saveCount_ = n == 0 ? 1 : n; }
+    unsigned getSaveCount() const { return saveCount_; }
+    unsigned getCounter() const { return counter_; }
+    void setCounter(unsigned c) { counter_ = c; }
+    std::uint64_t getLastSavedTimeStep() const { return lastSaved_; }
+    void setLastSavedTimeStep(std::uint64_t s) { lastSaved_ = s; }
+    /// Due at this step (every saveCount steps, from step 0).
+    bool isDue(std::uint64_t step) const {
+        return type_ != FileType::NO_FILE && step % saveCount_ == 0 && !(written_ && lastSaved_ == step);
+    }
+
+    /// Final name of the file (or, for numbered files, of frame `counter`).
+    std::string finalName() const;
+    void setBaseName(const std::string& base) { base_ = base; }
+
+    /// Appends text to the current frame; for ONE_FILE streams it goes to "<name>.part".
+    void write(const char* data, std::size_t n);
+    void write(const std::string& s) { write(s.data(), s.size()); }
+    /// Ends the frame written at `step`: numbered files are closed and renamed, streams are flushed when their buffer
+    /// is full.
+    void endFrame(std::uint64_t step);
+    /// Closes and renames everything (end of a run).
+    void commit();
+    /// Removes temporary files (a failed run).
+    void abort();
+    bool isOpen() const { return fp_ != nullptr; }
+
+private:
+    void openIfNeeded();
+    void flushBuffer();
+    FileType type_ = FileType::ONE_FILE;
+    unsigned saveCount_ = 20;
+    unsigned counter_ = 0;
+    std::uint64_t lastSaved_ = 0;
+    bool written_ = false;
+    std::string base_;   ///< e.g. "out/run.fstat"
+    std::string tmp_;    ///< the temporary path currently open
+    std::FILE* fp_ = nullptr;
+    std::string buf_;
+};
+
+/// Writes `content` to `path` atomically (temporary name, then rename).
+void writeFileAtomically(const std::string& path, const std::string& content);
+
+} // namespace dpm

@@ -1,0 +1,291 @@
+// SPDX-License-Identifier: MIT
+#include "NeighbourList.h"
+
+#include "Error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace dpm {
+
+namespace {
+/// The 13 "forward" neighbour cells of the half stencil.
+struct Offset {
+    int x, y, z;
+};
+constexpr Offset forward[13] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1}, {0, -1, 1}, {1, -1, 1},
+                                {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},  {-1, 1, 1}, {0, 1, 1},   {1, 1, 1}};
+} // namespace
+
+std::vector<std::uint32_t> NeighbourList::bigSlots() const {
+    std::vector<std::uint32_t> s;
+    for (std::uint32_t k = nSmall; k < isBig_.size(); ++k) s.push_back(k);
+    return s;
+}
+
+void NeighbourList::saveHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {
+    savedPairs_.clear();
+    for (std::uint32_t i = 0; i + 1 < rowStart.size(); ++i)
+        for (std::uint32_t k = rowStart[i]; k < rowStart[i + 1]; ++k)
+            if (spring[k] != Vec3D{}) savedPairs_.push_back({p.id[i], p.id[partner[k]], spring[k], 0, {}});
+    saveBigHistory(p);
+    savedWall_.clear();
+    for (std::uint32_t w = 0; w < walls.size(); ++w) {
+        const auto& l = walls[w]->list;
+        for (std::size_t k = 0; k < l.slot.size(); ++k)
+            if (l.spring[k] != Vec3D{} || l.fn[k] != 0)
+                savedWall_.push_back({p.id[l.slot[k]], w, l.spring[k], l.fn[k], l.ft[k]});
+    }
+    savedPairs_.insert(savedPairs_.end(), pending_.begin(), pending_.end());
+    savedWall_.insert(savedWall_.end(), pendingWall_.begin(), pendingWall_.end());
+    pending_.clear();
+    pendingWall_.clear();
+}
+
+void NeighbourList::saveBigHistory(const ParticleHandler& p) {
+    savedBig_.clear();
+    for (const auto& b : bigPairs)
+        if (b.spring != Vec3D{}) savedBig_.push_back({p.id[b.i], p.id[b.j], b.spring, 0, {}});
+}
+
+void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& walls) {
+    ++builds_;
+    const std::size_t n = p.getNumberOfObjects();
+    saveHistory(p, walls);
+
+    // Classify: large particles (radius > 1.5 x median) stay out of the cells, unless there are many of them.
+    std::vector<double> radii(p.r);
+    double median = 0;
+    if (!radii.empty()) {
+        std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
+        median = radii[radii.size() / 2];
+    }
+    const double threshold = 1.5 * median;
+    std::size_t nBig = 0;
+    for (double r : p.r) nBig += r > threshold;
+    const bool useBig = nBig > 0 && nBig <= std::max<std::size_t>(8, n / 100);
+    auto big = [&](std::size_t k) { return useBig && p.r[k] > threshold; };
+
+    // Grain extent and cell size.
+    rSmallMax_ = 0;
+    double rSum = 0;
+    std::size_t ns = 0;
+    Vec3D lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+             std::numeric_limits<double>::max()};
+    Vec3D hi = -lo;
+    for (std::size_t k = 0; k < n; ++k) {
+        if (big(k)) continue;
+        ++ns;
+        rSmallMax_ = std::max(rSmallMax_, p.r[k]);
+        rSum += p.r[k];
+        for (int d = 0; d < 3; ++d) {
+            lo[d] = std::min(lo[d], p.x[k][d]);
+            hi[d] = std::max(hi[d], p.x[k][d]);
+        }
+    }
+    if (skin_ <= 0) skin_ = ns ? 0.2 * rSum / ns : 1e-3; // 0.1 x mean diameter
+    bigSkin_ = 2 * skin_;
+    if (ns == 0) lo = hi = Vec3D{};
+    cell_ = 2 * rSmallMax_ + skin_;
+    for (;;) {
+        std::size_t total = 1;
+        for (int d = 0; d < 3; ++d) {
+            n_[d] = static_cast<int>(std::floor((hi[d] - lo[d]) / cell_)) + 1;
+            total *= static_cast<std::size_t>(n_[d]);
+        }
+        if (total <= 2 * ns + 1000) break;
+        cell_ *= 1.25; // particles spread far apart (e.g. ejecta): coarser cells keep the grid small
+    }
+    lo_ = lo;
+    const std::size_t nCells = static_cast<std::size_t>(n_[0]) * n_[1] * n_[2];
+
+    // Counting sort of the grains by cell; large particles go last, in their current order.
+    auto cellOfPosition = [&](const Vec3D& x) {
+        int c[3];
+        for (int d = 0; d < 3; ++d)
+            c[d] = std::clamp(static_cast<int>(std::floor((x[d] - lo_[d]) / cell_)), 0, n_[d] - 1);
+        return static_cast<std::uint32_t>(c[0] + n_[0] * (c[1] + static_cast<std::size_t>(n_[1]) * c[2]));
+    };
+    cellStart_.assign(nCells + 1, 0);
+    cellOf_.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+        if (!big(k)) ++cellStart_[(cellOf_[k] = cellOfPosition(p.x[k])) + 1];
+    for (std::size_t c = 0; c < nCells; ++c) cellStart_[c + 1] += cellStart_[c];
+    std::vector<std::uint32_t>& perm = order_;
+    perm.assign(n, 0);
+    {
+        std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
+        std::uint32_t nextBig = static_cast<std::uint32_t>(ns);
+        for (std::size_t k = 0; k < n; ++k) {
+            if (big(k)) perm[nextBig++] = static_cast<std::uint32_t>(k);
+            else perm[fill[cellOf_[k]]++] = static_cast<std::uint32_t>(k);
+        }
+    }
+    p.reorder(perm);
+    nSmall = static_cast<std::uint32_t>(ns);
+    isBig_.assign(n, 0);
+    for (std::size_t k = ns; k < n; ++k) isBig_[k] = 1;
+    for (std::size_t k = 0; k < ns; ++k) cellOf_[k] = cellOfPosition(p.x[k]);
+    for (std::size_t k = 0; k < n; ++k) p.xRef[k] = p.x[k];
+
+    buildGrainPairs(p);
+    buildBigPairs(p);
+    buildWallLists(p, walls);
+    restorePairHistory(p);
+    restoreWallHistory(p, walls);
+    smallDispAtBigBuild_ = 0;
+    p.needsRebuild = false;
+}
+
+void NeighbourList::buildGrainPairs(ParticleHandler& p) {
+    rowStart.assign(nSmall + 1, 0);
+    partner.clear();
+    const auto& x = p.x;
+    const auto& r = p.r;
+    const auto& fixed = p.fixed;
+    for (std::uint32_t i = 0; i < nSmall; ++i) {
+        rowStart[i] = static_cast<std::uint32_t>(partner.size());
+        const std::uint32_t c = cellOf_[i];
+        const int cx = static_cast<int>(c % n_[0]);
+        const int cy = static_cast<int>((c / n_[0]) % n_[1]);
+        const int cz = static_cast<int>(c / (static_cast<std::size_t>(n_[0]) * n_[1]));
+        auto test = [&](std::uint32_t j) {
+            const double reach = r[i] + r[j] + skin_;
+            if ((x[i] - x[j]).getLengthSquared() < reach * reach && !(fixed[i] && fixed[j])) partner.push_back(j);
+        };
+        for (std::uint32_t j = i + 1; j < cellStart_[c + 1]; ++j) test(j); // own cell, later slots
+        for (const auto& o : forward) {
+            const int nx = cx + o.x, ny = cy + o.y, nz = cz + o.z;
+            if (nx < 0 || ny < 0 || nz < 0 || nx >= n_[0] || ny >= n_[1] || nz >= n_[2]) continue;
+            const std::size_t nc = nx + static_cast<std::size_t>(n_[0]) * (ny + static_cast<std::size_t>(n_[1]) * nz);
+            for (std::uint32_t j = cellStart_[nc]; j < cellStart_[nc + 1]; ++j) test(j);
+        }
+    }
+    rowStart[nSmall] = static_cast<std::uint32_t>(partner.size());
+    spring.assign(partner.size(), Vec3D{});
+}
+
+void NeighbourList::buildBigPairs(const ParticleHandler& p) {
+    ++bigBuilds_;
+    bigPairs.clear();
+    const std::size_t n = p.getNumberOfObjects();
+    bigRef_.assign(n - nSmall, Vec3D{});
+    for (std::size_t b = nSmall; b < n; ++b) {
+        bigRef_[b - nSmall] = p.x[b];
+        const double rb = p.r[b];
+        // grains are binned where they were at the last full build, at most skin/2 away from where they are now
+        const double reach = rb + rSmallMax_ + bigSkin_ + 0.5 * skin_;
+        int c0[3], c1[3];
+        for (int d = 0; d < 3; ++d) {
+            c0[d] = std::clamp(static_cast<int>(std::floor((p.x[b][d] - reach - lo_[d]) / cell_)), 0, n_[d] - 1);
+            c1[d] = std::clamp(static_cast<int>(std::floor((p.x[b][d] + reach - lo_[d]) / cell_)), 0, n_[d] - 1);
+            // a large particle entirely outside the grid on one side sees no grains
+            if (p.x[b][d] + reach < lo_[d] || p.x[b][d] - reach > lo_[d] + n_[d] * cell_) c1[d] = c0[d] - 1;
+        }
+        for (int cz = c0[2]; cz <= c1[2]; ++cz)
+            for (int cy = c0[1]; cy <= c1[1]; ++cy)
+                for (int cx = c0[0]; cx <= c1[0]; ++cx) {
+                    const std::size_t c = cx + static_cast<std::size_t>(n_[0]) * (cy + static_cast<std::size_t>(n_[1]) * cz);
+                    for (std::uint32_t j = cellStart_[c]; j < cellStart_[c + 1]; ++j) {
+                        const double rr = rb + p.r[j] + bigSkin_;
+                        if ((p.x[b] - p.x[j]).getLengthSquared() < rr * rr && !(p.fixed[b] && p.fixed[j]))
+                            bigPairs.push_back({static_cast<std::uint32_t>(b), j, Vec3D{}});
+                    }
+                }
+        for (std::size_t b2 = b + 1; b2 < n; ++b2) {
+            const double rr = rb + p.r[b2] + bigSkin_;
+            if ((p.x[b] - p.x[b2]).getLengthSquared() < rr * rr && !(p.fixed[b] && p.fixed[b2]))
+                bigPairs.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(b2), Vec3D{}});
+        }
+    }
+}
+
+void NeighbourList::buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {
+    const std::size_t n = p.getNumberOfObjects();
+    for (BaseWall* w : walls) {
+        auto& l = w->list;
+        l.slot.clear();
+        const Plane pl = w->getPlane();
+        for (std::size_t k = 0; k < n; ++k) {
+            if (p.fixed[k]) continue;
+            const double dist = Vec3D::dot(pl.point - p.x[k], pl.normal);
+            if (k >= nSmall || dist < p.r[k] + skin_) l.slot.push_back(static_cast<std::uint32_t>(k));
+        }
+        l.spring.assign(l.slot.size(), Vec3D{});
+        l.fn.assign(l.slot.size(), 0.0);
+        l.ft.assign(l.slot.size(), Vec3D{});
+        l.builtAt = w->getPosition();
+    }
+}
+
+void NeighbourList::restorePairHistory(const ParticleHandler& p) {
+    auto inRow = [&](std::uint32_t a, std::uint32_t b) -> Vec3D* {
+        if (a >= nSmall) return nullptr;
+        for (std::uint32_t k = rowStart[a]; k < rowStart[a + 1]; ++k)
+            if (partner[k] == b) return &spring[k];
+        return nullptr;
+    };
+    auto inBig = [&](std::uint32_t a, std::uint32_t b) -> Vec3D* {
+        for (auto& bp : bigPairs)
+            if (bp.i == a && bp.j == b) return &bp.spring;
+        return nullptr;
+    };
+    auto restore = [&](const Saved& s) {
+        const std::uint32_t a = p.slotOfId[s.idA], b = p.slotOfId[s.idB];
+        if (Vec3D* q = inRow(a, b)) *q = s.spring;
+        else if (Vec3D* q2 = inRow(b, a)) *q2 = -s.spring;
+        else if (Vec3D* q3 = inBig(a, b)) *q3 = s.spring;
+        else if (Vec3D* q4 = inBig(b, a)) *q4 = -s.spring;
+        // else: the pair is no longer within reach (cannot happen for a pair in contact)
+    };
+    for (const auto& s : savedPairs_) restore(s);
+    for (const auto& s : savedBig_) restore(s);
+}
+
+void NeighbourList::restoreWallHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {
+    for (const auto& s : savedWall_) {
+        if (s.idB >= walls.size()) continue;
+        auto& l = walls[s.idB]->list;
+        const std::uint32_t slot = p.slotOfId[s.idA];
+        auto it = std::find(l.slot.begin(), l.slot.end(), slot);
+        if (it != l.slot.end()) {
+            const auto k = it - l.slot.begin();
+            l.spring[k] = s.spring;
+            l.fn[k] = s.fn;
+            l.ft[k] = s.ft;
+        }
+    }
+}
+
+bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& walls, double maxSmallDispSq) {
+    if (p.needsRebuild || rowStart.size() != nSmall + 1u || isBig_.size() != p.getNumberOfObjects()) {
+        build(p, walls);
+        return true;
+    }
+    const double D = std::sqrt(maxSmallDispSq);
+    bool full = 2 * D >= skin_;
+    for (const BaseWall* w : walls)
+        if (w->list.slot.size() != w->list.spring.size() || (w->getPosition() - w->list.builtAt).getLength() + D >= skin_)
+            full = true;
+    if (full) {
+        build(p, walls);
+        return true;
+    }
+    // Large particles: a pair (large, grain) or (large, large) can only have come into reach when the sum of both
+    // partners' displacements since the large-particle build exceeds the large-particle skin.
+    const std::size_t n = p.getNumberOfObjects();
+    double maxBig = 0;
+    for (std::size_t b = nSmall; b < n; ++b) maxBig = std::max(maxBig, (p.x[b] - bigRef_[b - nSmall]).getLength());
+    if (n > nSmall && maxBig + std::max(D + smallDispAtBigBuild_, maxBig) >= bigSkin_) {
+        saveBigHistory(p);
+        buildBigPairs(p);
+        savedPairs_.clear();
+        restorePairHistory(p);
+        smallDispAtBigBuild_ = D;
+        return true;
+    }
+    return false;
+}
+
+} // namespace dpm

@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file NeighbourList.h
+/// Contact detection: linked cells plus a Verlet list with a skin.
+///
+/// - Grains ("small" particles) are binned into cells of edge >= 2 r_max,small + skin; the half list holds every pair
+///   closer than r_i + r_j + skin. It is rebuilt only when some particle has moved more than half the skin since the
+///   last build (or a wall has moved more than the skin minus the largest grain displacement). At each rebuild the
+///   particles are re-ordered by cell, so neighbours sit close in memory.
+/// - Particles much larger than the grains (radius > 1.5 x the median; the projectile) are kept out of the cells: each
+///   gets its own list from the cells its reach covers, rebuilt on its own displacement criterion, so a large or fast
+///   projectile neither inflates the cells nor forces grain-list rebuilds.
+/// - Every wall keeps the list of particles within radius + skin of its plane; large particles are always listed.
+/// - Tangential springs live beside the list entries and are carried over, by particle id, at every rebuild.
+#include "../walls/BaseWall.h"
+#include "ParticleHandler.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace dpm {
+
+class NeighbourList {
+public:
+    /// Verlet skin [m]; 0 = choose at the first build (0.1 x the mean grain diameter).
+    void setSkin(double s) { skin_ = s; }
+    double getSkin() const { return skin_; }
+    /// Full rebuild: re-orders the particles, rebuilds grain pairs, large-particle pairs and wall lists.
+    void build(ParticleHandler& p, const std::vector<BaseWall*>& walls);
+    /// Rebuilds what the displacements since the last build require; returns true if anything was rebuilt.
+    bool update(ParticleHandler& p, const std::vector<BaseWall*>& walls, double maxSmallDisplacementSq);
+
+    // ---- grain half list (CSR over storage slots 0..nSmall-1) ----
+    std::vector<std::uint32_t> rowStart, partner;
+    std::vector<Vec3D> spring;
+    std::uint32_t nSmall = 0;
+    // ---- large-particle pairs ----
+    struct BigPair {
+        std::uint32_t i, j; ///< storage slots, i is the large particle
+        Vec3D spring;
+    };
+    std::vector<BigPair> bigPairs;
+    std::vector<std::uint32_t> bigSlots() const;
+
+    /// Contact history to carry into the next build (from a restart file): a pair's spring (oriented as the force on
+    /// idA), or a wall contact's spring and recorded force.
+    void addPendingPair(std::uint32_t idA, std::uint32_t idB, const Vec3D& spring) {
+        pending_.push_back({idA, idB, spring, 0, {}});
+    }
+    void addPendingWall(std::uint32_t id, std::uint32_t wall, const Vec3D& spring, double fn, const Vec3D& ft) {
+        pendingWall_.push_back({id, wall, spring, fn, ft});
+    }
+    std::uint64_t getNumberOfBuilds() const { return builds_; }
+    std::uint64_t getNumberOfLargeParticleBuilds() const { return bigBuilds_; }
+    double getCellSize() const { return cell_; }
+    std::size_t getNumberOfPairs() const { return partner.size() + bigPairs.size(); }
+
+private:
+    struct Saved {
+        std::uint32_t idA, idB; ///< particle ids, or idB = wall index for wall contacts
+        Vec3D spring;           ///< oriented as the force on idA
+        double fn;              ///< wall contacts: recorded normal force
+        Vec3D ft;               ///< wall contacts: recorded tangential force
+    };
+    void saveHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
+    void restorePairHistory(const ParticleHandler& p);
+    void restoreWallHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
+    void buildGrainPairs(ParticleHandler& p);
+    void buildBigPairs(const ParticleHandler& p);
+    void buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
+    void saveBigHistory(const ParticleHandler& p);
+
+    double skin_ = 0, bigSkin_ = 0, cell_ = 0;
+    double rSmallMax_ = 0;
+    Vec3D lo_;
+    int n_[3] = {1, 1, 1};
+    std::vector<std::uint32_t> cellStart_, cellOf_, order_;
+    std::vector<std::uint8_t> isBig_;  ///< per slot
+    std::vector<Vec3D> bigRef_;        ///< position of each large particle at its last list build
+    double smallDispAtBigBuild_ = 0;
+    std::vector<Saved> savedPairs_, savedBig_, savedWall_, pending_, pendingWall_;
+    std::uint64_t builds_ = 0, bigBuilds_ = 0;
+};
+
+} // namespace dpm

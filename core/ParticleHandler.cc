@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: MIT
+#include "ParticleHandler.h"
+
+#include "Error.h"
+#include "Species.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace dpm {
+
+SphericalParticle* ParticleHandler::copyAndAddObject(const SphericalParticle& p) {
+    if (!p.getSpecies()) fail("particle {} has no species; call setSpecies before adding it", x.size());
+    if (!(p.getRadius() > 0)) fail("particle radius {} m is invalid; a radius must be > 0", p.getRadius());
+    const auto newId = static_cast<std::uint32_t>(x.size());
+    x.push_back(p.getPosition());
+    v.push_back(p.getVelocity());
+    w.push_back(p.getAngularVelocity());
+    f.emplace_back();
+    t.emplace_back();
+    fAcc.push_back({0, 0, 0});
+    tAcc.push_back({0, 0, 0});
+    r.push_back(p.getRadius());
+    m.push_back(p.getMass());
+    invM.push_back(0);
+    invI.push_back(0);
+    species.push_back(p.getSpecies()->getIndex());
+    id.push_back(newId);
+    fixed.push_back(p.isFixed() ? 1 : 0);
+    xRef.push_back(p.getPosition());
+    slotOfId.push_back(newId);
+    auto view = std::make_unique<SphericalParticle>(p);
+    view->handler_ = this;
+    view->id_ = newId;
+    view->massOverride_ = p.massOverride_ || p.isBound();
+    if (!view->massOverride_) view->m_ = 0;
+    else m.back() = p.getMass();
+    view->updateMass();
+    if (!(m.back() > 0)) fail("particle {} has mass {} kg; a mass must be > 0 (check the species density)", newId,
+                              m.back());
+    ptrs_.push_back(view.get());
+    views_.push_back(std::move(view));
+    needsRebuild = true;
+    return ptrs_.back();
+}
+
+SphericalParticle* ParticleHandler::getObject(unsigned i) const {
+    if (i >= ptrs_.size()) fail("particle index {} out of range (there are {} particles)", i, ptrs_.size());
+    return ptrs_[i];
+}
+
+SphericalParticle* ParticleHandler::getLastObject() const {
+    if (ptrs_.empty()) fail("getLastObject: there are no particles");
+    return ptrs_.back();
+}
+
+void ParticleHandler::clear() {
+    for (auto* vec : {&x, &v, &w, &f, &t, &xRef}) vec->clear();
+    fAcc.clear();
+    tAcc.clear();
+    for (auto* vec : {&r, &m, &invM, &invI}) vec->clear();
+    species.clear();
+    id.clear();
+    fixed.clear();
+    slotOfId.clear();
+    views_.clear();
+    ptrs_.clear();
+    needsRebuild = true;
+}
+
+double ParticleHandler::getMass() const {
+    double s = 0;
+    for (std::size_t k = 0; k < x.size(); ++k)
+        if (!fixed[k]) s += m[k];
+    return s;
+}
+
+Vec3D ParticleHandler::getMassTimesPosition() const {
+    Vec3D s;
+    for (std::size_t k = 0; k < x.size(); ++k)
+        if (!fixed[k]) s += m[k] * x[k];
+    return s;
+}
+
+double ParticleHandler::getKineticEnergy() const {
+    double s = 0;
+    for (std::size_t k = 0; k < x.size(); ++k)
+        if (!fixed[k]) s += 0.5 * m[k] * v[k].getLengthSquared();
+    return s;
+}
+
+double ParticleHandler::getRotationalEnergy() const {
+    double s = 0;
+    for (std::size_t k = 0; k < x.size(); ++k)
+        if (invI[k] > 0) s += 0.5 / invI[k] * w[k].getLengthSquared();
+    return s;
+}
+
+double ParticleHandler::getVolume() const {
+    double s = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) s += 4.0 / 3.0 * M_PI * r[k] * r[k] * r[k];
+    return s;
+}
+
+double ParticleHandler::getSmallestRadius() const {
+    return r.empty() ? 0.0 : *std::min_element(r.begin(), r.end());
+}
+
+double ParticleHandler::getLargestRadius() const {
+    return r.empty() ? 0.0 : *std::max_element(r.begin(), r.end());
+}
+
+double ParticleHandler::getHighestPositionZ() const {
+    double h = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < x.size(); ++k) h = std::max(h, x[k].Z + r[k]);
+    return h;
+}
+
+template <class V>
+void ParticleHandler::permute(std::vector<V>& a, const std::vector<std::uint32_t>& perm) {
+    std::vector<V> tmp(a.size());
+    for (std::size_t k = 0; k < perm.size(); ++k) tmp[k] = a[perm[k]];
+    a.swap(tmp);
+}
+
+void ParticleHandler::reorder(const std::vector<std::uint32_t>& perm) {
+    permute(x, perm);
+    permute(v, perm);
+    permute(w, perm);
+    permute(f, perm);
+    permute(t, perm);
+    permute(fAcc, perm);
+    permute(tAcc, perm);
+    permute(r, perm);
+    permute(m, perm);
+    permute(invM, perm);
+    permute(invI, perm);
+    permute(species, perm);
+    permute(id, perm);
+    permute(fixed, perm);
+    permute(xRef, perm);
+    for (std::size_t k = 0; k < id.size(); ++k) slotOfId[id[k]] = static_cast<std::uint32_t>(k);
+}
+
+} // namespace dpm

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file ParticleHandler.h
+/// Particle storage: structure of arrays in storage order (re-ordered by cell at neighbour-list rebuilds for cache
+/// locality), plus one stable SphericalParticle per id that user code holds pointers to.
+#include "Particle.h"
+#include "Vec3D.h"
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace dpm {
+
+class SpeciesHandler;
+class DPMBase;
+
+/// Fixed-point force accumulator (see DPMBase: makes force sums independent of summation order).
+using FixedVec = std::array<std::int64_t, 3>;
+
+class ParticleHandler {
+public:
+    explicit ParticleHandler(DPMBase* owner = nullptr) : owner_(owner) {}
+    ParticleHandler(const ParticleHandler&) = delete;
+    ParticleHandler& operator=(const ParticleHandler&) = delete;
+
+    /// Appends a copy of p; returns the stored particle (bound to the arrays). p needs a species and a radius.
+    SphericalParticle* copyAndAddObject(const SphericalParticle& p);
+    /// Particle by id (= insertion order).
+    SphericalParticle* getObject(unsigned id) const;
+    SphericalParticle* getLastObject() const;
+    unsigned getNumberOfObjects() const { return static_cast<unsigned>(x.size()); }
+    unsigned getSize() const { return getNumberOfObjects(); }
+    /// Iterates the stored particles in id order (SphericalParticle*).
+    auto begin() const { return ptrs_.begin(); }
+    auto end() const { return ptrs_.end(); }
+    void clear();
+
+    /// Sums over non-fixed particles.
+    double getMass() const;
+    Vec3D getMassTimesPosition() const;
+    double getKineticEnergy() const;
+    double getRotationalEnergy() const;
+    double getVolume() const;
+    double getSmallestRadius() const;
+    double getLargestRadius() const;
+    /// Highest point of any particle (z + r), or -inf when empty.
+    double getHighestPositionZ() const;
+
+    // ---- the arrays (storage order); the force loop and integrator work on these ----
+    std::vector<Vec3D> x, v, w;     ///< position [m], velocity [m/s], angular velocity [1/s]
+    std::vector<Vec3D> f, t;        ///< force [N] and torque [N m] of the last force pass (gravity included)
+    std::vector<FixedVec> fAcc, tAcc; ///< fixed-point accumulators of contact force and torque
+    std::vector<double> r, m, invM, invI; ///< radius, mass, inverse mass, inverse moment of inertia
+    std::vector<std::uint32_t> species, id;
+    std::vector<std::uint8_t> fixed;
+    std::vector<Vec3D> xRef;        ///< position at the last neighbour-list build
+    std::vector<std::uint32_t> slotOfId; ///< storage index of each id
+
+    /// Permute storage: new slot k holds old slot perm[k].
+    void reorder(const std::vector<std::uint32_t>& perm);
+    /// Set when particles were added or moved by hand; the neighbour list is then rebuilt before the next force pass.
+    bool needsRebuild = true;
+    void setSpeciesHandler(const SpeciesHandler* s) { speciesHandler_ = s; }
+    const SpeciesHandler* getSpeciesHandler() const { return speciesHandler_; }
+    DPMBase* getOwner() const { return owner_; }
+
+private:
+    friend class SphericalParticle;
+    std::vector<std::unique_ptr<SphericalParticle>> views_; ///< by id
+    std::vector<SphericalParticle*> ptrs_;                  ///< the same, for iteration
+    const SpeciesHandler* speciesHandler_ = nullptr;
+    DPMBase* owner_ = nullptr;
+    template <class V> void permute(std::vector<V>& a, const std::vector<std::uint32_t>& perm);
+};
+
+} // namespace dpm

@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file ImpactScene.h
+/// The study's scene (../shared/SCENE.md; paper Sec. II): parameters with units and sources, and the set-up shared by
+/// the drivers (species, the five-wall box). Header-only so that every driver is one .cpp file.
+#include "core/DPMBase.h"
+#include "core/Error.h"
+#include "walls/InfiniteWall.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace dpm::scene {
+
+struct SceneParameters {
+    // container (Sec. II A)
+    double X0 = 0.1;  ///< box width (x) [m]
+    double Y0 = 0.16; ///< box depth (y) [m]
+    double Z0 = 0.1;  ///< box height (z) [m]
+    // grains (Sec. II A)
+    unsigned N = 12568;      ///< number of grains
+    double rMin = 2.0e-3;    ///< smallest radius [m]
+    double rMax = 3.0e-3;    ///< largest radius [m]
+    double density = 1130;   ///< nylon [kg/m^3]
+    // contact model (Sec. II C, Eqs. 3-5)
+    double stiffness = 1.2e5;     ///< k_n [N/m]
+    double restitution = 0.9;     ///< e
+    double collisionTime = 0.55e-4; ///< t_c [s]
+    double friction = 0.25;       ///< mu (grain-grain, grain-wall, grain-projectile)
+    double tangentialRatio = 2.0 / 7.0; ///< k_t/k_n and gamma_t/gamma_n (SCENE.md; not in the paper)
+    bool reducedMassDamping = false;    ///< false: constant gamma = -m(2.5 mm) ln(e)/t_c (MercuryDPM); true: Eq. 4 per pair
+    double timeStepFactor = 0.02; ///< dt = factor x t_c (Sec. II C)
+    double gravity = 9.8;         ///< [m/s^2] (Sec. II B)
+    // projectile (Sec. II A)
+    double projectileRadius = 5e-3;   ///< r_p [m]
+    double projectileDensity = 7850;  ///< steel [kg/m^3]
+    double releaseHeight = 0.2;       ///< h0, height of the centre at release [m]
+    double v0 = 10;                   ///< initial downward velocity [m/s]
+    // movable wall (Sec. II A, IV A)
+    double wallMass = 3.4914; ///< M_w [kg] (Table I)
+    double eta = 0.21;        ///< mu* = eta M_w [1/kg]
+
+    double timeStep() const { return timeStepFactor * collisionTime; }
+    /// Mass of the 2.5 mm reference grain the constant damping is computed from [kg].
+    double referenceGrainMass() const {
+        const double r = 0.5 * (rMin + rMax);
+        return density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    }
+    /// Constant normal dissipation gamma = -m ln(e)/t_c with m the 2.5 mm grain mass [kg/s] (SCENE.md: 0.1417).
+    double constantDissipation() const { return -referenceGrainMass() * std::log(restitution) / collisionTime; }
+    /// Dissipation per unit reduced mass, Eq. 4: gamma_ij = -2 m_ij ln(e)/t_c [1/s].
+    double dissipationRate() const { return -2.0 * std::log(restitution) / collisionTime; }
+};
+
+/// The contact species of the study: every contact type has the same parameters (Sec. II C).
+inline LinearViscoelasticSlidingFrictionSpecies makeSpecies(const SceneParameters& s, double density) {
+    LinearViscoelasticSlidingFrictionSpecies sp;
+    sp.setDensity(density);
+    sp.setDampingMode(s.reducedMassDamping ? DampingMode::REDUCED_MASS : DampingMode::CONSTANT);
+    sp.setStiffness(s.stiffness);
+    sp.setDissipation(s.constantDissipation());
+    sp.setDissipationRate(s.dissipationRate());
+    sp.setSlidingFrictionCoefficient(s.friction);
+    sp.setSlidingStiffness(s.tangentialRatio * s.stiffness);
+    sp.setSlidingDissipation(s.tangentialRatio * s.constantDissipation());
+    sp.setSlidingDissipationRate(s.tangentialRatio * s.dissipationRate());
+    return sp;
+}
+
+/// Indices of the five walls, in the order of the Erlangen group's drivers.
+enum WallIndex : unsigned { BASE = 0, Y_MIN = 1, X_MIN = 2, Y_MAX = 3, X_MAX = 4 };
+
+/// The open-top box: base, y = 0, x = 0, y = Y0 as InfiniteWalls; the x = X0 wall is added by the caller (fixed or
+/// movable) unless addFixedXMax.
+inline void makeBox(DPMBase& sim, const SceneParameters& s, const LinearViscoelasticSlidingFrictionSpecies* species,
+                    bool addFixedXMax) {
+    sim.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, 0), species));
+    sim.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, -1, 0), Vec3D(0, 0, 0), species));
+    sim.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(-1, 0, 0), Vec3D(0, 0, 0), species));
+    sim.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 1, 0), Vec3D(0, s.Y0, 0), species));
+    if (addFixedXMax) sim.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(1, 0, 0), Vec3D(s.X0, 0, 0), species));
+}
+
+} // namespace dpm::scene

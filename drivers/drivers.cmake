@@ -1,0 +1,4 @@
+# SPDX-License-Identifier: MIT
+# One line per driver: add_driver(Name) builds drivers/Name.cpp into the program Name.
+add_driver(BouncingBall)
+add_driver(bench)
