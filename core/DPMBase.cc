@@ -18,17 +18,19 @@
 namespace dpm {
 
 // ------------------------------------------------------------------------------------------------------------------
-// fixed-point helpers: truncation toward zero keeps (-x) -> -(x) exact, so a pair's action and reaction cancel exactly
+// fixed-point helpers: rounding half away from zero keeps (-x) -> -(x) exact, so a pair's action and reaction cancel
+// exactly, and is unbiased
 namespace {
+inline std::int64_t toFixed(double y) { return static_cast<std::int64_t>(y + std::copysign(0.5, y)); }
 inline void addFixed(FixedVec& a, const Vec3D& v, double inv) {
-    a[0] += static_cast<std::int64_t>(v.X * inv);
-    a[1] += static_cast<std::int64_t>(v.Y * inv);
-    a[2] += static_cast<std::int64_t>(v.Z * inv);
+    a[0] += toFixed(v.X * inv);
+    a[1] += toFixed(v.Y * inv);
+    a[2] += toFixed(v.Z * inv);
 }
 inline void subFixed(FixedVec& a, const Vec3D& v, double inv) {
-    a[0] -= static_cast<std::int64_t>(v.X * inv);
-    a[1] -= static_cast<std::int64_t>(v.Y * inv);
-    a[2] -= static_cast<std::int64_t>(v.Z * inv);
+    a[0] -= toFixed(v.X * inv);
+    a[1] -= toFixed(v.Y * inv);
+    a[2] -= toFixed(v.Z * inv);
 }
 inline Vec3D fromFixed(const FixedVec& a, double q) {
     return {static_cast<double>(a[0]) * q, static_cast<double>(a[1]) * q, static_cast<double>(a[2]) * q};
@@ -197,17 +199,19 @@ void DPMBase::prepareContactTable() {
     table_ = speciesHandler.makeContactTable();
     nSpecies_ = speciesHandler.getNumberOfObjects();
     if (!quantaFromRestart_) {
-        // Fixed-point quanta: 2^-48 of the force scale k r_max (the force at an overlap of one radius), i.e. a range of
-        // 2^15 k r_max; torques likewise with one more factor r_max.
+        // Fixed-point quanta: 2^-52 of the force scale k r_max (the force at an overlap of one radius), i.e. a range
+        // of 2^11 k r_max; particle torques likewise with one more factor r_max, wall torques with the domain size.
         double kMax = 0;
         for (const auto& p : table_) kMax = std::max({kMax, p.k, p.kt});
         const double rMax = std::max(particleHandler.getLargestRadius(), 1e-300);
-        const double fScale = std::max(kMax * rMax, 1e-300);
-        qF_ = std::ldexp(1.0, static_cast<int>(std::ceil(std::log2(fScale))) - 48);
-        qT_ = qF_ * std::ldexp(1.0, static_cast<int>(std::ceil(std::log2(std::max(rMax, 0.1 * (max_ - min_).getLength())))));
+        auto pow2 = [](double x) { return std::ldexp(1.0, static_cast<int>(std::ceil(std::log2(x)))); };
+        qF_ = pow2(std::max(kMax * rMax, 1e-300)) * 0x1p-52;
+        qT_ = qF_ * pow2(rMax);
+        qTW_ = qF_ * pow2(std::max({rMax, (max_ - min_).getLength(), 1e-300}));
     }
     invqF_ = 1.0 / qF_;
     invqT_ = 1.0 / qT_;
+    invqTW_ = 1.0 / qTW_;
 }
 
 void DPMBase::initialiseSolve() {
@@ -395,16 +399,16 @@ void DPMBase::computeAllForces(bool record) {
             addFixed(P.fAcc[j], F, invqF_);
             addFixed(P.tAcc[j], Vec3D::cross(arm, c.ft), invqT_);
             subFixed(fw, F, invqF_);
-            subFixed(tw, Vec3D::cross(P.x[j] + arm - pl.point, F), invqT_);
-            fnSum += static_cast<std::int64_t>(c.fn * invqF_);
-            fnComp += static_cast<std::int64_t>(std::max(c.fn, 0.0) * invqF_);
+            subFixed(tw, Vec3D::cross(P.x[j] + arm - pl.point, F), invqTW_);
+            fnSum += toFixed(c.fn * invqF_);
+            fnComp += toFixed(std::max(c.fn, 0.0) * invqF_);
             l.fn[q] = c.fn;
             l.ft[q] = c.ft;
             d.normal += c.dissipatedNormal;
             d.tangential += c.dissipatedTangential;
             d.sliding += c.dissipatedSliding;
         }
-        w->setResults(fromFixed(fw, qF_), fromFixed(tw, qT_), static_cast<double>(fnSum) * qF_,
+        w->setResults(fromFixed(fw, qF_), fromFixed(tw, qTW_), static_cast<double>(fnSum) * qF_,
                       static_cast<double>(fnComp) * qF_, contacts);
     }
     auto t3 = clock::now();
@@ -688,9 +692,9 @@ std::string DPMBase::makeRestartText() const {
                      exact(max_.Y), exact(min_.Z), exact(max_.Z));
     s += fmt::format("timeStep {} time {} ntimeSteps {} timeMax {}\n", exact(dt_), exact(time_), step_, exact(timeMax_));
     const auto& rs = random.getState();
-    s += fmt::format("gravity {} random {} {} {} {} forceQuantum {} torqueQuantum {} dissipatedNormal {} "
+    s += fmt::format("gravity {} random {} {} {} {} forceQuantum {} torqueQuantum {} wallTorqueQuantum {} dissipatedNormal {} "
                      "dissipatedTangential {} dissipatedSliding {} skin {}\n",
-                     exact(gravity_), rs[0], rs[1], rs[2], rs[3], exact(qF_), exact(qT_), exact(dissipation_.normal),
+                     exact(gravity_), rs[0], rs[1], rs[2], rs[3], exact(qF_), exact(qT_), exact(qTW_), exact(dissipation_.normal),
                      exact(dissipation_.tangential), exact(dissipation_.sliding), exact(neighbours_.getSkin()));
     s += speciesHandler.write();
     s += fmt::format("Walls {}\n", wallHandler.getNumberOfObjects());
@@ -779,6 +783,7 @@ void DPMBase::parseRestart(std::istream& is, const std::string& path) {
     random.setState(st);
     qF_ = gl.getDouble("forceQuantum");
     qT_ = gl.getDouble("torqueQuantum");
+    qTW_ = gl.getDouble("wallTorqueQuantum");
     quantaFromRestart_ = true;
     dissipation_.normal = gl.getDouble("dissipatedNormal");
     dissipation_.tangential = gl.getDouble("dissipatedTangential");

@@ -11,7 +11,7 @@
 ///   6. second half-kick of particles, then walls (integrateAfterForceComputation);
 ///   7. time += dt.
 ///
-/// Determinism: contact forces and torques are summed in 64-bit fixed point (quantum 2^-48 x k r_max, i.e. ~1e-12 N
+/// Determinism: contact forces and torques are summed in 64-bit fixed point (quantum 2^-52 x k r_max, i.e. 1.3e-13 N
 /// for the study), so every sum is exact and independent of the order of the contacts. A run is therefore
 /// bit-identical whatever the neighbour-list history, the particle ordering, the output settings or a restart in
 /// between; the energy diagnostics (.ene) are double sums and agree to rounding.
@@ -195,7 +195,7 @@ private:
     bool restarted_ = false;
     bool quantaFromRestart_ = false;
     std::size_t particlesFromRestart_ = 0;
-    double qF_ = 0, qT_ = 0, invqF_ = 0, invqT_ = 0;
+    double qF_ = 0, qT_ = 0, qTW_ = 0, invqF_ = 0, invqT_ = 0, invqTW_ = 0;
     std::vector<ContactParameters> table_;
     unsigned nSpecies_ = 0;
     NeighbourList neighbours_;

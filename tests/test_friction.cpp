@@ -1,0 +1,159 @@
+// SPDX-License-Identifier: MIT
+// Tangential law: rolling and slipping on an incline, sticking with rotation held, tangential cycling to the Coulomb
+// cap, and invariance under a rotation of the whole configuration.
+#include "TestHelpers.h"
+#include "core/ContactLaw.h"
+
+#include <doctest/doctest.h>
+
+using namespace dpm;
+using namespace dpm::test;
+
+namespace {
+/// A sphere resting on a plane under gravity tilted by theta; returns the mean acceleration along the slope between
+/// t = 0.02 s and t = 0.06 s (after the normal transient has died out) and the displacement in that window.
+struct SlopeResult {
+    double acceleration, displacement;
+};
+SlopeResult slope(double tanTheta, double mu, bool rotationFixed) {
+    const double r = 2.5e-3, m = sphereMass(r), g = 9.8;
+    const double theta = std::atan(tanTheta);
+    const auto sp = makeSpecies(1e-4, 0.5, 2 * m, mu);
+    Sim s;
+    SphericalParticle* p = nullptr;
+    s.setup = [&](Sim& sim) {
+        auto* q = sim.speciesHandler.copyAndAddObject(sp);
+        sim.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, 0), q));
+        const double overlap = m * g * std::cos(theta) / sp.getStiffness(); // at rest on the plane
+        SphericalParticle t;
+        t.setSpecies(q);
+        t.setRadius(r);
+        t.setPosition(Vec3D(0, 0, r - overlap));
+        if (rotationFixed) t.setInfiniteInertia();
+        p = sim.particleHandler.copyAndAddObject(t);
+    };
+    double v1 = 0, x1 = 0;
+    s.afterStep = [&](Sim& sim) {
+        if (v1 == 0 && sim.getTime() >= 0.02) {
+            v1 = p->getVelocity().X + 1e-300;
+            x1 = p->getPosition().X;
+        }
+    };
+    s.setGravity(Vec3D(g * std::sin(theta), 0, -g * std::cos(theta)));
+    s.setTimeStep(1e-6);
+    s.setTimeMax(0.06);
+    s.solve();
+    return {(p->getVelocity().X - v1) / (s.getTime() - 0.02), p->getPosition().X - x1};
+}
+} // namespace
+
+TEST_CASE("a sphere on an incline rolls without slipping below tan(theta) = 7/2 mu and slips above") {
+    // Tolerance 1 %: the spring-dashpot tangential law oscillates about the rolling solution; the mean acceleration
+    // over 40 ms converges to the rigid-body value to better than 0.1 %.
+    const double mu = 0.25, g = 9.8;
+    for (double tanTheta : {0.3, 0.5, 0.8}) { // all below 7/2 mu = 0.875: rolling, a = 5/7 g sin(theta)
+        const double sinT = std::sin(std::atan(tanTheta));
+        CAPTURE(tanTheta);
+        CHECK(slope(tanTheta, mu, false).acceleration == doctest::Approx(5.0 / 7.0 * g * sinT).epsilon(0.01));
+    }
+    for (double tanTheta : {1.0, 1.5}) { // above: slipping, a = g (sin - mu cos)
+        const double th = std::atan(tanTheta);
+        CAPTURE(tanTheta);
+        CHECK(slope(tanTheta, mu, false).acceleration ==
+              doctest::Approx(g * (std::sin(th) - mu * std::cos(th))).epsilon(0.01));
+    }
+}
+
+TEST_CASE("with its rotation held fixed, a sphere sticks below tan(theta) = mu and slips above") {
+    const double mu = 0.25, g = 9.8;
+    // sticking: held by the tangential spring, it moves less than 1 nm in 40 ms (a sliding one would move ~mm)
+    const auto stick = slope(0.2, mu, true);
+    CHECK(std::abs(stick.displacement) < 1e-9);
+    const double th = std::atan(0.35);
+    CHECK(slope(0.35, mu, true).acceleration == doctest::Approx(g * (std::sin(th) - mu * std::cos(th))).epsilon(0.01));
+}
+
+TEST_CASE("cycling the tangential displacement saturates at the Coulomb cap, with MercuryDPM's spring reset") {
+    // Prescribed kinematics: constant overlap (f_n = 10 N), tangential velocity +V, then -V, then +V. The law is
+    // called directly, as the force loop does.
+    ContactParameters p;
+    p.k = 1e5;
+    p.kt = 2.0 / 7.0 * p.k;
+    p.gammaConstant = 0.1;
+    p.gammatConstant = 0.03;
+    p.mu = 0.25;
+    const double overlap = 1e-4, dt = 1e-6, V = 0.01;
+    const Vec3D n(0, 0, 1);
+    const double cap = p.mu * p.k * overlap;
+    Vec3D xi;
+    double maxRatio = 0;
+    int slidingSteps = 0;
+    auto run = [&](double vx, int steps) {
+        ContactForce c;
+        for (int s = 0; s < steps; ++s) {
+            c = linearSpringDashpot<true>(p, overlap, n, Vec3D(vx, 0, 0), Vec3D(vx, 0, 0), 0, 1e-4, dt, xi);
+            maxRatio = std::max(maxRatio, c.ft.getLength() / (p.mu * std::abs(c.fn)));
+            slidingSteps += c.sliding;
+        }
+        return c;
+    };
+    // initial loading: f_t = -(k_t V t + gamma_t V) while it sticks (k_t V dt = 2.9e-5 N per step)
+    const ContactForce first = run(V, 10);
+    CHECK(first.ft.X == doctest::Approx(-(p.kt * V * 10 * dt + p.gammatConstant * V)).epsilon(1e-12));
+    CHECK(!first.sliding);
+    // loading to the cap: saturates at exactly mu f_n
+    const ContactForce sat = run(V, 20000);
+    CHECK(sat.sliding);
+    CHECK(sat.ft.X == doctest::Approx(-cap).epsilon(1e-12));
+    // reversal: unloads with slope k_t (plus the dashpot's jump 2 gamma_t V) until it saturates on the other side
+    const ContactForce back = run(-V, 10);
+    CHECK(!back.sliding);
+    CHECK(back.ft.X == doctest::Approx(-cap + p.kt * V * 10 * dt + 2 * p.gammatConstant * V).epsilon(1e-9));
+    const ContactForce other = run(-V, 40000);
+    CHECK(other.sliding);
+    CHECK(other.ft.X == doctest::Approx(cap).epsilon(1e-12));
+    CHECK(maxRatio <= 1 + 1e-12); // never above the cap
+    CHECK(slidingSteps > 0);
+    // the spring was reset, not left growing: -k_t xi - gamma_t v_t equals the capped force, so k_t |xi| = cap - gamma_t V
+    CHECK(p.kt * xi.getLength() == doctest::Approx(cap - p.gammatConstant * V).epsilon(1e-9));
+}
+
+TEST_CASE("rotating the whole configuration rotates the result and changes nothing else") {
+    // An oblique, spinning pair collision with friction next to a wall, under gravity, run in two frames related by
+    // a rotation R. Tolerance 1e-9 m on positions (5 mm grains): rounding differs between frames, the physics not.
+    const double r = 2.5e-3, m = sphereMass(r);
+    const auto sp = makeSpecies(1e-4, 0.8, m, 0.4);
+    // R: rotation by 0.7 rad about the unit axis (1, 2, 3)/sqrt(14)
+    const Vec3D axis = Vec3D(1, 2, 3).getUnitVector();
+    const double c = std::cos(0.7), s = std::sin(0.7);
+    auto R = [&](const Vec3D& v) {
+        return v * c + Vec3D::cross(axis, v) * s + axis * (Vec3D::dot(axis, v) * (1 - c));
+    };
+    auto run = [&](bool rotate, std::vector<Vec3D>& out) {
+        auto T = [&](const Vec3D& v) { return rotate ? R(v) : v; };
+        Sim sim;
+        sim.setup = [&](Sim& q) {
+            auto* spp = q.speciesHandler.copyAndAddObject(sp);
+            q.wallHandler.copyAndAddObject(InfiniteWall(T(Vec3D(0, 0, -1)), T(Vec3D(0, 0, 0)), spp));
+            addParticle(q, spp, r, T(Vec3D(0, 0, r * 1.001)), T(Vec3D(0.3, 0.1, 0)), T(Vec3D(0, 50, 20)));
+            addParticle(q, spp, r, T(Vec3D(2.05 * r, 0.6 * r, r * 1.5)), T(Vec3D(-0.4, 0, -0.2)), T(Vec3D(30, 0, -10)));
+        };
+        sim.setGravity(T(Vec3D(0, 0, -9.8)));
+        sim.setTimeStep(1e-6);
+        sim.setTimeMax(2e-3);
+        sim.solve();
+        for (auto* p : sim.particleHandler) {
+            out.push_back(p->getPosition());
+            out.push_back(p->getVelocity());
+            out.push_back(p->getAngularVelocity());
+        }
+    };
+    std::vector<Vec3D> a, b;
+    run(false, a);
+    run(true, b);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const double scale = i % 3 == 0 ? 1.0 : (i % 3 == 1 ? 1e3 : 1e1); // position [m], velocity, spin
+        CAPTURE(i);
+        CHECK((R(a[i]) - b[i]).getLength() < 1e-9 * scale);
+    }
+}

@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: MIT
+// Many-grain checks: energy conservation without dissipation, the neighbour list against brute force (with a large
+// particle), and the determinism the fixed-point force sums give (neighbour-list history, ordering).
+#include "TestHelpers.h"
+
+#include <doctest/doctest.h>
+#include <set>
+
+using namespace dpm;
+using namespace dpm::test;
+
+namespace {
+/// A closed box [0, L]^3 (six walls) holding n grains with radii in [rMin, rMax] at random non-overlapping positions,
+/// with random velocities; optionally one large particle in the middle.
+void fillBox(Sim& s, const LinearViscoelasticSlidingFrictionSpecies& spec, unsigned n, double rMin, double rMax,
+             double L, double vMax, double bigRadius, std::uint64_t seed, double bigSpeed = 0) {
+    auto* sp = s.speciesHandler.copyAndAddObject(spec);
+    const Vec3D normals[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+    for (const Vec3D& nn : normals)
+        s.wallHandler.copyAndAddObject(InfiniteWall(nn, Vec3D(nn.X > 0 ? L : 0, nn.Y > 0 ? L : 0, nn.Z > 0 ? L : 0), sp));
+    s.random.setRandomSeed(seed);
+    std::vector<std::pair<Vec3D, double>> placed;
+    auto rnd = [&](double a, double b) { return s.random.getRandomNumber(a, b); };
+    if (bigRadius > 0) {
+        placed.push_back({Vec3D(L / 2, L / 2, L / 2), bigRadius});
+        addParticle(s, sp, bigRadius, placed.back().first, Vec3D(bigSpeed, 0.3 * bigSpeed, -0.2 * bigSpeed));
+    }
+    while (placed.size() < n + (bigRadius > 0)) {
+        const double r = rnd(rMin, rMax);
+        const Vec3D x(rnd(r, L - r), rnd(r, L - r), rnd(r, L - r));
+        bool ok = true;
+        for (auto& [y, ry] : placed) ok = ok && (x - y).getLength() > r + ry;
+        if (!ok) continue;
+        placed.push_back({x, r});
+        addParticle(s, sp, r, x, Vec3D(rnd(-vMax, vMax), rnd(-vMax, vMax), rnd(-vMax, vMax)));
+    }
+}
+
+using PairSet = std::set<std::pair<unsigned, unsigned>>;
+PairSet bruteForceContacts(const ParticleHandler& P) {
+    PairSet s;
+    for (unsigned a = 0; a < P.getNumberOfObjects(); ++a)
+        for (unsigned b = a + 1; b < P.getNumberOfObjects(); ++b) {
+            const auto* p = P.getObject(a);
+            const auto* q = P.getObject(b);
+            if ((p->getPosition() - q->getPosition()).getLength() < p->getRadius() + q->getRadius()) s.insert({a, b});
+        }
+    return s;
+}
+PairSet engineContacts(const Sim& s) {
+    PairSet out;
+    for (const auto& c : s.interactionHandler.getInteractions())
+        if (c.getWallIndex() < 0) {
+            unsigned a = c.getP()->getId(), b = c.getI()->getId();
+            out.insert({std::min(a, b), std::max(a, b)});
+        }
+    return out;
+}
+} // namespace
+
+TEST_CASE("energy is conserved with e = 1 and mu = 0 in a box of many grains") {
+    // 400 grains, elastic and frictionless, under gravity in a closed box, 20 000 steps at dt = t_c/50.
+    // Velocity Verlet keeps the total energy (kinetic + rotational + gravitational + elastic) within a band of order
+    // (pi dt/t_c)^2 of the contact energy, without drift; we require |E - E0| < 2e-4 E0 at every sample (measured:
+    // 2.9e-5) and no systematic drift between the first and last quarter.
+    const double tc = 1e-4;
+    Sim s;
+    s.setup = [&](Sim& q) {
+        fillBox(q, makeSpecies(tc, 1.0, sphereMass(2e-3)), 400, 1.5e-3, 2.5e-3, 0.04, 0.5, 0, 7);
+    };
+    s.setGravity(Vec3D(0, 0, -9.8));
+    s.setTimeStep(tc / 50);
+    s.setTimeMax(20000 * tc / 50);
+    // energies need full-step velocities, i.e. the state between steps: drive the loop by hand
+    std::vector<double> E;
+    s.initialiseSolve();
+    const double E0 = s.getKineticEnergy() + s.getRotationalEnergy() + s.getGravitationalEnergy() + s.getElasticEnergy();
+    double maxDev = 0;
+    int collisions = 0;
+    while (s.getTime() < s.getTimeMax()) {
+        s.computeOneTimeStep();
+        if (s.getNumberOfTimeSteps() % 250 == 0) {
+            const double e = s.getKineticEnergy() + s.getRotationalEnergy() + s.getGravitationalEnergy() +
+                             s.getElasticEnergy();
+            E.push_back(e);
+            maxDev = std::max(maxDev, std::abs(e - E0) / E0);
+            collisions += s.interactionHandler.getNumberOfObjects();
+        }
+    }
+    s.finaliseSolve();
+    MESSAGE("max relative energy deviation " << maxDev << " over " << E.size() << " samples");
+    CHECK(collisions > 100); // the grains do collide
+    CHECK(maxDev < 2e-4);
+    const std::size_t q = E.size() / 4;
+    double first = 0, last = 0;
+    for (std::size_t i = 0; i < q; ++i) {
+        first += E[i] / q;
+        last += E[E.size() - 1 - i] / q;
+    }
+    CHECK(std::abs(last - first) / E0 < 5e-5);
+}
+
+TEST_CASE("the neighbour list finds exactly the brute-force contacts, with one large particle, at every step") {
+    // 300 grains of radius 1-3 mm and one 15 mm particle ploughing through them; 3000 steps with list rebuilds. At
+    // every 10th step the engine's contact set equals the O(N^2) one. Two regimes: agitated grains (full rebuilds
+    // dominate) and a dilute, nearly still gas (the large particle's own list is rebuilt on its own criterion).
+    for (double grainSpeed : {0.3, 0.005}) {
+        CAPTURE(grainSpeed);
+        const unsigned n = grainSpeed < 0.01 ? 60 : 300;
+        Sim s;
+        const double tc = 1e-4;
+        s.setup = [&](Sim& q) {
+            fillBox(q, makeSpecies(tc, 0.9, sphereMass(2e-3), 0.3), n, 1e-3, 3e-3, 0.05, grainSpeed, 0.015, 3, 3.0);
+        };
+        s.setTimeStep(tc / 50);
+        s.setTimeMax(3000 * tc / 50);
+        s.setRecordContactForces(true);
+        int checks = 0, nonEmpty = 0;
+        bool allEqual = true;
+        s.afterStep = [&](Sim& q) {
+            if (q.getNumberOfTimeSteps() % 10 != 0) return;
+            const auto a = engineContacts(q), b = bruteForceContacts(q.particleHandler);
+            allEqual = allEqual && a == b;
+            ++checks;
+            nonEmpty += !b.empty();
+        };
+        s.solve();
+        CHECK(allEqual);
+        CHECK(checks == 300);
+        CHECK(nonEmpty > 10);
+        const auto& L = s.getNeighbourList();
+        MESSAGE("full builds " << L.getNumberOfBuilds() << ", large-particle builds " << L.getNumberOfLargeParticleBuilds());
+        CHECK(L.getNumberOfBuilds() > 1);
+        if (grainSpeed < 0.01) CHECK(L.getNumberOfLargeParticleBuilds() > L.getNumberOfBuilds()); // own rebuilds ran
+    }
+}
+
+TEST_CASE("trajectories are bit-identical whatever the Verlet skin (list history and particle ordering)") {
+    // Fixed-point force sums make the result independent of which pairs the list holds and in which order; a run
+    // with a tiny skin (rebuilt nearly every step, particles re-ordered each time) equals one with a wide skin.
+    auto run = [](double skin) {
+        Sim s;
+        s.setup = [&](Sim& q) {
+            fillBox(q, makeSpecies(1e-4, 0.8, sphereMass(2e-3), 0.4), 300, 1e-3, 3e-3, 0.04, 0.5, 0.01, 11);
+        };
+        s.setGravity(Vec3D(0, 0, -9.8));
+        s.setVerletSkin(skin);
+        s.setTimeStep(2e-6);
+        s.setTimeMax(4e-3);
+        s.solve();
+        std::vector<Vec3D> out;
+        for (auto* p : s.particleHandler) {
+            out.push_back(p->getPosition());
+            out.push_back(p->getVelocity());
+            out.push_back(p->getAngularVelocity());
+        }
+        return std::make_pair(out, s.getNeighbourList().getNumberOfBuilds());
+    };
+    const auto [a, buildsA] = run(2e-5);
+    const auto [b, buildsB] = run(1e-3);
+    CHECK(buildsA > 5 * buildsB);
+    CHECK(a == b);
+}

@@ -1,0 +1,222 @@
+// SPDX-License-Identifier: MIT
+// Restart round trip (bit for bit), outputs leave trajectories alone, and bad input fails with a clear message and
+// leaves no output behind.
+#include "TestHelpers.h"
+#include "core/Error.h"
+
+#include <doctest/doctest.h>
+#include <filesystem>
+#include <fstream>
+#include <tuple>
+
+using namespace dpm;
+using namespace dpm::test;
+namespace fs = std::filesystem;
+
+namespace {
+/// Frictional grains poured into a box: many sliding and sticking contacts, tangential springs, wall contacts.
+void pour(Sim& q) {
+    auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(1e-4, 0.7, sphereMass(2e-3), 0.4));
+    q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, 0), sp));
+    q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(-1, 0, 0), Vec3D(0, 0, 0), sp));
+    q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(1, 0, 0), Vec3D(0.025, 0, 0), sp));
+    q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, -1, 0), Vec3D(0, 0, 0), sp));
+    q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 1, 0), Vec3D(0, 0.025, 0), sp));
+    q.random.setRandomSeed(5);
+    for (int i = 0; i < 200; ++i) {
+        const double r = q.random.getRandomNumber(1.5e-3, 2.0e-3);
+        addParticle(q, sp, r, Vec3D(0.0021 + 0.0041 * (i % 6), 0.0021 + 0.0041 * ((i / 6) % 6), 0.0021 + 0.0041 * (i / 36)),
+                    Vec3D(q.random.getRandomNumber(-0.3, 0.3), q.random.getRandomNumber(-0.3, 0.3),
+                          q.random.getRandomNumber(-0.3, 0.3)));
+    }
+}
+
+struct State {
+    std::vector<Vec3D> v;
+    bool operator==(const State&) const = default;
+};
+State stateOf(const DPMBase& s) {
+    State st;
+    for (auto* p : s.particleHandler) {
+        st.v.push_back(p->getPosition());
+        st.v.push_back(p->getVelocity());
+        st.v.push_back(p->getAngularVelocity());
+        st.v.push_back(p->getForce());
+        st.v.push_back(p->getTorque());
+    }
+    for (auto* w : s.wallHandler) st.v.push_back(w->getForce());
+    // contacts in a canonical order (the list order depends on the list's history, the physics not)
+    std::vector<std::tuple<int, unsigned, unsigned, Vec3D>> springs;
+    for (const auto& c : s.interactionHandler.getInteractions()) {
+        unsigned a = c.getP()->getId(), b = c.getI()->getId();
+        Vec3D xi = c.getTangentialOverlap();
+        if (c.getWallIndex() < 0 && a > b) {
+            std::swap(a, b);
+            xi = -xi;
+        }
+        springs.emplace_back(c.getWallIndex(), a, b, xi);
+    }
+    std::sort(springs.begin(), springs.end(), [](const auto& x, const auto& y) {
+        return std::make_tuple(std::get<0>(x), std::get<1>(x), std::get<2>(x)) <
+               std::make_tuple(std::get<0>(y), std::get<1>(y), std::get<2>(y));
+    });
+    for (const auto& t : springs) st.v.push_back(std::get<3>(t));
+    return st;
+}
+void configure(Sim& s, double tMax) {
+    s.setGravity(Vec3D(0, 0, -9.8));
+    s.setTimeStep(2e-6);
+    s.setTimeMax(tMax);
+}
+} // namespace
+
+TEST_CASE("restart round trip: 2N steps equal N steps, restart, N steps, bit for bit") {
+    const unsigned N = 25000; // 50 ms: the grains have landed in a heap, sliding and sticking
+    const std::string dir = Sim::tempDir() + "/restart-roundtrip";
+    fs::create_directories(dir);
+    Sim full;
+    full.setup = pour;
+    configure(full, 2 * N * 2e-6);
+    full.solve();
+
+    Sim first;
+    first.setup = pour;
+    first.setName(dir + "/first");
+    first.restartFile.setFileType(FileType::ONE_FILE);
+    first.restartFile.setSaveCount(1000000); // only the final write
+    configure(first, N * 2e-6);
+    first.solve();
+    REQUIRE(first.getNumberOfTimeSteps() == N);
+    REQUIRE(first.interactionHandler.getNumberOfObjects() > 50); // springs in flight at the restart
+
+    Sim second;
+    second.readRestartFile(dir + "/first.restart");
+    second.setName(dir + "/second");
+    second.setTimeMax(2 * N * 2e-6);
+    second.solve();
+    CHECK(second.getNumberOfTimeSteps() == full.getNumberOfTimeSteps());
+    CHECK(second.getTime() == full.getTime());
+    CHECK(stateOf(second) == stateOf(full));
+    CHECK(second.random.getState() == full.random.getState());
+}
+
+TEST_CASE("turning outputs on changes no trajectory") {
+    const std::string dir = Sim::tempDir() + "/outputs";
+    fs::create_directories(dir);
+    Sim quiet, loud;
+    quiet.setup = loud.setup = pour;
+    configure(quiet, 3e-3);
+    configure(loud, 3e-3);
+    loud.setName(dir + "/loud");
+    for (File* f : {&loud.dataFile, &loud.fStatFile, &loud.eneFile, &loud.restartFile}) {
+        f->setFileType(FileType::ONE_FILE);
+        f->setSaveCount(37);
+    }
+    quiet.solve();
+    loud.solve();
+    CHECK(stateOf(quiet) == stateOf(loud));
+    for (const char* ext : {".data", ".fstat", ".ene", ".restart"}) CHECK(fs::exists(dir + "/loud" + ext));
+}
+
+TEST_CASE("bad particle and species values are refused with a message naming the value") {
+    SphericalParticle p;
+    CHECK_THROWS_WITH_AS(p.setRadius(-1e-3), "particle radius -0.001 m is invalid; a radius must be > 0", Error);
+    CHECK_THROWS_WITH_AS(p.setMass(-2), "particle mass -2 kg is invalid; a mass must be > 0", Error);
+    LinearViscoelasticSlidingFrictionSpecies s;
+    CHECK_THROWS_WITH_AS(s.setDensity(-5), "density -5 kg/m^3 is invalid; it must be > 0", Error);
+    CHECK_THROWS_AS(s.setCollisionTimeAndRestitutionCoefficient(1e-4, 1.5, 1e-4), Error);
+    Sim sim;
+    CHECK_THROWS_AS(sim.setTimeStep(-1), Error);
+    // a particle without species cannot be added
+    CHECK_THROWS_WITH_AS(sim.particleHandler.copyAndAddObject(p), doctest::Contains("has no species"), Error);
+}
+
+TEST_CASE("a time step beyond the stability limit is refused before anything is written") {
+    const std::string dir = Sim::tempDir() + "/unstable";
+    fs::create_directories(dir);
+    Sim s;
+    s.setup = pour;
+    s.setName(dir + "/run");
+    for (File* f : {&s.dataFile, &s.fStatFile, &s.eneFile, &s.restartFile}) f->setFileType(FileType::ONE_FILE);
+    s.setTimeMax(1e-3);
+    s.setTimeStep(1e-3);
+    CHECK_THROWS_WITH_AS(s.solve(), doctest::Contains("exceeds the stability limit"), Error);
+    CHECK(fs::is_empty(dir));
+    // just inside the limit the same run is accepted
+    Sim t;
+    t.setup = pour;
+    t.setTimeMax(0);
+    t.setTimeStep(1e-9);
+    t.solve();
+    std::string which;
+    const double limit = t.getStabilityLimit(&which);
+    Sim u;
+    u.setup = pour;
+    u.setTimeStep(0.99 * limit);
+    u.setTimeMax(10 * limit);
+    CHECK_NOTHROW(u.solve());
+    Sim v;
+    v.setup = pour;
+    v.setTimeStep(1.01 * limit);
+    v.setTimeMax(10 * limit);
+    CHECK_THROWS_AS(v.solve(), Error);
+}
+
+TEST_CASE("NaN in the state stops the run with the step and the particle, and removes partial output") {
+    const std::string dir = Sim::tempDir() + "/nan";
+    fs::create_directories(dir);
+    Sim s;
+    s.setup = pour;
+    s.setName(dir + "/run");
+    s.dataFile.setFileType(FileType::ONE_FILE);
+    s.eneFile.setFileType(FileType::ONE_FILE);
+    configure(s, 1e-3);
+    s.beforeStep = [](Sim& q) {
+        if (q.getNumberOfTimeSteps() == 100) q.particleHandler.v[7].Z = std::nan("");
+    };
+    CHECK_THROWS_WITH_AS(s.solve(), doctest::Contains("not finite at step 101"), Error);
+    CHECK(fs::is_empty(dir));
+}
+
+TEST_CASE("unreadable, truncated and corrupt restart files are refused") {
+    const std::string dir = Sim::tempDir() + "/badrestart";
+    fs::create_directories(dir);
+    {
+        Sim s;
+        CHECK_THROWS_WITH_AS(s.readRestartFile(dir + "/missing.restart"), doctest::Contains("cannot open restart file"),
+                             Error);
+    }
+    Sim good;
+    good.setup = pour;
+    good.setName(dir + "/good");
+    good.restartFile.setFileType(FileType::ONE_FILE);
+    configure(good, 2e-4);
+    good.solve();
+    std::ifstream in(dir + "/good.restart");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    REQUIRE(text.size() > 1000);
+    auto write = [&](const std::string& name, const std::string& content) {
+        std::ofstream(dir + "/" + name) << content;
+        return dir + "/" + name;
+    };
+    {
+        Sim s;
+        CHECK_THROWS_WITH_AS(s.readRestartFile(write("truncated.restart", text.substr(0, text.size() / 2))),
+                             doctest::Contains("truncated"), Error);
+    }
+    {
+        std::string bad = text;
+        bad[bad.size() / 3] = bad[bad.size() / 3] == '1' ? '2' : '1';
+        Sim s;
+        CHECK_THROWS_WITH_AS(s.readRestartFile(write("corrupt.restart", bad)), doctest::Contains("corrupt"), Error);
+    }
+    {
+        Sim s;
+        CHECK_THROWS_WITH_AS(s.readRestartFile(write("empty.restart", "")), doctest::Contains("truncated"), Error);
+    }
+    {
+        Sim s;
+        CHECK_NOTHROW(s.readRestartFile(dir + "/good.restart"));
+        CHECK(s.particleHandler.getNumberOfObjects() == 200);
+    }
+}
