@@ -34,6 +34,7 @@ add_library(dpm
   core/Species.cc
   core/TextIO.cc
   walls/BaseWall.cc
+  walls/MovableWall.cc
 )
 target_include_directories(dpm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dpm PUBLIC fmt::fmt)

@@ -248,7 +248,8 @@ void DPMBase::initialiseSolve() {
 void DPMBase::solve() {
     try {
         initialiseSolve();
-        while (time_ < timeMax_ && continueSolve()) computeOneTimeStep();
+        // run while at least half a step remains, so that timeMax/dt steps are done despite rounding in time += dt
+        while (time_ < timeMax_ - 0.5 * dt_ && continueSolve()) computeOneTimeStep();
         finaliseSolve();
     } catch (...) {
         abortOutputs();
@@ -274,7 +275,7 @@ void DPMBase::computeOneTimeStep() {
     auto t2 = clock::now();
     actionsBeforeTimeStep();
     // record contact data when the next step writes it, or when this is predictably the last step
-    const bool record = recordAlways_ || outputsDueAt(step_ + 1) || time_ + dt_ >= timeMax_;
+    const bool record = recordAlways_ || outputsDueAt(step_ + 1) || time_ + 1.5 * dt_ >= timeMax_;
     computeAllForces(record);
     actionsAfterTimeStep();
     auto t3 = clock::now();

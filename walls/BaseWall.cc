@@ -5,6 +5,7 @@
 #include "../core/Error.h"
 #include "../core/TextIO.h"
 #include "InfiniteWall.h"
+#include "MovableWall.h"
 
 #include <map>
 
@@ -60,7 +61,8 @@ void WallHandler::add(std::unique_ptr<BaseWall> w) {
 namespace {
 std::map<std::string, WallHandler::Factory>& registry() {
     static std::map<std::string, WallHandler::Factory> r{
-        {"InfiniteWall", []() -> std::unique_ptr<BaseWall> { return std::make_unique<InfiniteWall>(); }}};
+        {"InfiniteWall", []() -> std::unique_ptr<BaseWall> { return std::make_unique<InfiniteWall>(); }},
+        {"MovableWall", []() -> std::unique_ptr<BaseWall> { return std::make_unique<MovableWall>(); }}};
     return r;
 }
 } // namespace

@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: MIT
+#include "MovableWall.h"
+
+#include "../core/DPMBase.h"
+#include "../core/Error.h"
+#include "../core/TextIO.h"
+
+namespace dpm {
+
+MovableWall::MovableWall(double x0, const LinearViscoelasticSlidingFrictionSpecies* s) {
+    set(Vec3D(1, 0, 0), Vec3D(x0, 0, 0));
+    setSpecies(s);
+    x0_ = x0;
+}
+
+void MovableWall::release(double mass, double eta) {
+    if (!(mass > 0) || !std::isfinite(mass)) fail("wall mass {} kg is invalid; it must be > 0", mass);
+    if (!(eta >= 0) || !std::isfinite(eta)) fail("wall friction parameter eta {} 1/kg is invalid; it must be >= 0", eta);
+    released_ = true;
+    mass_ = mass;
+    eta_ = eta;
+    x0_ = position_.X;
+    velocity_ = Vec3D{};
+    sliding_ = false;
+    work_ = frictionLoss_ = 0;
+    lastPush_ = push();
+}
+
+double MovableWall::gravity() const { return owner_ ? owner_->getGravity().getLength() : 9.8; }
+
+double MovableWall::getFrictionForce() const { return eta_ * mass_ * mass_ * gravity(); }
+
+void MovableWall::checkSettings() const {
+    if (released_ && !(mass_ > 0)) fail("movable wall {} is released without a mass", index_);
+}
+
+double MovableWall::acceleration(double F) const {
+    const double friction = getFrictionForce();
+    if (sliding_) return (F - friction) / mass_;   // moving outward: kinetic friction brakes it
+    return F > friction ? (F - friction) / mass_ : 0.0; // at rest: it breaks loose only above the static threshold
+}
+
+void MovableWall::integrateBeforeForceComputation(double, double dt) {
+    if (!released_) return;
+    // first half-kick with the push of the last force pass, then drift; friction cannot drive it inward
+    double v = velocity_.X + 0.5 * dt * acceleration(lastPush_ = push());
+    if (v <= 0) {
+        v = 0;
+        sliding_ = false;
+    } else {
+        sliding_ = true;
+    }
+    velocity_ = Vec3D(v, 0, 0);
+    lastDx_ = v * dt;
+    position_.X += lastDx_;
+}
+
+void MovableWall::integrateAfterForceComputation(double, double dt) {
+    if (!released_) return;
+    const double F = push();
+    // energy bookkeeping of this step: trapezoidal work of the push over the drift, friction over the same path
+    work_ += 0.5 * (lastPush_ + F) * lastDx_;
+    frictionLoss_ += getFrictionForce() * lastDx_;
+    double v = velocity_.X + 0.5 * dt * acceleration(F);
+    if (v <= 0) {
+        v = 0;
+        sliding_ = false;
+    } else {
+        sliding_ = true;
+    }
+    velocity_ = Vec3D(v, 0, 0);
+}
+
+std::string MovableWall::writeExtra() const {
+    return InfiniteWall::writeExtra() +
+           fmt::format(" released {} mass {} eta {} sliding {} releasePosition {} externalForce {} workDone {} "
+                       "frictionLoss {}",
+                       int(released_), exact(mass_), exact(eta_), int(sliding_), exact(x0_), exact(external_),
+                       exact(work_), exact(frictionLoss_));
+}
+
+void MovableWall::readExtra(const KeyValueLine& l) {
+    InfiniteWall::readExtra(l);
+    released_ = l.getInt("released") != 0;
+    mass_ = l.getDouble("mass");
+    eta_ = l.getDouble("eta");
+    sliding_ = l.getInt("sliding") != 0;
+    x0_ = l.getDouble("releasePosition");
+    external_ = l.getDouble("externalForce");
+    work_ = l.getDouble("workDone");
+    frictionLoss_ = l.getDouble("frictionLoss");
+}
+
+} // namespace dpm
