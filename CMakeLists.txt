@@ -33,6 +33,7 @@ add_library(dpm
   core/RNG.cc
   core/Species.cc
   core/TextIO.cc
+  core/VtkWriter.cc
   walls/BaseWall.cc
   walls/MovableWall.cc
 )
@@ -41,6 +42,7 @@ target_link_libraries(dpm PUBLIC fmt::fmt)
 
 # ---- analysis: readers and reducers of the output files ----
 add_library(dpm_analysis
+  analysis/BedStatistics.cc
   analysis/Readers.cc
 )
 target_include_directories(dpm_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

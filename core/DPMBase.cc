@@ -4,8 +4,10 @@
 #include "ContactLaw.h"
 #include "Error.h"
 #include "TextIO.h"
+#include "VtkWriter.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -95,6 +97,11 @@ DPMBase::DPMBase() : particleHandler(this), wallHandler(this), interactionHandle
 }
 
 DPMBase::~DPMBase() = default;
+
+namespace {
+/// Streams first, then the restart file (whose checkpoint records the streams' sizes).
+std::array<File*, 3> streams(DPMBase& s) { return {&s.dataFile, &s.fStatFile, &s.eneFile}; }
+} // namespace
 
 void DPMBase::setName(const std::string& name) {
     if (name.empty()) fail("the simulation name must not be empty");
@@ -217,6 +224,7 @@ void DPMBase::prepareContactTable() {
 void DPMBase::initialiseSolve() {
     start_ = lastProgress_ = std::chrono::steady_clock::now();
     eneHeaderWritten_ = false;
+    lastVtkStep_ = ~std::uint64_t(0);
     if (!restarted_) {
         time_ = 0;
         step_ = 0;
@@ -228,6 +236,19 @@ void DPMBase::initialiseSolve() {
         for (std::size_t id = particlesFromRestart_; id < particleHandler.getNumberOfObjects(); ++id) {
             const std::size_t k = particleHandler.slotOfId[id];
             particleHandler.f[k] = particleHandler.fixed[k] ? Vec3D{} : particleHandler.m[k] * gravity_;
+        }
+    }
+    if (restarted_) {
+        if (resume_) {
+            // continue this run's streams from the checkpoint; its frames at this step are already written
+            for (File* f : streams(*this)) {
+                f->resume(f->getCheckpointBytes());
+                if (f->getCounter() > 0 && f->getLastSavedTimeStep() == step_) f->markWritten(step_);
+            }
+            eneHeaderWritten_ = eneFile.getCounter() > 0;
+            restartFile.markWritten(step_);
+        } else {
+            for (File* f : {&dataFile, &fStatFile, &eneFile, &restartFile}) f->resetCounters();
         }
     }
     startStep_ = step_;
@@ -262,7 +283,8 @@ void DPMBase::abortOutputs() {
 }
 
 bool DPMBase::outputsDueAt(std::uint64_t step) const {
-    return fStatFile.isDue(step) || eneFile.isDue(step) || restartFile.isDue(step);
+    return fStatFile.isDue(step) || eneFile.isDue(step) || restartFile.isDue(step) ||
+           (vtkEvery_ > 0 && step % vtkEvery_ == 0);
 }
 
 void DPMBase::computeOneTimeStep() {
@@ -444,6 +466,14 @@ void DPMBase::finaliseSolve() {
     if (due(dataFile)) writeDataFrame();
     if (due(fStatFile)) writeFstatFrame();
     if (due(eneFile)) writeEneLine();
+    if (vtkEvery_ > 0 && lastVtkStep_ != step_) {
+        if (!vtk_) {
+            vtk_ = std::make_unique<VtkWriter>();
+            vtk_->setBaseName(name_);
+        }
+        vtk_->write(*this, vtkCounter_++);
+        lastVtkStep_ = step_;
+    }
     if (restartFile.getFileType() != FileType::NO_FILE) writeRestartFile();
     actionsAfterSolve();
     for (File* f : {&dataFile, &fStatFile, &eneFile}) f->commit();
@@ -578,6 +608,14 @@ void DPMBase::writeOutputFiles() {
     if (dataFile.isDue(step_)) writeDataFrame();
     if (fStatFile.isDue(step_)) writeFstatFrame();
     if (eneFile.isDue(step_)) writeEneLine();
+    if (vtkEvery_ > 0 && step_ % vtkEvery_ == 0 && lastVtkStep_ != step_) {
+        if (!vtk_) {
+            vtk_ = std::make_unique<VtkWriter>();
+            vtk_->setBaseName(name_);
+        }
+        vtk_->write(*this, vtkCounter_++);
+        lastVtkStep_ = step_;
+    }
     if (restartFile.isDue(step_)) writeRestartFile();
 }
 
@@ -671,14 +709,16 @@ std::uint64_t fnv1a(std::string_view s) {
     return h;
 }
 std::string fileLine(const char* name, const File& f) {
-    return fmt::format("{} fileType {} saveCount {} counter {} lastSavedTimeStep {}\n", name, toString(f.getFileType()),
-                       f.getSaveCount(), f.getCounter(), f.getLastSavedTimeStep());
+    return fmt::format("{} fileType {} saveCount {} counter {} lastSavedTimeStep {} bytes {}\n", name,
+                       toString(f.getFileType()), f.getSaveCount(), f.getCounter(), f.getLastSavedTimeStep(),
+                       f.getCheckpointBytes());
 }
 void readFileLine(const KeyValueLine& l, File& f) {
     f.setFileType(fileTypeFromString(l.after("fileType")));
     f.setSaveCount(static_cast<unsigned>(l.getInt("saveCount")));
     f.setCounter(static_cast<unsigned>(l.getInt("counter")));
     f.setLastSavedTimeStep(static_cast<std::uint64_t>(l.getInt("lastSavedTimeStep")));
+    f.setCheckpointBytes(static_cast<std::uint64_t>(l.getInt("bytes")));
 }
 } // namespace
 
@@ -728,6 +768,7 @@ std::string DPMBase::makeRestartText() const {
 }
 
 void DPMBase::writeRestartFile() {
+    for (File* f : streams(*this)) f->flushForCheckpoint();
     const std::string text = makeRestartText();
     const std::string path = restartFile.finalName();
     writeFileAtomically(path, text);

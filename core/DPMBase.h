@@ -27,6 +27,7 @@
 #include <chrono>
 #include <cstdint>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,10 @@ public:
     void setRecordContactForces(bool b) { recordAlways_ = b; }
     /// .fstat lists only wall contacts (the study's choice: the base and wall loads at every save).
     void setFstatWallContactsOnly(bool b) { fstatWallsOnly_ = b; }
+    /// ParaView output every n steps (0 = off): <name>Particle/Wall/Interaction_<k>.vtu and .pvd indices.
+    void setVtkEvery(unsigned n) { vtkEvery_ = n; }
+    /// After readRestartFile: continue this run's own output streams (a checkpoint resume) instead of starting new ones.
+    void setResume(bool b) { resume_ = b; }
 
     // ---- running ----
     void solve();
@@ -204,7 +209,10 @@ private:
     std::uint64_t stateStep_ = 0; ///< the step whose state positions and forces represent
     mutable std::vector<PairRecord> records_;
     mutable std::uint64_t recordsStep_ = ~std::uint64_t(0);
-    bool recordAlways_ = false, fstatWallsOnly_ = false, eneHeaderWritten_ = false;
+    bool recordAlways_ = false, fstatWallsOnly_ = false, eneHeaderWritten_ = false, resume_ = false;
+    unsigned vtkEvery_ = 0, vtkCounter_ = 0;
+    std::uint64_t lastVtkStep_ = ~std::uint64_t(0);
+    std::unique_ptr<class VtkWriter> vtk_;
     double progressInterval_ = 0;
     std::chrono::steady_clock::time_point start_, lastProgress_;
     std::uint64_t startStep_ = 0;

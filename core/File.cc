@@ -76,6 +76,31 @@ void File::endFrame(std::uint64_t step) {
     ++counter_;
 }
 
+std::uint64_t File::flushForCheckpoint() {
+    if (type_ != FileType::ONE_FILE) return 0;
+    flushBuffer();
+    if (!fp_) return 0;
+    std::fflush(fp_);
+    return checkpointBytes_ = static_cast<std::uint64_t>(std::ftell(fp_));
+}
+
+void File::resume(std::uint64_t bytes) {
+    if (type_ != FileType::ONE_FILE) return;
+    tmp_ = finalName() + ".part";
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(tmp_, ec);
+    if (bytes == 0 && ec) {
+        tmp_.clear(); // nothing had been written at the checkpoint
+        return;
+    }
+    if (ec) fail("cannot resume output file {}: it is missing (the checkpoint expects {} bytes)", tmp_, bytes);
+    if (size < bytes) fail("cannot resume output file {}: it has {} bytes, the checkpoint expects {}", tmp_, size, bytes);
+    std::filesystem::resize_file(tmp_, bytes);
+    fp_ = std::fopen(tmp_.c_str(), "ab");
+    if (!fp_) fail("cannot resume output file {}: {}", tmp_, std::strerror(errno));
+    written_ = counter_ > 0;
+}
+
 void File::commit() {
     if (type_ != FileType::ONE_FILE) return;
     if (!written_ && buf_.empty() && !fp_) return;

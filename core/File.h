@@ -51,6 +51,17 @@ public:
     /// Removes temporary files (a failed run).
     void abort();
     bool isOpen() const { return fp_ != nullptr; }
+    /// Writes the buffer out and returns the size of the stream on disk (recorded in checkpoints) [bytes].
+    std::uint64_t flushForCheckpoint();
+    /// Continues the stream "<name>.part" of an interrupted run: truncates it to the size the checkpoint recorded
+    /// (dropping what was written after it) and appends from there. A missing or shorter file is an error.
+    void resume(std::uint64_t bytes);
+    /// Forget counters (a run that starts from another run's restart writes its own files from frame 0).
+    void resetCounters() { counter_ = 0; lastSaved_ = 0; written_ = false; }
+    /// After a resume: the frame of `step` is already in the file.
+    void markWritten(std::uint64_t step) { written_ = true; lastSaved_ = step; }
+    std::uint64_t getCheckpointBytes() const { return checkpointBytes_; }
+    void setCheckpointBytes(std::uint64_t b) { checkpointBytes_ = b; }
 
 private:
     void openIfNeeded();
@@ -64,6 +75,7 @@ private:
     std::string tmp_;    ///< the temporary path currently open
     std::FILE* fp_ = nullptr;
     std::string buf_;
+    std::uint64_t checkpointBytes_ = 0;
 };
 
 /// Writes `content` to `path` atomically (temporary name, then rename).

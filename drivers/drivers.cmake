@@ -2,3 +2,4 @@
 # One line per driver: add_driver(Name) builds drivers/Name.cpp into the program Name.
 add_driver(BouncingBall)
 add_driver(bench)
+add_driver(fill)
