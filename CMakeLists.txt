@@ -57,6 +57,7 @@ target_include_directories(dpm PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 function(add_driver name)
   add_executable(${name} drivers/${name}.cpp)
   target_link_libraries(${name} PRIVATE dpm dpm_analysis Boost::program_options)
+  target_compile_definitions(${name} PRIVATE DPM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endfunction()
 
 if(DPM_BUILD_DRIVERS)

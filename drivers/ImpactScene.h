@@ -41,6 +41,12 @@ struct SceneParameters {
     double eta = 0.21;        ///< mu* = eta M_w [1/kg]
 
     double timeStep() const { return timeStepFactor * collisionTime; }
+    /// Grains of another stiffness keep e: t_c scales as sqrt(k_ref/k) (the paper's t_c = 55 us at k = 1.2e5 N/m),
+    /// and the damping follows from the new t_c (Sec. IV B, Fig. 11: "time step from the new contact time").
+    void setStiffnessKeepingRestitution(double k) {
+        collisionTime *= std::sqrt(stiffness / k);
+        stiffness = k;
+    }
     /// Mass of the 2.5 mm reference grain the constant damping is computed from [kg].
     double referenceGrainMass() const {
         const double r = 0.5 * (rMin + rMax);

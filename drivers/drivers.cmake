@@ -3,3 +3,5 @@
 add_driver(BouncingBall)
 add_driver(bench)
 add_driver(fill)
+add_driver(release)
+add_driver(impact)

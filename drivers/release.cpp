@@ -1,0 +1,148 @@
+// SPDX-License-Identifier: MIT
+/// \file release.cpp
+/// Release of the movable wall (paper Sec. II B): "when the filling process is complete the movable wall is released
+/// ... the wall moves until the mechanical equilibrium between the granular material and the container is reached."
+///
+/// From the fill's restart file (or an "x y z r" bed), the wall at x = X0 gets mass --wall-mass and base friction
+/// mu* = eta M_w; the run ends once the wall is at rest (not sliding) and the grains' kinetic energy is below
+/// --settle-tolerance x M g d, checked every --check-every steps and no earlier than --min-time after the release.
+/// Writes release.restart (the bed the impacts start from), release-wall.log (t, x_wall, v_wall, push) and release.json.
+///   release --from data/fill.restart --wall-mass 0.3491 --out released-0.3491
+#include "BedLoading.h"
+#include "DriverCommon.h"
+#include "core/File.h"
+#include "core/TextIO.h"
+
+#include <chrono>
+
+using namespace dpm;
+
+class Release : public Mercury3D {
+public:
+    scene::SceneParameters p;
+    std::string from;
+    double settleTolerance = 1e-7, minTime = 0.02;
+    unsigned checkEvery = 500, logEvery = 100;
+    File wallLog;
+
+    void setupInitialConditions() override { scene::buildFromBedFile(*this, p, from); releaseWall(); }
+    void actionsOnRestart() override { releaseWall(); }
+
+    /// The wall is freed with its mass and base friction (Sec. II A).
+    void releaseWall() {
+        wall_ = scene::movableWall(*this);
+        if (wall_->isReleased()) fail("the wall of '{}' is already released (start from the fill's restart)", from);
+        wall_->release(p.wallMass, p.eta);
+        releaseTime_ = getTime();
+        x0_ = wall_->getX();
+        wallLog.write(fmt::format("# release of the movable wall: M_w = {} kg, eta = {} 1/kg, mu* = {}, friction "
+                                  "threshold mu* M_w g = {} N\n{:>14} {:>14} {:>14} {:>14} {:>8}\n",
+                                  p.wallMass, p.eta, wall_->getEffectiveFriction(), wall_->getFrictionForce(), "time",
+                                  "dx_wall", "v_wall", "F_push", "sliding"));
+    }
+
+    void actionsAfterTimeStep() override {
+        const auto n = getNumberOfTimeSteps() + 1;
+        if (n % logEvery == 0) {
+            wallLog.write(fmt::format("{:>14.8g} {:>14.8g} {:>14.8g} {:>14.8g} {:>8}\n", getTime() + getTimeStep(),
+                                      wall_->getX() - x0_, wall_->getVelocityX(), wall_->getForce().X,
+                                      int(wall_->isSliding())));
+            wallLog.endFrame(n);
+        }
+        maxDx_ = std::max(maxDx_, wall_->getX() - x0_);
+        if (n % checkEvery != 0) return;
+        const double e = getKineticEnergy() + getRotationalEnergy();
+        atRest_ = getTime() - releaseTime_ >= minTime && !wall_->isSliding() && e < threshold();
+    }
+    bool continueSolve() const override { return !atRest_; }
+    double threshold() const {
+        double rs = 0;
+        for (double r : particleHandler.r) rs += r;
+        return settleTolerance * particleHandler.getMass() * p.gravity * 2 * rs / particleHandler.getNumberOfObjects();
+    }
+    bool isAtRest() const { return atRest_; }
+    MovableWall* wall() const { return wall_; }
+    double displacement() const { return wall_->getX() - x0_; }
+    double maxDisplacement() const { return maxDx_; }
+    double releaseTime() const { return releaseTime_; }
+
+protected:
+    std::string writeUserRestartData() const override {
+        return fmt::format("phase release releaseTime {} releasePosition {}", exact(releaseTime_), exact(x0_));
+    }
+
+private:
+    MovableWall* wall_ = nullptr;
+    double releaseTime_ = 0, x0_ = 0, maxDx_ = 0;
+    bool atRest_ = false;
+};
+
+int main(int argc, char** argv) {
+    return driver::run([&] {
+        namespace po = driver::po;
+        Release r;
+        std::string out;
+        double tMax = 2;
+        unsigned vtkEvery = 0;
+        po::options_description opts("release: free the movable wall of a settled bed and let it come to rest (Sec. II B)");
+        opts.add_options()("from", po::value(&r.from)->default_value(std::string(DPM_DATA_DIR) + "/fill.restart"),
+                           "fill restart file, or an 'x y z r' bed file [m]")(
+            "out", po::value(&out)->default_value("release-out"), "output directory")(
+            "wall-mass", po::value(&r.p.wallMass)->default_value(r.p.wallMass), "mass M_w of the movable wall [kg]")(
+            "eta", po::value(&r.p.eta)->default_value(r.p.eta), "base friction mu* = eta M_w [1/kg]")(
+            "settle-tolerance", po::value(&r.settleTolerance)->default_value(r.settleTolerance),
+            "at rest when E_kin < tolerance x M g d and the wall does not slide")(
+            "min-time", po::value(&r.minTime)->default_value(r.minTime), "run at least this long after release [s]")(
+            "check-every", po::value(&r.checkEvery)->default_value(r.checkEvery), "steps between rest checks")(
+            "log-every", po::value(&r.logEvery)->default_value(r.logEvery), "steps between wall-log lines")(
+            "t-max", po::value(&tMax)->default_value(tMax), "give up after this simulated time [s]")(
+            "vtk-every", po::value(&vtkEvery)->default_value(0), "ParaView output every n steps (0: none)");
+        po::variables_map vm;
+        if (!driver::parseOptions(argc, argv, opts, vm)) return 0;
+        driver::requireInRange("wall-mass", r.p.wallMass, 1e-3, 1e3, "kg");
+        driver::requireInRange("eta", r.p.eta, 0, 1e3, "1/kg");
+        driver::requirePositive("t-max", tMax, "s");
+        if (r.checkEvery == 0 || r.logEvery == 0) fail("--check-every and --log-every must be >= 1");
+        const bool restart = scene::isRestartFile(r.from);
+        driver::makeOutputDirectory(out);
+        if (restart) r.readRestartFile(r.from);
+        r.setName(out + "/release");
+        r.dataFile.setFileType(FileType::NO_FILE);
+        r.fStatFile.setFileType(FileType::NO_FILE);
+        r.eneFile.setFileType(FileType::ONE_FILE);
+        r.eneFile.setSaveCount(r.checkEvery);
+        r.restartFile.setFileType(FileType::ONE_FILE);
+        r.restartFile.setSaveCount(1u << 30); // the final state only
+        r.setTimeMax(r.getTime() + tMax);
+        r.setVtkEvery(vtkEvery);
+        r.setProgressInterval(1.0);
+        r.wallLog.setBaseName(out + "/release-wall.log");
+        r.wallLog.setFileType(FileType::ONE_FILE);
+        const auto t0 = std::chrono::steady_clock::now();
+        r.solve();
+        r.wallLog.commit();
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double steps = (r.getTime() - r.releaseTime()) / r.getTimeStep();
+        fmt::print("release: M_w = {} kg, {} after {:.4f} s; wall displacement {:.6g} m (max {:.6g} m); wall-clock "
+                   "{:.1f} s\n",
+                   r.p.wallMass, r.isAtRest() ? "at rest" : "NOT at rest", r.getTime() - r.releaseTime(),
+                   r.displacement(), r.maxDisplacement(), wall);
+        driver::Json j;
+        j.add("at_rest", r.isAtRest())
+            .add("t_release_s", r.getTime() - r.releaseTime())
+            .add("dx_final_m", r.displacement())
+            .add("dx_max_m", r.maxDisplacement())
+            .add("F_base_N", r.wallHandler.getObject(scene::BASE)->getNormalForce())
+            .add("F_wall_N", r.wall()->getForce().X)
+            .add("wall_s", wall)
+            .add("particle_steps_per_s", steps * r.particleHandler.getNumberOfObjects() / wall)
+            .addOptions(vm)
+            .write(out + "/release.json");
+        driver::writeEffectiveOptions(out + "/release.ini", vm, "release");
+        if (!r.isAtRest()) {
+            std::cerr << fmt::format("error: wall and grains were not at rest within --t-max {} s\n", tMax);
+            return 3;
+        }
+        return 0;
+    });
+}

@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: MIT
+// The analysis readers on our own output and on files in MercuryDPM's layouts (samples written by hand after the
+// documented formats of ../shared/reference/mercurydpm-api.md sec. 2).
+#include "TestHelpers.h"
+#include "analysis/Readers.h"
+
+#include <doctest/doctest.h>
+#include <filesystem>
+#include <fstream>
+
+using namespace dpm;
+using namespace dpm::test;
+namespace fs = std::filesystem;
+
+namespace {
+std::string writeText(const std::string& name, const std::string& text) {
+    const std::string path = Sim::tempDir() + "/" + name;
+    std::ofstream(path) << text;
+    return path;
+}
+} // namespace
+
+TEST_CASE("readers parse MercuryDPM's .data, .fstat, .ene and .restart layouts") {
+    const auto data = analysis::readDataFile(writeText(
+        "m.data", "1 0 0 -1 0 3 1 1\n1.2889004 -0.0743640 0.4515510 0.2085727 0.0783601 -0.1704505 0.05 0 0 0 0 0 0 0\n"
+                  "1 0.5 0 -1 0 3 1 1\n1.3 -0.07 0.45 0.2 0.07 -0.17 0.05 0 0 0 1 2 3 0\n"));
+    REQUIRE(data.size() == 2);
+    CHECK(data[0].particles[0].position.X == doctest::Approx(1.2889004));
+    CHECK(data[0].particles[0].radius == doctest::Approx(0.05));
+    CHECK(data[1].time == doctest::Approx(0.5));
+    CHECK(data[1].particles[0].angularVelocity.Z == doctest::Approx(3));
+
+    const auto fstat = analysis::readFstatFile(writeText(
+        "m.fstat", "# 0.02 1\n# 0 0 0 1 1 1\n# 0.005 0.005 0 0 0 0\n"
+                   "0.02 27 -3 0.46005856 -0.0031610 0 0.0063219 0 0.0030268 0 0 -1 -0 -0 -0 -0\n"
+                   "0.02 4 59 4.345 52.33 26.65 2.264e-4 -1e-5 87049 1923.6 -0.538 -0.795 -0.281 0.833 -0.451 -0.321\n"
+                   "# 0.04 1\n# 0 0 0 1 1 1\n# 0.005 0.005 0 0 0 0\n"));
+    REQUIRE(fstat.size() == 2);
+    CHECK(fstat[0].contacts.size() == 2);
+    CHECK(fstat[0].contacts[0].isWall());
+    CHECK(fstat[0].contacts[0].wallIndex() == 2);
+    CHECK(analysis::wallNormalForce(fstat[0], 2) == doctest::Approx(0.0030268));
+    CHECK(fstat[0].contacts[1].tangentialOverlap == doctest::Approx(1e-5)); // either sign in MercuryDPM's files
+    CHECK(fstat[1].contacts.empty());
+
+    const auto eneOld = analysis::readEneFile(writeText(
+        "m.ene", "time ene_gra ene_kin ene_rot ene_ela X_COM Y_COM Z_COM\n0.2 -0 2.060263205e-05 0 0 1.33 -0.0586 0.417\n"));
+    CHECK(eneOld.get("traKineticEnergy")[0] == doctest::Approx(2.060263205e-05));
+
+    const auto restart = analysis::readRestartSummary(writeText(
+        "m.restart",
+        "MercuryDPM 0.14 name Two revision 4848\ntimeStep 2e-05 time 0.25 ntimeSteps 12501 timeMax 0.25\n"
+        "Species 1\nLinearViscoelasticSpecies id 0 density 2000 stiffness 10000 dissipation 0\nWalls 1\n"
+        "InfiniteWall id 0 indSpecies 0 position 0 0 0 orientation 0 0 1 0 velocity 0 0 0 angularVelocity 0 0 0 force 0 0 "
+        "0 torque 0 0 0\nParticles 1\nBaseParticle id 0 indSpecies 0 position 0.0056 0.0049 0 orientation 1 0 0 0 "
+        "velocity -0.09 -0.02 0 angularVelocity 0 0 0 force 0 -0.015 0 torque 0 0 0 radius 0.0005 invMass 636.6\n"
+        "Interactions 0\n"));
+    CHECK(restart.format == "MercuryDPM");
+    CHECK(restart.time == doctest::Approx(0.25));
+    REQUIRE(restart.particles.size() == 1);
+    CHECK(restart.particles[0].radius == doctest::Approx(0.0005));
+    CHECK(restart.wallTypes.size() == 1);
+}
+
+TEST_CASE("readers return what the engine wrote; F_base from the .fstat equals the base wall's own sum") {
+    const std::string dir = Sim::tempDir() + "/readers";
+    fs::create_directories(dir);
+    Sim s;
+    s.setup = [](Sim& q) {
+        auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(1e-4, 0.6, sphereMass(2e-3), 0.3));
+        q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, 0), sp));
+        q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(-1, 0, 0), Vec3D(0, 0, 0), sp));
+        for (int i = 0; i < 40; ++i)
+            addParticle(q, sp, 2e-3, Vec3D(0.0021 + 0.0039 * (i % 4), 0.0021 + 0.0041 * ((i / 4) % 2), 0.002 + 0.0041 * (i / 8)));
+    };
+    s.setName(dir + "/run");
+    for (File* f : {&s.dataFile, &s.fStatFile, &s.eneFile, &s.restartFile}) {
+        f->setFileType(FileType::ONE_FILE);
+        f->setSaveCount(500);
+    }
+    s.setGravity(Vec3D(0, 0, -9.8));
+    s.setTimeStep(2e-6);
+    s.setTimeMax(0.02);
+    std::vector<double> baseForce; // the base wall's accumulator at each saved step
+    s.afterStep = [&](Sim& q) {
+        if ((q.getNumberOfTimeSteps() + 1) % 500 == 0) baseForce.push_back(q.wallHandler.getObject(0)->getNormalForce());
+    };
+    s.solve();
+    const auto frames = analysis::readFstatFile(dir + "/run.fstat");
+    REQUIRE(frames.size() == baseForce.size() + 1); // frame 0 is the initial state
+    int compared = 0;
+    for (std::size_t k = 1; k < frames.size(); ++k) {
+        // tolerance: the .fstat prints 10 significant digits per contact; the accumulator is exact to 1e-13 N
+        CHECK(analysis::wallNormalForce(frames[k], 0) == doctest::Approx(baseForce[k - 1]).epsilon(1e-8));
+        compared += baseForce[k - 1] > 0;
+    }
+    CHECK(compared > 10);
+    const auto data = analysis::readDataFile(dir + "/run.data");
+    REQUIRE(!data.empty());
+    CHECK(data.back().particles.size() == 40);
+    CHECK(data.back().particles[7].position == s.particleHandler.getObject(7)->getPosition()); // exact digits
+    const auto ene = analysis::readEneFile(dir + "/run.ene");
+    CHECK(ene.get("traKineticEnergy").back() == doctest::Approx(s.getKineticEnergy()).epsilon(1e-9));
+    CHECK(ene.columns.size() == 11);
+    const auto rs = analysis::readRestartSummary(dir + "/run.restart");
+    CHECK(rs.format == "dpm-impact");
+    CHECK(rs.particles.size() == 40);
+    CHECK(rs.interactions > 0);
+}
