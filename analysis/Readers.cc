@@ -5,6 +5,8 @@
 #include "core/TextIO.h"
 
 #include <algorithm>
+#include <cctype>
+#include <iterator>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -200,6 +202,60 @@ RestartSummary readRestartSummary(const std::string& path) {
         }
     }
     return s;
+}
+
+double JsonObject::number(const std::string& key) const { return parseDouble(text(key), key); }
+
+const std::string& JsonObject::text(const std::string& key) const {
+    auto it = values.find(key);
+    if (it == values.end()) fail("{}: no key '{}'", source, key);
+    return it->second;
+}
+
+JsonObject readJson(const std::string& path) {
+    auto in = open(path, "JSON");
+    std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    JsonObject j;
+    j.source = path;
+    std::size_t i = s.find('{');
+    if (i == std::string::npos) fail("{}: not a JSON object", path);
+    auto skip = [&] {
+        while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+    };
+    auto str = [&] {
+        std::string out;
+        ++i; // opening quote
+        while (i < s.size() && s[i] != '"') {
+            if (s[i] == '\\' && i + 1 < s.size()) ++i;
+            out += s[i++];
+        }
+        ++i;
+        return out;
+    };
+    ++i;
+    for (;;) {
+        skip();
+        if (i >= s.size()) fail("{}: unterminated object", path);
+        if (s[i] == '}') break;
+        if (s[i] == ',') {
+            ++i;
+            continue;
+        }
+        if (s[i] != '"') fail("{}: expected a key at offset {}", path, i);
+        const std::string key = str();
+        skip();
+        if (i >= s.size() || s[i] != ':') fail("{}: expected ':' after '{}'", path, key);
+        ++i;
+        skip();
+        if (i < s.size() && s[i] == '"') {
+            j.values[key] = str();
+        } else {
+            const std::size_t b = i;
+            while (i < s.size() && s[i] != ',' && s[i] != '}' && !std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+            j.values[key] = s.substr(b, i - b);
+        }
+    }
+    return j;
 }
 
 } // namespace dpm::analysis

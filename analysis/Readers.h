@@ -70,4 +70,14 @@ struct RestartSummary {
 };
 RestartSummary readRestartSummary(const std::string& path);
 
+/// A flat JSON object such as the drivers' summary.json: numbers, strings and booleans by key.
+struct JsonObject {
+    std::map<std::string, std::string> values; ///< raw text (strings unquoted)
+    double number(const std::string& key) const;
+    const std::string& text(const std::string& key) const;
+    bool has(const std::string& key) const { return values.count(key) > 0; }
+    std::string source;
+};
+JsonObject readJson(const std::string& path);
+
 } // namespace dpm::analysis

@@ -129,14 +129,25 @@ void DPMBase::setSaveCount(unsigned n) {
 // ------------------------------------------------------------------------------------------------------------------
 // checks
 
-double DPMBase::getStabilityLimit(std::string* which) const {
-    const auto& P = particleHandler;
-    const unsigned ns = speciesHandler.getNumberOfObjects();
+/// Calls visit(a, b, m_eff, kind) for every pair type present: particle pairs of species a <= b with their smallest
+/// masses, and particle-wall contacts (a wall counts as infinite mass).
+template <class Visit>
+void forEachPairType(const ParticleHandler& P, const SpeciesHandler& S, const WallHandler& W, Visit&& visit) {
+    const unsigned ns = S.getNumberOfObjects();
     std::vector<double> mMin(ns, std::numeric_limits<double>::infinity());
     for (std::size_t k = 0; k < P.getNumberOfObjects(); ++k)
         if (!P.fixed[k]) mMin[P.species[k]] = std::min(mMin[P.species[k]], P.m[k]);
+    for (unsigned a = 0; a < ns; ++a) {
+        if (!std::isfinite(mMin[a])) continue;
+        for (unsigned b = a; b < ns; ++b)
+            if (std::isfinite(mMin[b])) visit(a, b, 1.0 / (1.0 / mMin[a] + 1.0 / mMin[b]), "particle pair");
+        for (const BaseWall* w : W) visit(a, w->getSpeciesIndex(), mMin[a], "wall contact");
+    }
+}
+
+double DPMBase::getStabilityLimit(std::string* which) const {
     double best = std::numeric_limits<double>::infinity();
-    auto consider = [&](unsigned a, unsigned b, double meff, const char* kind) {
+    forEachPairType(particleHandler, speciesHandler, wallHandler, [&](unsigned a, unsigned b, double meff, const char* kind) {
         const BaseSpecies* s = speciesHandler.getMixedObject(a, b);
         const double w0sq = std::max(s->getStiffness(), 3.5 * s->getSlidingStiffness()) / meff;
         if (!(w0sq > 0)) return;
@@ -149,30 +160,16 @@ double DPMBase::getStabilityLimit(std::string* which) const {
                 *which = fmt::format("{} of species {} and {} (k = {} N/m, m_eff = {:.4g} kg)", kind, a, b,
                                      s->getStiffness(), meff);
         }
-    };
-    for (unsigned a = 0; a < ns; ++a) {
-        if (!std::isfinite(mMin[a])) continue;
-        for (unsigned b = a; b < ns; ++b)
-            if (std::isfinite(mMin[b])) consider(a, b, 1.0 / (1.0 / mMin[a] + 1.0 / mMin[b]), "particle pair");
-        for (const BaseWall* w : wallHandler) consider(a, w->getSpeciesIndex(), mMin[a], "wall contact");
-    }
+    });
     return best;
 }
 
 double DPMBase::getSmallestCollisionTime() const {
-    const auto& P = particleHandler;
-    const unsigned ns = speciesHandler.getNumberOfObjects();
-    std::vector<double> mMin(ns, std::numeric_limits<double>::infinity());
-    for (std::size_t k = 0; k < P.getNumberOfObjects(); ++k)
-        if (!P.fixed[k]) mMin[P.species[k]] = std::min(mMin[P.species[k]], P.m[k]);
     double best = std::numeric_limits<double>::infinity();
-    for (unsigned a = 0; a < ns; ++a)
-        for (unsigned b = a; b < ns; ++b)
-            if (std::isfinite(mMin[a]) && std::isfinite(mMin[b])) {
-                const BaseSpecies* s = speciesHandler.getMixedObject(a, b);
-                if (s->getStiffness() > 0)
-                    best = std::min(best, s->getCollisionTime(1.0 / (1.0 / mMin[a] + 1.0 / mMin[b])));
-            }
+    forEachPairType(particleHandler, speciesHandler, wallHandler, [&](unsigned a, unsigned b, double meff, const char*) {
+        const BaseSpecies* s = speciesHandler.getMixedObject(a, b);
+        if (s->getStiffness() > 0) best = std::min(best, s->getCollisionTime(meff));
+    });
     return best;
 }
 

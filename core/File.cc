@@ -44,6 +44,13 @@ void File::openIfNeeded() {
     if (!fp_) fail("cannot write output file {}: {}", tmp_, std::strerror(errno));
 }
 
+void File::closeAndRename() {
+    if (std::fclose(fp_) != 0) fail("cannot close output file {}: {}", tmp_, std::strerror(errno));
+    fp_ = nullptr;
+    std::filesystem::rename(tmp_, finalName());
+    tmp_.clear();
+}
+
 void File::flushBuffer() {
     if (buf_.empty()) return;
     openIfNeeded();
@@ -69,10 +76,7 @@ void File::endFrame(std::uint64_t step) {
     // a numbered file is complete now: write it under its temporary name, then rename
     flushBuffer();
     openIfNeeded();
-    if (std::fclose(fp_) != 0) fail("cannot close output file {}: {}", tmp_, std::strerror(errno));
-    fp_ = nullptr;
-    std::filesystem::rename(tmp_, finalName());
-    tmp_.clear();
+    closeAndRename();
     ++counter_;
 }
 
@@ -106,10 +110,7 @@ void File::commit() {
     if (!written_ && buf_.empty() && !fp_) return;
     flushBuffer();
     openIfNeeded();
-    if (std::fclose(fp_) != 0) fail("cannot close output file {}: {}", tmp_, std::strerror(errno));
-    fp_ = nullptr;
-    std::filesystem::rename(tmp_, finalName());
-    tmp_.clear();
+    closeAndRename();
 }
 
 void File::abort() {

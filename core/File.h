@@ -66,6 +66,7 @@ public:
 private:
     void openIfNeeded();
     void flushBuffer();
+    void closeAndRename();
     FileType type_ = FileType::ONE_FILE;
     unsigned saveCount_ = 20;
     unsigned counter_ = 0;

@@ -116,13 +116,16 @@ void VtkWriter::write(const DPMBase& sim, unsigned counter) {
         footer(b);
         writeFileAtomically(fileName(base_, "Particle", counter), std::string(b.data(), b.size()));
     }
-    {   // walls: each plane clipped to the domain box
+    {   // walls: each plane clipped to the domain box, widened by 5 % so that walls on its faces (or moved slightly
+        // outside) still show
+        const Vec3D margin = (sim.getMax() - sim.getMin()) * 0.05;
+        const Vec3D lo = sim.getMin() - margin, hi = sim.getMax() + margin;
         std::vector<Vec3D> x;
         std::vector<std::vector<std::size_t>> polys;
         std::vector<double> index, force;
         for (const BaseWall* wall : sim.wallHandler) {
             const Plane pl = wall->getPlane();
-            auto corners = clipPlaneToBox(pl.normal, pl.point, sim.getMin(), sim.getMax());
+            auto corners = clipPlaneToBox(pl.normal, pl.point, lo, hi);
             if (corners.empty()) continue;
             std::vector<std::size_t> poly;
             for (const auto& c : corners) {

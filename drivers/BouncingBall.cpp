@@ -3,11 +3,10 @@
 /// Tutorial driver in the style of MercuryDPM's Tutorial 4: a grain dropped on the base bounces with restitution e.
 /// It prints the apex height after every bounce; with e = 0.9 each apex is e^2 = 0.81 of the previous one.
 ///   ./BouncingBall --restitution 0.9 --out /tmp
+#include "DriverCommon.h"
 #include "core/DPMBase.h"
-#include "core/Error.h"
 #include "walls/InfiniteWall.h"
 
-#include <boost/program_options.hpp>
 #include <fmt/format.h>
 #include <iostream>
 
@@ -55,33 +54,27 @@ private:
 };
 
 int main(int argc, char** argv) {
-    namespace po = boost::program_options;
-    BouncingBall problem;
-    std::string out = ".";
-    po::options_description opts("BouncingBall: a grain bouncing on the base (MercuryDPM Tutorial 4 style)");
-    opts.add_options()("help", "show this help")(
-        "restitution", po::value(&problem.restitution)->default_value(0.9), "restitution coefficient e, in (0, 1]")(
-        "time-max", po::value<double>()->default_value(1.0), "simulated time [s]")(
-        "out", po::value(&out)->default_value("."), "output directory");
-    try {
+    return driver::run([&] {
+        namespace po = driver::po;
+        BouncingBall problem;
+        std::string out;
+        double timeMax = 1.0;
+        po::options_description opts("BouncingBall: a grain bouncing on the base (MercuryDPM Tutorial 4 style)");
+        opts.add_options()("restitution", po::value(&problem.restitution)->default_value(0.9),
+                           "restitution coefficient e, in (0, 1]")(
+            "time-max", po::value(&timeMax)->default_value(timeMax), "simulated time [s]")(
+            "out", po::value(&out)->default_value("."), "output directory");
         po::variables_map vm;
-        po::store(po::parse_command_line(argc, argv, opts), vm);
-        po::notify(vm);
-        if (vm.count("help")) {
-            std::cout << opts << '\n';
-            return 0;
-        }
+        if (!driver::parseOptions(argc, argv, opts, vm)) return 0;
+        driver::makeOutputDirectory(out);
         problem.setName(out + "/BouncingBall");
         problem.setGravity(Vec3D(0, 0, -9.81));
         problem.setMin(-0.01, -0.01, 0);
         problem.setMax(0.01, 0.01, 0.12);
         problem.setTimeStep(problem.collisionTime / 50);
-        problem.setTimeMax(vm["time-max"].as<double>());
+        problem.setTimeMax(timeMax);
         problem.setSaveCount(500);
         problem.solve();
-    } catch (const std::exception& e) {
-        std::cerr << "error: " << e.what() << '\n';
-        return 2;
-    }
-    return 0;
+        return 0;
+    });
 }

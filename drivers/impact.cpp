@@ -31,7 +31,7 @@ public:
         bool wallMassGiven = false, stiffnessGiven = false;
         double restWindow = 5e-3;     ///< window of the bed at rest for W* [s]
         double placementGap = 1e-4;   ///< gap between projectile and the highest grain beneath it at placement [m]
-        double afterPeak = 0.04;      ///< run this long after the peak of F_base [s]
+        double afterPeak = 0.02;      ///< run this long after the peak of F_base [s]: shows the drop and the return
         bool flight = false;          ///< simulate the free fall from h0
         unsigned fstatEvery = 100;    ///< steps between .fstat frames of the wall contacts
     } p;

@@ -32,3 +32,28 @@ cli_error(release_mass "--wall-mass 0 kg is out of range; allowed: \\[0.001, 100
           $<TARGET_FILE:release> --wall-mass 0 --out ${T}/release_mass)
 cli_error(bench_threads "--threads 0"
           $<TARGET_FILE:bench> --threads 0 --bed ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
+
+# A fill killed after a checkpoint and resumed ends bit-identical to an uninterrupted one.
+add_test(NAME fill_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fill_resume.sh $<TARGET_FILE:fill> ${T}/fill_resume)
+
+# The study's regression from the shipped bed (data/): pinned reference impact, log vs .fstat, analytic vs simulated
+# flight, weight on the walls. One ctest per case so that they run in parallel.
+add_executable(reference_tests main.cpp test_reference.cpp)
+target_link_libraries(reference_tests PRIVATE dpm dpm_analysis doctest::doctest)
+target_include_directories(reference_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(reference_tests PRIVATE DPM_SOURCE_DATA="${PROJECT_SOURCE_DIR}/data"
+                           DPM_IMPACT_PROGRAM="$<TARGET_FILE:impact>")
+add_dependencies(reference_tests impact)
+add_test(NAME reference_impact COMMAND reference_tests -tc=reference*)
+add_test(NAME reference_flight COMMAND reference_tests -tc=starting*)
+add_test(NAME reference_weight COMMAND reference_tests -tc=with*)
+set_tests_properties(reference_impact reference_flight reference_weight PROPERTIES LABELS regression)
+
+# Long (opt-in): the shipped beds in data/ are still what the drivers produce.
+add_test(NAME regenerate_data COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_data.sh ${PROJECT_BINARY_DIR}
+         ${T}/regenerate_data)
+set_tests_properties(regenerate_data PROPERTIES LABELS long TIMEOUT 14400)
+
+# Opt-in: the ParaView output opens and renders in a real client.
+add_test(NAME paraview_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview_test.sh $<TARGET_FILE:impact> ${T}/paraview)
+set_tests_properties(paraview_render PROPERTIES LABELS paraview)

@@ -40,18 +40,18 @@ double MovableWall::acceleration(double F) const {
     return F > friction ? (F - friction) / mass_ : 0.0; // at rest: it breaks loose only above the static threshold
 }
 
+void MovableWall::halfKick(double dt, double F) {
+    // friction cannot drive the wall inward: a velocity that would turn negative stops it
+    const double v = velocity_.X + 0.5 * dt * acceleration(F);
+    sliding_ = v > 0;
+    velocity_ = Vec3D(sliding_ ? v : 0.0, 0, 0);
+}
+
 void MovableWall::integrateBeforeForceComputation(double, double dt) {
     if (!released_) return;
-    // first half-kick with the push of the last force pass, then drift; friction cannot drive it inward
-    double v = velocity_.X + 0.5 * dt * acceleration(lastPush_ = push());
-    if (v <= 0) {
-        v = 0;
-        sliding_ = false;
-    } else {
-        sliding_ = true;
-    }
-    velocity_ = Vec3D(v, 0, 0);
-    lastDx_ = v * dt;
+    // first half-kick with the push of the last force pass, then drift
+    halfKick(dt, lastPush_ = push());
+    lastDx_ = velocity_.X * dt;
     position_.X += lastDx_;
 }
 
@@ -61,14 +61,7 @@ void MovableWall::integrateAfterForceComputation(double, double dt) {
     // energy bookkeeping of this step: trapezoidal work of the push over the drift, friction over the same path
     work_ += 0.5 * (lastPush_ + F) * lastDx_;
     frictionLoss_ += getFrictionForce() * lastDx_;
-    double v = velocity_.X + 0.5 * dt * acceleration(F);
-    if (v <= 0) {
-        v = 0;
-        sliding_ = false;
-    } else {
-        sliding_ = true;
-    }
-    velocity_ = Vec3D(v, 0, 0);
+    halfKick(dt, F);
 }
 
 std::string MovableWall::writeExtra() const {

@@ -54,6 +54,7 @@ private:
     /// Acceleration for the push F at the current velocity, with the stick-slip rule.
     double acceleration(double push) const;
     double push() const { return force_.X + external_; }
+    void halfKick(double dt, double push);
     double gravity() const;
 
     bool released_ = false, sliding_ = false;

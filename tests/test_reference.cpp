@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: MIT
+// The study's regression: the reference impact (M_w = 3.4914 kg, v0 = 10 m/s) from the shipped bed, pinned at the
+// values this code produces (the run is deterministic), each printed beside the paper's; the per-step F_base log
+// against the .fstat; the analytic free flight against a simulated one; the bed's weight on the walls at rest.
+#include "analysis/Readers.h"
+#include "core/DPMBase.h"
+#include "drivers/ImpactScene.h"
+
+#include <doctest/doctest.h>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/format.h>
+
+using namespace dpm;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string data = DPM_SOURCE_DATA;
+const std::string impactProgram = DPM_IMPACT_PROGRAM;
+
+/// Runs the impact driver with extra arguments into a fresh directory; returns the directory.
+std::string runImpact(const std::string& name, const std::string& args) {
+    const std::string dir = fs::temp_directory_path() / ("dpm-reference-" + std::to_string(::getpid()) + "-" + name);
+    fs::remove_all(dir);
+    const std::string cmd = fmt::format("{} --out {} {} > {}.stdout 2>&1", impactProgram, dir, args, dir);
+    INFO(cmd);
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    return dir;
+}
+} // namespace
+
+TEST_CASE("reference impact: F_base^max, its time and W* are pinned; the log equals the .fstat") {
+    const std::string dir = runImpact("reference", "");
+    const auto s = analysis::readJson(dir + "/summary.json");
+    const double W = s.number("W_star_N"), F = s.number("F_max_N"), t = s.number("t_peak_s");
+    MESSAGE(fmt::format("W* = {:.4f} N (paper ~5 N: ratio {:.2f}); F_base^max = {:.3f} N (paper ~60 N: ratio {:.2f}); "
+                        "t_peak = {:.4f} ms after contact; v_impact = {:.4f} m/s",
+                        W, W / 5, F, F / 60, 1e3 * t, s.number("v_impact_mps")));
+    // Pinned values of the default x86-64 Release build from data/released-3.4914.restart. The run is deterministic
+    // (fixed-point force sums), so the tolerance only allows for last-digit differences of libm in the set-up:
+    // 1e-9 relative on forces, half a time step on the peak time. A build with -march=native (FMA) differs by
+    // rounding, which the granular dynamics amplifies to a few per cent: these pins are for the default build.
+    CHECK(W == doctest::Approx(PINNED_W_STAR).epsilon(1e-9));
+    CHECK(F == doctest::Approx(PINNED_F_MAX).epsilon(1e-9));
+    CHECK(std::abs(t - PINNED_T_PEAK) < 0.55e-6);
+
+    // F_base from the per-step log equals F_base reduced from the .fstat (wall contacts) at every saved step
+    const auto log = analysis::readTable(dir + "/impact.log");
+    const auto time = log.get("time"), fbase = log.get("F_base");
+    const auto frames = analysis::readFstatFile(dir + "/impact.fstat");
+    REQUIRE(frames.size() > 10);
+    const double t0 = frames.front().time; // the .fstat carries the simulation clock, the log the run's own
+    std::size_t row = 0, matched = 0;
+    double worst = 0;
+    for (const auto& f : frames) {
+        while (row < time.size() && time[row] + t0 < f.time - 1e-10) ++row;
+        if (row == time.size()) break;
+        const double fromFstat = analysis::wallNormalForce(f, scene::BASE);
+        worst = std::max(worst, std::abs(fromFstat - fbase[row]) / std::max(1.0, std::abs(fbase[row])));
+        ++matched;
+    }
+    MESSAGE(fmt::format("{} frames compared, largest relative difference {:.2g}", matched, worst));
+    CHECK(matched + 1 >= frames.size());
+    // both are the same pass's forces; the .fstat prints 10 significant digits per contact and the log 9 per sum
+    CHECK(worst < 1e-7);
+}
+
+TEST_CASE("starting the projectile at h0 gives the same peak as the analytic start, within the chaotic spread") {
+    // The grain dynamics is chaotic: a shift of the projectile's start by a fraction of a grain changes the peak.
+    // We measure the spread over analytic starts at several placement gaps (0.1, 0.5, 1, 2 mm: all give the same
+    // impact speed) and require the simulated flight from h0 to lie within that spread widened by half of it.
+    std::vector<double> peaks;
+    for (const char* gap : {"1e-4", "5e-4", "1e-3", "2e-3"}) {
+        const std::string dir = runImpact(std::string("gap") + gap, fmt::format("--placement-gap {} --after-peak 0.002", gap));
+        peaks.push_back(analysis::readJson(dir + "/summary.json").number("F_max_N"));
+    }
+    const std::string flightDir = runImpact("flight", "--flight --after-peak 0.002");
+    const auto flight = analysis::readJson(flightDir + "/summary.json");
+    const double lo = *std::min_element(peaks.begin(), peaks.end()), hi = *std::max_element(peaks.begin(), peaks.end());
+    const double spread = hi - lo;
+    MESSAGE(fmt::format("analytic starts: F_max {} N (spread {:.3f} N = {:.2f} %); simulated flight: {:.3f} N; "
+                        "impact speed analytic {:.5f} m/s, flight {:.5f} m/s",
+                        fmt::join(peaks, ", "), spread, 100 * spread / lo, flight.number("F_max_N"),
+                        flight.number("v_impact_analytic_mps"), flight.number("v_impact_mps")));
+    CHECK(flight.number("F_max_N") >= lo - 0.5 * spread - 0.01 * lo);
+    CHECK(flight.number("F_max_N") <= hi + 0.5 * spread + 0.01 * hi);
+    // the flight itself: the impact speed matches free fall (air-free, gravity only) to 1e-4 relative
+    CHECK(flight.number("v_impact_mps") == doctest::Approx(flight.number("v_impact_analytic_mps")).epsilon(1e-4));
+}
+
+TEST_CASE("with all walls fixed and no projectile, the base and side walls carry the grains' weight within 0.1 %") {
+    // The shipped fill (all five walls fixed), 5 ms at rest; the walls' vertical load averaged over the window (the
+    // grains push the base down and drag the side walls down by friction). 0.1 % of the weight is 9 mN, a mean
+    // acceleration of the bed of 0.01 m/s^2: a bed at rest is well inside it.
+    struct Rest : Mercury3D {
+        double base = 0, sides = 0;
+        long n = 0;
+        void actionsAfterTimeStep() override {
+            base -= wallHandler.getObject(scene::BASE)->getForce().Z;
+            for (unsigned w = 1; w < wallHandler.getNumberOfObjects(); ++w) sides -= wallHandler.getObject(w)->getForce().Z;
+            ++n;
+        }
+    } s;
+    s.readRestartFile(data + "/fill.restart");
+    s.setName((fs::temp_directory_path() / ("dpm-weight-" + std::to_string(::getpid()))).string());
+    for (File* f : {&s.dataFile, &s.fStatFile, &s.eneFile, &s.restartFile}) f->setFileType(FileType::NO_FILE);
+    s.setTimeMax(s.getTime() + 5e-3);
+    s.solve();
+    const double base = s.base / s.n, sides = s.sides / s.n;
+    const double weight = s.particleHandler.getMass() * 9.8;
+    MESSAGE(fmt::format("weight {:.5f} N; base {:.5f} N ({:.2f} %), side walls {:.5f} N ({:.2f} %); sum {:.5f} N",
+                        weight, base, 100 * base / weight, sides, 100 * sides / weight, base + sides));
+    CHECK((base + sides) == doctest::Approx(weight).epsilon(1e-3));
+}
