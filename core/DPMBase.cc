@@ -487,8 +487,9 @@ void DPMBase::printTime() const {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const double done = static_cast<double>(step_ - startStep_);
     const double rate = wall > 0 ? done * particleHandler.getNumberOfObjects() / wall : 0;
-    const double frac = timeMax_ > 0 ? time_ / timeMax_ : 0;
-    const double remainingSteps = timeMax_ > time_ ? (timeMax_ - time_) / dt_ : 0;
+    const double target = getTargetTime();
+    const double frac = target > 0 ? time_ / target : 0;
+    const double remainingSteps = target > time_ ? (target - time_) / dt_ : 0;
     const double eta = done > 0 ? remainingSteps * wall / done : 0;
     std::cout << fmt::format("t = {:.6f} s ({:5.1f} %)  {:.3g} particle-steps/s  Ekin = {:.4g} J  ETA {:.0f} s\n",
                              time_, 100 * frac, rate, getKineticEnergy(), eta)

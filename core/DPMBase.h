@@ -155,6 +155,9 @@ protected:
     virtual bool continueSolve() const { return true; }
     /// Progress line (called at most every setProgressInterval seconds).
     virtual void printTime() const;
+    /// The simulated time the run is expected to end at, for the progress line's percentage and ETA (default
+    /// timeMax; drivers that stop on a criterion give their estimate).
+    virtual double getTargetTime() const { return timeMax_; }
     /// Driver state for the restart file: one line of "key value" pairs written after the standard sections.
     virtual std::string writeUserRestartData() const { return {}; }
     virtual void readUserRestartData(const std::string& /*line*/) {}

@@ -6,9 +6,10 @@
 ///
 /// The grains are placed at random, without overlap, in a column over the box footprint from the base up to the
 /// height at which they fill a set solid fraction of it (--column-fraction, default 0.25); then they fall and settle
-/// with all five walls fixed. The bed counts as settled when its kinetic energy (translation + rotation), checked
-/// every --check-every steps, is below --settle-tolerance x M g d (M the grains' mass, d their mean diameter) after
-/// having been above it. A checkpoint (fill.restart) is written every --checkpoint-every seconds of simulated time;
+/// with all five walls fixed. The bed counts as settled when its translational kinetic energy, checked every
+/// --check-every steps, has been below --settle-tolerance x M g d (M the grains' mass, d their mean diameter) at three
+/// checks in a row, after having been above it. Rotation is left out: without torsional friction a grain spinning
+/// about its contact normal keeps its spin for ever, and such spins exert no force. A checkpoint (fill.restart) is written every --checkpoint-every seconds of simulated time;
 /// --resume continues from it after a kill, with the same result as an uninterrupted run.
 ///   fill --out data-new --seed 1
 #include "DriverCommon.h"
@@ -97,9 +98,12 @@ public:
     /// Settling criterion, checked every checkEvery steps.
     void actionsAfterTimeStep() override {
         if ((getNumberOfTimeSteps() + 1) % p.checkEvery != 0) return;
-        const double e = getKineticEnergy() + getRotationalEnergy();
-        if (e > threshold()) moving_ = true;
-        else if (moving_) settled_ = true;
+        if (getKineticEnergy() > threshold()) {
+            moving_ = true;
+            quietChecks_ = 0;
+        } else if (moving_ && ++quietChecks_ >= 3) {
+            settled_ = true;
+        }
     }
     bool continueSolve() const override { return !settled_; }
     bool isSettled() const { return settled_; }
@@ -116,20 +120,21 @@ public:
 
     void printTime() const override {
         DPMBase::printTime();
-        std::cout << fmt::format("    E_kin / settling threshold = {:.3g}{}\n",
-                                 (getKineticEnergy() + getRotationalEnergy()) / threshold(), moving_ ? "" : " (falling)");
+        std::cout << fmt::format("    E_kin / settling threshold = {:.3g}{} (rotational {:.3g} J)\n",
+                                 getKineticEnergy() / threshold(), moving_ ? "" : " (falling)", getRotationalEnergy());
     }
 
 protected:
     std::string writeUserRestartData() const override {
-        return fmt::format("phase fill moving {} settled {} columnHeight {}", int(moving_), int(settled_),
-                           columnHeight_);
+        return fmt::format("phase fill moving {} settled {} quietChecks {} columnHeight {}", int(moving_), int(settled_),
+                           quietChecks_, exact(columnHeight_));
     }
     void readUserRestartData(const std::string& line) override {
         KeyValueLine l(tokenize(line), "fill restart data");
         if (!l.has("phase")) return; // a restart of another program: start the settling checks afresh
         moving_ = l.getInt("moving") != 0;
         settled_ = l.getInt("settled") != 0;
+        quietChecks_ = static_cast<unsigned>(l.getInt("quietChecks"));
         columnHeight_ = l.getDouble("columnHeight");
     }
 
@@ -137,6 +142,7 @@ private:
     LinearViscoelasticSlidingFrictionSpecies* grain_ = nullptr;
     double columnHeight_ = 0;
     bool moving_ = false, settled_ = false;
+    unsigned quietChecks_ = 0;
 };
 
 int main(int argc, char** argv) {
@@ -167,7 +173,7 @@ int main(int argc, char** argv) {
             "column-fraction", po::value(&p.columnFraction)->default_value(p.columnFraction),
             "solid fraction of the random starting column")(
             "settle-tolerance", po::value(&p.settleTolerance)->default_value(p.settleTolerance),
-            "settled when E_kin < tolerance x M g d")(
+            "settled when the translational E_kin < tolerance x M g d at 3 checks in a row")(
             "check-every", po::value(&p.checkEvery)->default_value(p.checkEvery), "steps between settling checks")(
             "t-max", po::value(&tMax)->default_value(tMax), "give up after this simulated time [s]")(
             "checkpoint-every", po::value(&checkpointEvery)->default_value(checkpointEvery),

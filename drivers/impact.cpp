@@ -154,6 +154,12 @@ public:
         if (contact_ && t - peakTime_ >= p.afterPeak) done_ = true;
     }
     bool continueSolve() const override { return !done_; }
+    /// End estimate: the peak comes ~1-2 ms after contact, at ~h/v after placement.
+    double getTargetTime() const override {
+        if (contact_) return start_ + std::max(peakTime_, contactTime_ + 2e-3) + p.afterPeak;
+        const double flight = p.flight ? (p.releaseHeight - 0.1) / std::max(p.v0, 1.0) : 0;
+        return start_ + p.restWindow + flight + 2e-3 + p.afterPeak;
+    }
 
     // results
     double wStar() const { return wStar_; }

@@ -4,7 +4,7 @@
 /// ... the wall moves until the mechanical equilibrium between the granular material and the container is reached."
 ///
 /// From the fill's restart file (or an "x y z r" bed), the wall at x = X0 gets mass --wall-mass and base friction
-/// mu* = eta M_w; the run ends once the wall is at rest (not sliding) and the grains' kinetic energy is below
+/// mu* = eta M_w; the run ends once the wall is at rest (not sliding) and the grains' translational kinetic energy is below
 /// --settle-tolerance x M g d, checked every --check-every steps and no earlier than --min-time after the release.
 /// Writes release.restart (the bed the impacts start from), release-wall.log (t, x_wall, v_wall, push) and release.json.
 ///   release --from data/fill.restart --wall-mass 0.3491 --out released-0.3491
@@ -51,8 +51,8 @@ public:
         }
         maxDx_ = std::max(maxDx_, wall_->getX() - x0_);
         if (n % checkEvery != 0) return;
-        const double e = getKineticEnergy() + getRotationalEnergy();
-        atRest_ = getTime() - releaseTime_ >= minTime && !wall_->isSliding() && e < threshold();
+        // translational kinetic energy: spins about a contact normal never decay without torsional friction
+        atRest_ = getTime() - releaseTime_ >= minTime && !wall_->isSliding() && getKineticEnergy() < threshold();
     }
     bool continueSolve() const override { return !atRest_; }
     double threshold() const {

@@ -7,6 +7,7 @@
 #include "drivers/ImpactScene.h"
 
 #include <doctest/doctest.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -16,6 +17,10 @@ using namespace dpm;
 namespace fs = std::filesystem;
 
 namespace {
+// The reference case's values as this code produces them from data/released-3.4914.restart (see below).
+constexpr double PINNED_W_STAR = 0;
+constexpr double PINNED_F_MAX = 0;
+constexpr double PINNED_T_PEAK = 0;
 const std::string data = DPM_SOURCE_DATA;
 const std::string impactProgram = DPM_IMPACT_PROGRAM;
 
