@@ -16,6 +16,7 @@ option(DPM_NATIVE "Optimise for this machine (-march=native); for benchmarks onl
 find_package(fmt REQUIRED)
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(DPM_NATIVE)
@@ -38,7 +39,7 @@ add_library(dpm
   walls/MovableWall.cc
 )
 target_include_directories(dpm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dpm PUBLIC fmt::fmt)
+target_link_libraries(dpm PUBLIC fmt::fmt OpenMP::OpenMP_CXX)
 
 # ---- analysis: readers and reducers of the output files ----
 add_library(dpm_analysis

@@ -74,8 +74,9 @@ inline void pairContact(const Kernel& k, std::uint32_t i, std::uint32_t j, Vec3D
     const Vec3D vrel = uI - uJ;
     const Vec3D vc = k.v[i] - k.v[j];
     // contact law
-    const double meff = reducedMass(k.invM[i], k.invM[j]);
     const ContactParameters& p = k.table[k.sp[i] * k.nsp + k.sp[j]];
+    // the reduced mass enters only the REDUCED_MASS damping (gamma = gamma_0 + gamma_m m_eff with gamma_m = 0 else)
+    const double meff = (p.gammaPerMass != 0 || p.gammatPerMass != 0) ? reducedMass(k.invM[i], k.invM[j]) : 0.0;
     const ContactForce c = linearSpringDashpot<true>(p, overlap, n, vrel, vc, invd, meff, k.dt, xi);
     // action and reaction
     const Vec3D F = c.fn * n + c.ft;
@@ -89,6 +90,13 @@ inline void pairContact(const Kernel& k, std::uint32_t i, std::uint32_t j, Vec3D
     if constexpr (Record) rec->push_back({k.id[i], k.id[j], c.fn, c.ft, xi});
 }
 } // namespace
+
+#ifdef _OPENMP
+#include <omp.h>
+inline int threadIndex() { return omp_get_thread_num(); }
+#else
+inline int threadIndex() { return 0; }
+#endif
 
 // ------------------------------------------------------------------------------------------------------------------
 DPMBase::DPMBase() : particleHandler(this), wallHandler(this), interactionHandler(this) {
@@ -120,6 +128,16 @@ void DPMBase::setTimeStep(double dt) {
 void DPMBase::setTimeMax(double t) {
     if (!(t >= 0) || !std::isfinite(t)) fail("timeMax {} s is invalid; it must be >= 0", t);
     timeMax_ = t;
+}
+
+void DPMBase::setNumberOfOMPThreads(int n) {
+#ifdef _OPENMP
+    const int limit = 256;
+#else
+    const int limit = 1;
+#endif
+    if (n < 1 || n > limit) fail("number of threads {} is out of range; allowed: [1, {}]", n, limit);
+    threads_ = n;
 }
 
 void DPMBase::setSaveCount(unsigned n) {
@@ -317,7 +335,10 @@ void DPMBase::integrateBeforeForceComputation() {
     const std::size_t n = P.getNumberOfObjects();
     const double h = 0.5 * dt_;
     double maxSq = 0;
-    bool finite = true;
+    int finite = 1;
+    const std::size_t nSmall = neighbours_.nSmall;
+#pragma omp parallel for schedule(static) num_threads(std::max(1, threads_)) if (threads_ > 1) \
+    reduction(max : maxSq) reduction(& : finite)
     for (std::size_t k = 0; k < n; ++k) {
         // half-kick, drift
         P.v[k] += P.f[k] * (P.invM[k] * h);
@@ -325,7 +346,7 @@ void DPMBase::integrateBeforeForceComputation() {
         P.w[k] += P.t[k] * (P.invI[k] * h);
         const double d2 = (P.x[k] - P.xRef[k]).getLengthSquared();
         finite &= d2 < std::numeric_limits<double>::max();
-        if (k < neighbours_.nSmall) maxSq = std::max(maxSq, d2);
+        if (k < nSmall) maxSq = std::max(maxSq, d2);
     }
     maxDispSq_ = maxSq;
     if (!finite) {
@@ -342,6 +363,7 @@ void DPMBase::integrateAfterForceComputation() {
     auto& P = particleHandler;
     const std::size_t n = P.getNumberOfObjects();
     const double h = 0.5 * dt_;
+#pragma omp parallel for schedule(static) num_threads(std::max(1, threads_)) if (threads_ > 1)
     for (std::size_t k = 0; k < n; ++k) {
         P.v[k] += P.f[k] * (P.invM[k] * h);
         P.w[k] += P.t[k] * (P.invI[k] * h);
@@ -361,87 +383,134 @@ void DPMBase::computeAllForces(bool record) {
     if (neighbours_.update(P, wallPtrs_, maxDispSq_)) maxDispSq_ = 0;
     auto t1 = clock::now();
 
-    Kernel k{P.x.data(), P.v.data(), P.w.data(), P.r.data(), P.invM.data(), P.species.data(), P.id.data(),
-             P.fAcc.data(), P.tAcc.data(), table_.data(), nSpecies_, dt_, invqF_, invqT_};
-    DissipationTally d;
+    // Threads split the grain rows, the large-particle pairs and each wall's candidates. Thread 0 accumulates into the
+    // particle arrays, thread t > 0 into its own buffers; the integer sums are then added up, so the result is the
+    // same bits for any number of threads.
+    const int T = std::max(1, threads_);
+    const std::size_t n = P.getNumberOfObjects();
+    const std::size_t nw = wallPtrs_.size();
+    if (threadF_.size() != static_cast<std::size_t>(T) || (T > 1 && threadF_[1].size() != n)) {
+        threadF_.assign(T, {});
+        threadT_.assign(T, {});
+        for (int t = 1; t < T; ++t) {
+            threadF_[t].assign(n, FixedVec{0, 0, 0});
+            threadT_[t].assign(n, FixedVec{0, 0, 0});
+        }
+        threadRecords_.assign(T, {});
+    }
+    threadDiss_.assign(T, DissipationTally{});
+    wallAcc_.assign(static_cast<std::size_t>(T) * nw, WallAccumulator{});
     if (record) records_.clear();
     auto& L = neighbours_;
-    // particle pairs: grains from the half list, then the large-particle pairs
-    auto pairs = [&](auto recordTag) {
-        constexpr bool R = decltype(recordTag)::value;
-        std::vector<PairRecord>* rec = R ? &records_ : nullptr;
-        for (std::uint32_t i = 0; i < L.nSmall; ++i) {
-            FixedVec fi{0, 0, 0}, ti{0, 0, 0};
-            for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q)
-                pairContact<R>(k, i, L.partner[q], L.spring[q], fi, ti, d, rec);
-            for (int c = 0; c < 3; ++c) {
-                P.fAcc[i][c] += fi[c];
-                P.tAcc[i][c] += ti[c];
+    std::chrono::steady_clock::time_point t2, t3;
+#pragma omp parallel num_threads(T) if (T > 1)
+    {
+        const int t = threadIndex();
+        Kernel k{P.x.data(), P.v.data(), P.w.data(), P.r.data(), P.invM.data(), P.species.data(), P.id.data(),
+                 t == 0 ? P.fAcc.data() : threadF_[t].data(), t == 0 ? P.tAcc.data() : threadT_[t].data(),
+                 table_.data(), nSpecies_, dt_, invqF_, invqT_};
+        DissipationTally& d = threadDiss_[t];
+        std::vector<PairRecord>* rec = record ? (t == 0 ? &records_ : &threadRecords_[t]) : nullptr;
+        if (rec && t > 0) rec->clear();
+        // particle pairs: grains from the half list, then the large-particle pairs
+        auto pairs = [&](auto recordTag) {
+            constexpr bool R = decltype(recordTag)::value;
+#pragma omp for schedule(static) nowait
+            for (std::uint32_t i = 0; i < L.nSmall; ++i) {
+                FixedVec fi{0, 0, 0}, ti{0, 0, 0};
+                for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q)
+                    pairContact<R>(k, i, L.partner[q], L.spring[q], fi, ti, d, rec);
+                for (int c = 0; c < 3; ++c) {
+                    k.fAcc[i][c] += fi[c];
+                    k.tAcc[i][c] += ti[c];
+                }
             }
-        }
-        for (auto& b : L.bigPairs) {
-            FixedVec fi{0, 0, 0}, ti{0, 0, 0};
-            pairContact<R>(k, b.i, b.j, b.spring, fi, ti, d, rec);
-            for (int c = 0; c < 3; ++c) {
-                P.fAcc[b.i][c] += fi[c];
-                P.tAcc[b.i][c] += ti[c];
+#pragma omp for schedule(static) nowait
+            for (std::size_t q = 0; q < L.bigPairs.size(); ++q) {
+                auto& b = L.bigPairs[q];
+                FixedVec fi{0, 0, 0}, ti{0, 0, 0};
+                pairContact<R>(k, b.i, b.j, b.spring, fi, ti, d, rec);
+                for (int c = 0; c < 3; ++c) {
+                    k.fAcc[b.i][c] += fi[c];
+                    k.tAcc[b.i][c] += ti[c];
+                }
             }
-        }
-    };
-    if (record) pairs(std::true_type{});
-    else pairs(std::false_type{});
-    auto t2 = clock::now();
+        };
+        if (record) pairs(std::true_type{});
+        else pairs(std::false_type{});
+        if (t == 0) t2 = clock::now();
 
-    // walls: each candidate against the wall's plane
-    for (BaseWall* w : wallPtrs_) {
-        const Plane pl = w->getPlane();
-        const Vec3D n = -pl.normal; // from the wall into the grain
-        auto& l = w->list;
-        FixedVec fw{0, 0, 0}, tw{0, 0, 0};
-        std::int64_t fnSum = 0, fnComp = 0;
-        unsigned contacts = 0;
-        for (std::size_t q = 0; q < l.slot.size(); ++q) {
-            const std::uint32_t j = l.slot[q];
-            const double overlap = P.r[j] - Vec3D::dot(pl.point - P.x[j], pl.normal);
-            if (overlap <= 0) {
-                l.spring[q] = Vec3D{};
-                l.fn[q] = 0;
-                l.ft[q] = Vec3D{};
-                continue;
+        // walls: each candidate against the wall's plane
+        for (std::size_t wi = 0; wi < nw; ++wi) {
+            BaseWall* w = wallPtrs_[wi];
+            const Plane pl = w->getPlane();
+            const Vec3D nrm = -pl.normal; // from the wall into the grain
+            auto& l = w->list;
+            WallAccumulator& a = wallAcc_[static_cast<std::size_t>(t) * nw + wi];
+#pragma omp for schedule(static) nowait
+            for (std::size_t q = 0; q < l.slot.size(); ++q) {
+                const std::uint32_t j = l.slot[q];
+                const double overlap = P.r[j] - Vec3D::dot(pl.point - P.x[j], pl.normal);
+                if (overlap <= 0) {
+                    l.spring[q] = Vec3D{};
+                    l.fn[q] = 0;
+                    l.ft[q] = Vec3D{};
+                    continue;
+                }
+                ++a.contacts;
+                const Vec3D arm = pl.normal * (P.r[j] - 0.5 * overlap);
+                const Vec3D vrel = P.v[j] + Vec3D::cross(P.w[j], arm) - pl.velocity;
+                const ContactParameters& p = table_[P.species[j] * nSpecies_ + w->getSpeciesIndex()];
+                const ContactForce c =
+                    linearSpringDashpot<true>(p, overlap, nrm, vrel, vrel, 0.0, 1.0 / P.invM[j], dt_, l.spring[q]);
+                const Vec3D F = c.fn * nrm + c.ft;
+                addFixed(k.fAcc[j], F, invqF_);
+                addFixed(k.tAcc[j], Vec3D::cross(arm, c.ft), invqT_);
+                subFixed(a.force, F, invqF_);
+                subFixed(a.torque, Vec3D::cross(P.x[j] + arm - pl.point, F), invqTW_);
+                a.normal += toFixed(c.fn * invqF_);
+                a.compressive += toFixed(std::max(c.fn, 0.0) * invqF_);
+                l.fn[q] = c.fn;
+                l.ft[q] = c.ft;
+                d.normal += c.dissipatedNormal;
+                d.tangential += c.dissipatedTangential;
+                d.sliding += c.dissipatedSliding;
             }
-            ++contacts;
-            const Vec3D arm = pl.normal * (P.r[j] - 0.5 * overlap);
-            const Vec3D vrel = P.v[j] + Vec3D::cross(P.w[j], arm) - pl.velocity;
-            const ContactParameters& p = table_[P.species[j] * nSpecies_ + w->getSpeciesIndex()];
-            const ContactForce c =
-                linearSpringDashpot<true>(p, overlap, n, vrel, vrel, 0.0, 1.0 / P.invM[j], dt_, l.spring[q]);
-            const Vec3D F = c.fn * n + c.ft;
-            addFixed(P.fAcc[j], F, invqF_);
-            addFixed(P.tAcc[j], Vec3D::cross(arm, c.ft), invqT_);
-            subFixed(fw, F, invqF_);
-            subFixed(tw, Vec3D::cross(P.x[j] + arm - pl.point, F), invqTW_);
-            fnSum += toFixed(c.fn * invqF_);
-            fnComp += toFixed(std::max(c.fn, 0.0) * invqF_);
-            l.fn[q] = c.fn;
-            l.ft[q] = c.ft;
-            d.normal += c.dissipatedNormal;
-            d.tangential += c.dissipatedTangential;
-            d.sliding += c.dissipatedSliding;
         }
-        w->setResults(fromFixed(fw, qF_), fromFixed(tw, qTW_), static_cast<double>(fnSum) * qF_,
-                      static_cast<double>(fnComp) * qF_, contacts);
+#pragma omp barrier
+        if (t == 0) t3 = clock::now();
+        // totals: the threads' integer sums, back to double, plus gravity
+#pragma omp for schedule(static)
+        for (std::size_t q = 0; q < n; ++q) {
+            for (int u = 1; u < T; ++u)
+                for (int c = 0; c < 3; ++c) {
+                    P.fAcc[q][c] += threadF_[u][q][c];
+                    P.tAcc[q][c] += threadT_[u][q][c];
+                    threadF_[u][q][c] = 0;
+                    threadT_[u][q][c] = 0;
+                }
+            P.f[q] = fromFixed(P.fAcc[q], qF_);
+            if (!P.fixed[q]) P.f[q] += P.m[q] * gravity_;
+            P.t[q] = fromFixed(P.tAcc[q], qT_);
+            P.fAcc[q] = {0, 0, 0};
+            P.tAcc[q] = {0, 0, 0};
+        }
     }
-    auto t3 = clock::now();
-
-    // totals: fixed point back to double, plus gravity
-    const std::size_t n = P.getNumberOfObjects();
-    for (std::size_t q = 0; q < n; ++q) {
-        P.f[q] = fromFixed(P.fAcc[q], qF_);
-        if (!P.fixed[q]) P.f[q] += P.m[q] * gravity_;
-        P.t[q] = fromFixed(P.tAcc[q], qT_);
-        P.fAcc[q] = {0, 0, 0};
-        P.tAcc[q] = {0, 0, 0};
+    for (std::size_t wi = 0; wi < nw; ++wi) {
+        WallAccumulator sum;
+        for (int t = 0; t < T; ++t) sum += wallAcc_[static_cast<std::size_t>(t) * nw + wi];
+        wallPtrs_[wi]->setResults(fromFixed(sum.force, qF_), fromFixed(sum.torque, qTW_),
+                                  static_cast<double>(sum.normal) * qF_, static_cast<double>(sum.compressive) * qF_,
+                                  sum.contacts);
     }
+    DissipationTally d;
+    for (const auto& x : threadDiss_) {
+        d.normal += x.normal;
+        d.tangential += x.tangential;
+        d.sliding += x.sliding;
+    }
+    if (record)
+        for (int t = 1; t < T; ++t) records_.insert(records_.end(), threadRecords_[t].begin(), threadRecords_[t].end());
     dissipation_.normal += d.normal;
     dissipation_.tangential += d.tangential;
     dissipation_.sliding += d.sliding;

@@ -131,6 +131,9 @@ public:
     void setTiming(bool b) { timing_ = b; }
     /// Force quantum of the fixed-point sums [N].
     double getForceQuantum() const { return qF_; }
+    /// Threads of the force loop and the integrator (MercuryDPM's name); the result is the same for any number.
+    void setNumberOfOMPThreads(int n);
+    int getNumberOfOMPThreads() const { return threads_; }
 
     SpeciesHandler speciesHandler;
     ParticleHandler particleHandler;
@@ -222,6 +225,27 @@ private:
     bool timing_ = false;
     Timers timers_;
     std::vector<BaseWall*> wallPtrs_;
+    // threaded force loop
+    struct WallAccumulator {
+        FixedVec force{0, 0, 0}, torque{0, 0, 0};
+        std::int64_t normal = 0, compressive = 0;
+        unsigned contacts = 0;
+        WallAccumulator& operator+=(const WallAccumulator& o) {
+            for (int c = 0; c < 3; ++c) {
+                force[c] += o.force[c];
+                torque[c] += o.torque[c];
+            }
+            normal += o.normal;
+            compressive += o.compressive;
+            contacts += o.contacts;
+            return *this;
+        }
+    };
+    int threads_ = 1;
+    std::vector<std::vector<FixedVec>> threadF_, threadT_;
+    std::vector<std::vector<PairRecord>> threadRecords_;
+    std::vector<DissipationTally> threadDiss_;
+    std::vector<WallAccumulator> wallAcc_;
 };
 
 /// MercuryDPM's 3-D simulation class; the engine is 3-D throughout.

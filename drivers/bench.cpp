@@ -11,6 +11,7 @@
 
 #include <boost/program_options.hpp>
 #include <chrono>
+#include <cstring>
 #include <fmt/format.h>
 #include <iostream>
 
@@ -44,7 +45,7 @@ int main(int argc, char** argv) {
         "bed", po::value(&b.bedFile)->default_value(std::string(sourceDir) + "/../shared/bench/bed-12568.txt"),
         "bed file, columns x y z r [m]")("steps", po::value(&steps)->default_value(5000), "timed steps")(
         "warmup", po::value(&warmup)->default_value(200), "untimed steps before")(
-        "threads", po::value(&threads)->default_value(1), "threads (1 in this version)")(
+        "threads", po::value(&threads)->default_value(1), "threads of the force loop")(
         "skin", po::value(&skin)->default_value(0), "Verlet skin [m] (0: 0.1 x mean diameter)")(
         "reduced-mass-damping", po::bool_switch(&b.scene.reducedMassDamping), "damping per pair, Eq. 4 (as LIGGGHTS)");
     try {
@@ -55,7 +56,7 @@ int main(int argc, char** argv) {
             std::cout << opts << '\n';
             return 0;
         }
-        if (threads != 1) fail("--threads {} is not available yet: this version runs on one thread (limit 1)", threads);
+        b.setNumberOfOMPThreads(static_cast<int>(threads));
         if (steps == 0) fail("--steps must be >= 1");
         b.setName("/tmp/dpm-bench");
         for (File* f : {&b.dataFile, &b.fStatFile, &b.eneFile, &b.restartFile}) f->setFileType(FileType::NO_FILE);
@@ -88,6 +89,16 @@ int main(int argc, char** argv) {
                                  share(T.output));
         std::cout << fmt::format("base force {:.4f} N (weight {:.4f} N)\n", b.wallHandler.getObject(0)->getNormalForce(),
                                  b.particleHandler.getMass() * b.scene.gravity);
+        // fingerprint of the final state (positions, velocities, spins by id): equal bits, equal physics
+        std::uint64_t h = 1469598103934665603ULL;
+        for (const auto* q : b.particleHandler)
+            for (const Vec3D& v : {q->getPosition(), q->getVelocity(), q->getAngularVelocity()})
+                for (double c : {v.X, v.Y, v.Z}) {
+                    std::uint64_t bits;
+                    std::memcpy(&bits, &c, sizeof bits);
+                    h = (h ^ bits) * 1099511628211ULL;
+                }
+        std::cout << fmt::format("state fingerprint {:016x}\n", h);
         std::cout << fmt::format("bench: N={} steps={} threads={} -> {:.3e} particle-timesteps/s\n", n, steps, threads,
                                  double(n) * steps / wall);
     } catch (const std::exception& e) {

@@ -161,3 +161,29 @@ TEST_CASE("trajectories are bit-identical whatever the Verlet skin (list history
     CHECK(buildsA > 5 * buildsB);
     CHECK(a == b);
 }
+
+TEST_CASE("trajectories are bit-identical whatever the number of threads") {
+    // Thread t > 0 sums into its own fixed-point buffers; integer sums are exact, so 1, 2 and 3 threads agree.
+    auto run = [](int threads) {
+        Sim s;
+        s.setup = [&](Sim& q) {
+            fillBox(q, makeSpecies(1e-4, 0.8, sphereMass(2e-3), 0.4), 300, 1e-3, 3e-3, 0.04, 0.5, 0.01, 13);
+        };
+        s.setGravity(Vec3D(0, 0, -9.8));
+        s.setNumberOfOMPThreads(threads);
+        s.setTimeStep(2e-6);
+        s.setTimeMax(3e-3);
+        s.solve();
+        std::vector<Vec3D> out;
+        for (auto* p : s.particleHandler) {
+            out.push_back(p->getPosition());
+            out.push_back(p->getVelocity());
+            out.push_back(p->getAngularVelocity());
+        }
+        for (auto* w : s.wallHandler) out.push_back(w->getForce());
+        return out;
+    };
+    const auto one = run(1);
+    CHECK(run(2) == one);
+    CHECK(run(3) == one);
+}
