@@ -153,6 +153,7 @@ int main(int argc, char** argv) {
         std::string out, distribution, damping;
         double tMax = 5, checkpointEvery = 0.02;
         unsigned vtkEvery = 0;
+        int threads = 1;
         po::options_description opts("fill: random column of grains dropped into the box and settled (paper Sec. II B)");
         opts.add_options()("out", po::value(&out)->default_value("fill-out"), "output directory")(
             "seed", po::value(&p.seed)->default_value(1), "random seed of radii and positions")(
@@ -179,7 +180,8 @@ int main(int argc, char** argv) {
             "checkpoint-every", po::value(&checkpointEvery)->default_value(checkpointEvery),
             "simulated time between checkpoints [s]")(
             "resume", "continue an interrupted fill from <out>/fill.restart")(
-            "vtk-every", po::value(&vtkEvery)->default_value(0), "ParaView output every n steps (0: none)");
+            "vtk-every", po::value(&vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
+            "threads", po::value(&threads)->default_value(1), "threads of the force loop (same result for any number)");
         po::variables_map vm;
         if (!driver::parseOptions(argc, argv, opts, vm)) return 0;
         if (distribution != "uniform" && distribution != "r2")
@@ -219,6 +221,7 @@ int main(int argc, char** argv) {
         fill.restartFile.setFileType(FileType::ONE_FILE);
         fill.restartFile.setSaveCount(static_cast<unsigned>(std::max(1.0, std::round(checkpointEvery / fill.getTimeStep()))));
         fill.setVtkEvery(vtkEvery);
+        fill.setNumberOfOMPThreads(threads);
         fill.setProgressInterval(1.0);
         const auto t0 = std::chrono::steady_clock::now();
         const auto step0 = fill.getNumberOfTimeSteps();

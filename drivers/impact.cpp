@@ -197,6 +197,7 @@ int main(int argc, char** argv) {
         std::string out;
         double stiffness = p.stiffness;
         unsigned vtkEvery = 0;
+        int threads = 1;
         po::options_description opts("impact: a steel projectile hits the bed; force at the base (Sec. II A, Fig. 6)");
         opts.add_options()(
             "from", po::value(&p.from)->default_value(std::string(DPM_DATA_DIR) + "/released-3.4914.restart"),
@@ -218,7 +219,8 @@ int main(int argc, char** argv) {
             "flight", po::bool_switch(&p.flight), "simulate the free fall from h0 instead of integrating it analytically")(
             "after-peak", po::value(&p.afterPeak)->default_value(p.afterPeak), "run time after the peak of F_base [s]")(
             "fstat-every", po::value(&p.fstatEvery)->default_value(p.fstatEvery), "steps between .fstat frames")(
-            "vtk-every", po::value(&vtkEvery)->default_value(0), "ParaView output every n steps (0: none)");
+            "vtk-every", po::value(&vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
+            "threads", po::value(&threads)->default_value(1), "threads of the force loop (same result for any number)");
         po::variables_map vm;
         if (!driver::parseOptions(argc, argv, opts, vm)) return 0;
         p.wallMassGiven = !vm["wall-mass"].defaulted();
@@ -249,6 +251,7 @@ int main(int argc, char** argv) {
         const double fall = p.flight ? 2 * p.releaseHeight / std::max(p.v0, 1.0) + 0.2 : 0;
         sim.setTimeMax(sim.getTime() + p.restWindow + fall + p.afterPeak + 1.0);
         sim.setVtkEvery(vtkEvery);
+        sim.setNumberOfOMPThreads(threads);
         sim.setProgressInterval(1.0);
         sim.log.setBaseName(out + "/impact.log");
         sim.log.setFileType(FileType::ONE_FILE);

@@ -84,6 +84,7 @@ int main(int argc, char** argv) {
         std::string out;
         double tMax = 2;
         unsigned vtkEvery = 0;
+        int threads = 1;
         po::options_description opts("release: free the movable wall of a settled bed and let it come to rest (Sec. II B)");
         opts.add_options()("from", po::value(&r.from)->default_value(std::string(DPM_DATA_DIR) + "/fill.restart"),
                            "fill restart file, or an 'x y z r' bed file [m]")(
@@ -96,7 +97,8 @@ int main(int argc, char** argv) {
             "check-every", po::value(&r.checkEvery)->default_value(r.checkEvery), "steps between rest checks")(
             "log-every", po::value(&r.logEvery)->default_value(r.logEvery), "steps between wall-log lines")(
             "t-max", po::value(&tMax)->default_value(tMax), "give up after this simulated time [s]")(
-            "vtk-every", po::value(&vtkEvery)->default_value(0), "ParaView output every n steps (0: none)");
+            "vtk-every", po::value(&vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
+            "threads", po::value(&threads)->default_value(1), "threads of the force loop (same result for any number)");
         po::variables_map vm;
         if (!driver::parseOptions(argc, argv, opts, vm)) return 0;
         driver::requireInRange("wall-mass", r.p.wallMass, 1e-3, 1e3, "kg");
@@ -115,6 +117,7 @@ int main(int argc, char** argv) {
         r.restartFile.setSaveCount(1u << 30); // the final state only
         r.setTimeMax(r.getTime() + tMax);
         r.setVtkEvery(vtkEvery);
+        r.setNumberOfOMPThreads(threads);
         r.setProgressInterval(1.0);
         r.wallLog.setBaseName(out + "/release-wall.log");
         r.wallLog.setFileType(FileType::ONE_FILE);
