@@ -409,7 +409,7 @@ void DPMBase::computeAllForces(bool record) {
         Kernel k{P.x.data(), P.v.data(), P.w.data(), P.r.data(), P.invM.data(), P.species.data(), P.id.data(),
                  t == 0 ? P.fAcc.data() : threadF_[t].data(), t == 0 ? P.tAcc.data() : threadT_[t].data(),
                  table_.data(), nSpecies_, dt_, invqF_, invqT_};
-        DissipationTally& d = threadDiss_[t];
+        DissipationTally d; // thread-local: one shared cache line would bounce between the threads at every contact
         std::vector<PairRecord>* rec = record ? (t == 0 ? &records_ : &threadRecords_[t]) : nullptr;
         if (rec && t > 0) rec->clear();
         // particle pairs: grains from the half list, then the large-particle pairs
@@ -446,7 +446,7 @@ void DPMBase::computeAllForces(bool record) {
             const Plane pl = w->getPlane();
             const Vec3D nrm = -pl.normal; // from the wall into the grain
             auto& l = w->list;
-            WallAccumulator& a = wallAcc_[static_cast<std::size_t>(t) * nw + wi];
+            WallAccumulator a; // thread-local, stored once per wall
 #pragma omp for schedule(static) nowait
             for (std::size_t q = 0; q < l.slot.size(); ++q) {
                 const std::uint32_t j = l.slot[q];
@@ -476,7 +476,9 @@ void DPMBase::computeAllForces(bool record) {
                 d.tangential += c.dissipatedTangential;
                 d.sliding += c.dissipatedSliding;
             }
+            wallAcc_[static_cast<std::size_t>(t) * nw + wi] = a;
         }
+        threadDiss_[t] = d;
 #pragma omp barrier
         if (t == 0) t3 = clock::now();
         // totals: the threads' integer sums, back to double, plus gravity
