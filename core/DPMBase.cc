@@ -252,8 +252,6 @@ void DPMBase::initialiseSolve() {
             const std::size_t k = particleHandler.slotOfId[id];
             particleHandler.f[k] = particleHandler.fixed[k] ? Vec3D{} : particleHandler.m[k] * gravity_;
         }
-    }
-    if (restarted_) {
         if (resume_) {
             // continue this run's streams from the checkpoint; its frames at this step are already written
             for (File* f : streams(*this)) {

@@ -145,7 +145,6 @@ public:
             vImpact_ = -projectile_->getVelocity().Z;
         }
         dxMax_ = std::max(dxMax_, wall_->getX() - x0_);
-        overlapMax_ = std::max(overlapMax_, 0.0);
         if (contact_ && F > fMax_) {
             fMax_ = F;
             peakTime_ = t;
@@ -186,7 +185,7 @@ private:
     double zContact_ = 0, zPlace_ = 0, vPlace_ = 0, vImpactAnalytic_ = 0, placeTime_ = 0;
     bool contact_ = false, done_ = false;
     double contactTime_ = 0, vImpact_ = 0, fMax_ = -std::numeric_limits<double>::infinity(), fMaxClipped_ = 0;
-    double peakTime_ = 0, dxMax_ = 0, overlapMax_ = 0;
+    double peakTime_ = 0, dxMax_ = 0;
 };
 
 int main(int argc, char** argv) {
