@@ -40,6 +40,9 @@ add_library(dpm
 )
 target_include_directories(dpm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dpm PUBLIC fmt::fmt OpenMP::OpenMP_CXX)
+# Lets the compiler vectorise the contact-law loop (sqrt without errno, selects computed on both sides); neither flag
+# changes a computed value: IEEE operations stay IEEE operations, in the same order.
+target_compile_options(dpm PRIVATE -fno-math-errno -fno-trapping-math)
 
 # ---- analysis: readers and reducers of the output files ----
 add_library(dpm_analysis

@@ -49,21 +49,14 @@ struct Kernel {
     double dt, invqF, invqT;
 };
 
-/// One particle pair (i, j): contact force and torques into the accumulators, the spring advanced. The arithmetic is
-/// exactly antisymmetric in (i, j), so the result does not depend on which of the two the list stores first.
+/// One particle pair (i, j) in contact, given its separation dx = x_i - x_j, distance and inverse distance: contact
+/// force and torques into the accumulators, the spring advanced. The arithmetic is exactly antisymmetric in (i, j),
+/// so the result does not depend on which of the two the list stores first.
 template <bool Record>
-inline void pairContact(const Kernel& k, std::uint32_t i, std::uint32_t j, Vec3D& xi, FixedVec& fi, FixedVec& ti,
-                        DissipationTally& d, std::vector<PairRecord>* rec) {
+inline void pairForce(const Kernel& k, std::uint32_t i, std::uint32_t j, const Vec3D& dx, double dist, double invd,
+                      Vec3D& xi, FixedVec& fi, FixedVec& ti, DissipationTally& d, std::vector<PairRecord>* rec) {
     // geometry
-    const Vec3D dx = k.x[i] - k.x[j];
     const double rs = k.r[i] + k.r[j];
-    const double d2 = dx.getLengthSquared();
-    if (d2 >= rs * rs) {
-        xi = Vec3D{}; // separated: the tangential history ends
-        return;
-    }
-    const double dist = std::sqrt(d2);
-    const double invd = 1.0 / dist;
     const Vec3D n = dx * invd;
     const double overlap = rs - dist;
     const Vec3D armI = n * -(k.r[i] - 0.5 * overlap);
@@ -88,6 +81,148 @@ inline void pairContact(const Kernel& k, std::uint32_t i, std::uint32_t j, Vec3D
     d.tangential += c.dissipatedTangential;
     d.sliding += c.dissipatedSliding;
     if constexpr (Record) rec->push_back({k.id[i], k.id[j], c.fn, c.ft, xi});
+}
+
+/// One particle pair (i, j) from the list: the force if they touch, else the end of its tangential history.
+template <bool Record>
+inline void pairContact(const Kernel& k, std::uint32_t i, std::uint32_t j, Vec3D& xi, FixedVec& fi, FixedVec& ti,
+                        DissipationTally& d, std::vector<PairRecord>* rec) {
+    const Vec3D dx = k.x[i] - k.x[j];
+    const double rs = k.r[i] + k.r[j];
+    const double d2 = dx.getLengthSquared();
+    if (d2 >= rs * rs) {
+        xi = Vec3D{}; // separated: the tangential history ends
+        return;
+    }
+    const double dist = std::sqrt(d2);
+    pairForce<Record>(k, i, j, dx, dist, 1.0 / dist, xi, fi, ti, d, rec);
+}
+
+/// The grain rows [begin, end) of the half list, batch by batch of touching pairs, in three passes: (1) distances,
+/// and the touching pairs' data gathered into small arrays; (2) the contact law on those arrays, branch-free, a loop
+/// the compiler vectorises; (3) springs, fixed-point forces and torques and records written back, in list order.
+/// Pass 2 performs exactly the operations of pairForce and linearSpringDashpot, lane by lane: the same bits.
+template <bool Record>
+void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std::uint32_t end, Vec3D* springs,
+               DissipationTally& d, std::vector<PairRecord>* rec) {
+    constexpr int B = 64;
+    // gathered per touching pair
+    alignas(64) double dxs[B], dys[B], dzs[B], dist[B], invd[B], ri[B], rj[B], invM[B];
+    alignas(64) double vix[B], viy[B], viz[B], wix[B], wiy[B], wiz[B];
+    alignas(64) double vjx[B], vjy[B], vjz[B], wjx[B], wjy[B], wjz[B], xx[B], xy[B], xz[B];
+    alignas(64) double pk[B], pg0[B], pg1[B], pkt[B], pgt0[B], pgt1[B], pmu[B];
+    // results
+    alignas(64) double Fx[B], Fy[B], Fz[B], ftx[B], fty[B], ftz[B], fnv[B], tix[B], tiy[B], tiz[B], tjx[B], tjy[B],
+        tjz[B], eN[B], eT[B], eS[B];
+    std::uint32_t is[B], js[B], qs[B];
+    const double dt = k.dt;
+    std::uint32_t i = begin, q = begin < end ? L.rowStart[begin] : 0;
+    while (i < end) {
+        // (1) distances; gather the touching pairs
+        int nt = 0;
+        for (; i < end && nt < B; ++i, q = i < end ? L.rowStart[i] : q) {
+            const Vec3D xi = k.x[i];
+            const double r = k.r[i];
+            const ContactParameters* row = k.table + k.sp[i] * k.nsp;
+            const std::uint32_t qEnd = L.rowStart[i + 1];
+            for (; q < qEnd && nt < B; ++q) {
+                const std::uint32_t j = L.partner[q];
+                const Vec3D dx = xi - k.x[j];
+                const double rs = r + k.r[j];
+                const double d2 = dx.getLengthSquared();
+                if (d2 >= rs * rs) {
+                    springs[q] = Vec3D{}; // separated: the tangential history ends
+                    continue;
+                }
+                const double ds = std::sqrt(d2);
+                const ContactParameters& p = row[k.sp[j]];
+                is[nt] = i, js[nt] = j, qs[nt] = q;
+                dxs[nt] = dx.X, dys[nt] = dx.Y, dzs[nt] = dx.Z, dist[nt] = ds, invd[nt] = 1.0 / ds;
+                ri[nt] = r, rj[nt] = k.r[j], invM[nt] = k.invM[i] + k.invM[j];
+                vix[nt] = k.v[i].X, viy[nt] = k.v[i].Y, viz[nt] = k.v[i].Z;
+                wix[nt] = k.w[i].X, wiy[nt] = k.w[i].Y, wiz[nt] = k.w[i].Z;
+                vjx[nt] = k.v[j].X, vjy[nt] = k.v[j].Y, vjz[nt] = k.v[j].Z;
+                wjx[nt] = k.w[j].X, wjy[nt] = k.w[j].Y, wjz[nt] = k.w[j].Z;
+                xx[nt] = springs[q].X, xy[nt] = springs[q].Y, xz[nt] = springs[q].Z;
+                pk[nt] = p.k, pg0[nt] = p.gammaConstant, pg1[nt] = p.gammaPerMass, pkt[nt] = p.kt;
+                pgt0[nt] = p.gammatConstant, pgt1[nt] = p.gammatPerMass, pmu[nt] = p.mu;
+                ++nt;
+            }
+            if (q < qEnd) break; // the batch is full inside row i: continue this row next batch
+        }
+        // (2) the contact law, lane by lane (the operations of pairForce/linearSpringDashpot)
+        for (int c = 0; c < nt; ++c) {
+            const double rs = ri[c] + rj[c];
+            const double nx = dxs[c] * invd[c], ny = dys[c] * invd[c], nz = dzs[c] * invd[c];
+            const double overlap = rs - dist[c];
+            const double ai = -(ri[c] - 0.5 * overlap), aj = rj[c] - 0.5 * overlap;
+            const double aix = nx * ai, aiy = ny * ai, aiz = nz * ai;
+            const double ajx = nx * aj, ajy = ny * aj, ajz = nz * aj;
+            // u = v + w x arm, for both
+            const double uix = vix[c] + (wiy[c] * aiz - wiz[c] * aiy), uiy = viy[c] + (wiz[c] * aix - wix[c] * aiz),
+                         uiz = viz[c] + (wix[c] * aiy - wiy[c] * aix);
+            const double ujx = vjx[c] + (wjy[c] * ajz - wjz[c] * ajy), ujy = vjy[c] + (wjz[c] * ajx - wjx[c] * ajz),
+                         ujz = vjz[c] + (wjx[c] * ajy - wjy[c] * ajx);
+            const double vrx = uix - ujx, vry = uiy - ujy, vrz = uiz - ujz;
+            const double vcx = vix[c] - vjx[c], vcy = viy[c] - vjy[c], vcz = viz[c] - vjz[c];
+            const bool perMass = (pg1[c] != 0) | (pgt1[c] != 0);
+            const double meffAll = 1.0 / invM[c];
+            const double meff = perMass ? meffAll : 0.0;
+            // normal part
+            const double vn = vrx * nx + vry * ny + vrz * nz;
+            const double gn = pg0[c] + pg1[c] * meff;
+            const double fn = pk[c] * overlap - gn * vn;
+            eN[c] = gn * vn * vn * dt;
+            // tangential spring
+            const double vtx = vrx - nx * vn, vty = vry - ny * vn, vtz = vrz - nz * vn;
+            double sx = xx[c], sy = xy[c], sz = xz[c];
+            const double oldSq = sx * sx + sy * sy + sz * sz;
+            const double rot = (sx * vcx + sy * vcy + sz * vcz) * invd[c];
+            sx += (vtx - nx * rot) * dt;
+            sy += (vty - ny * rot) * dt;
+            sz += (vtz - nz * rot) * dt;
+            const double gt = pgt0[c] + pgt1[c] * meff;
+            const double mkt = -pkt[c];
+            double fx = sx * mkt - vtx * gt, fy = sy * mkt - vty * gt, fz = sz * mkt - vtz * gt;
+            // Coulomb cap and spring reset
+            const double ftSq = fx * fx + fy * fy + fz * fz;
+            const double cap = pmu[c] * std::abs(fn);
+            const bool sliding = ftSq > cap * cap;
+            const double scale = cap / std::sqrt(ftSq);
+            fx = sliding ? fx * scale : fx;
+            fy = sliding ? fy * scale : fy;
+            fz = sliding ? fz * scale : fz;
+            const bool reset = sliding & (pkt[c] > 0);
+            const double rx = -(fx + vtx * gt) / pkt[c], ry = -(fy + vty * gt) / pkt[c], rz = -(fz + vtz * gt) / pkt[c];
+            sx = reset ? rx : sx;
+            sy = reset ? ry : sy;
+            sz = reset ? rz : sz;
+            const double e = -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * pkt[c] * ((sx * sx + sy * sy + sz * sz) - oldSq);
+            eT[c] = sliding ? 0.0 : e;
+            eS[c] = sliding ? e : 0.0;
+            xx[c] = sx, xy[c] = sy, xz[c] = sz;
+            fnv[c] = fn, ftx[c] = fx, fty[c] = fy, ftz[c] = fz;
+            Fx[c] = nx * fn + fx, Fy[c] = ny * fn + fy, Fz[c] = nz * fn + fz;
+            // torques: arm_i x f_t and arm_j x (-f_t)
+            tix[c] = aiy * fz - aiz * fy, tiy[c] = aiz * fx - aix * fz, tiz[c] = aix * fy - aiy * fx;
+            tjx[c] = ajy * -fz - ajz * -fy, tjy[c] = ajz * -fx - ajx * -fz, tjz[c] = ajx * -fy - ajy * -fx;
+        }
+        // (3) write back in list order
+        for (int c = 0; c < nt; ++c) {
+            const std::uint32_t a = is[c], b = js[c];
+            springs[qs[c]] = Vec3D(xx[c], xy[c], xz[c]);
+            const Vec3D F(Fx[c], Fy[c], Fz[c]);
+            addFixed(k.fAcc[a], F, k.invqF);
+            subFixed(k.fAcc[b], F, k.invqF);
+            addFixed(k.tAcc[a], Vec3D(tix[c], tiy[c], tiz[c]), k.invqT);
+            addFixed(k.tAcc[b], Vec3D(tjx[c], tjy[c], tjz[c]), k.invqT);
+            d.normal += eN[c];
+            d.tangential += eT[c];
+            d.sliding += eS[c];
+            if constexpr (Record)
+                rec->push_back({k.id[a], k.id[b], fnv[c], Vec3D(ftx[c], fty[c], ftz[c]), springs[qs[c]]});
+        }
+    }
 }
 } // namespace
 
@@ -413,16 +548,10 @@ void DPMBase::computeAllForces(bool record) {
         // particle pairs: grains from the half list, then the large-particle pairs
         auto pairs = [&](auto recordTag) {
             constexpr bool R = decltype(recordTag)::value;
-#pragma omp for schedule(static) nowait
-            for (std::uint32_t i = 0; i < L.nSmall; ++i) {
-                FixedVec fi{0, 0, 0}, ti{0, 0, 0};
-                for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q)
-                    pairContact<R>(k, i, L.partner[q], L.spring[q], fi, ti, d, rec);
-                for (int c = 0; c < 3; ++c) {
-                    k.fAcc[i][c] += fi[c];
-                    k.tAcc[i][c] += ti[c];
-                }
-            }
+            // each thread takes one contiguous block of grain rows
+            const std::uint32_t rows = L.nSmall;
+            grainRows<R>(k, L, static_cast<std::uint32_t>(std::uint64_t(rows) * t / T),
+                         static_cast<std::uint32_t>(std::uint64_t(rows) * (t + 1) / T), L.spring.data(), d, rec);
 #pragma omp for schedule(static) nowait
             for (std::size_t q = 0; q < L.bigPairs.size(); ++q) {
                 auto& b = L.bigPairs[q];

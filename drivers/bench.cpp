@@ -1,19 +1,24 @@
 // SPDX-License-Identifier: MIT
 /// \file bench.cpp
-/// Throughput benchmark on a settled bed (default ../shared/bench/bed-12568.txt): the scene's contact model, five walls,
-/// gravity, dt = 1.1e-6 s; 200 warm-up steps, then N timed steps. Prints particle-timesteps per second, contacts per
-/// particle and the share of time in forces, neighbour search, integration, walls and output. Its last line reads
+/// Throughput benchmark on a settled bed (default ../shared/bench/bed-12568.txt): the scene's contact model
+/// (tangential history), five walls, gravity, dt = 1.1e-6 s. After --warmup untimed steps it times --steps steps and
+/// prints particle-timesteps per second, contacts per particle, the share of time in forces, neighbour search,
+/// integration, walls and output, the peak memory per grain and a fingerprint of the final state (equal fingerprints:
+/// the same physics, bit for bit). Options scale the work:
+///   --tile NX NY      a box NX x NY times wider holding NX x NY copies of the bed (settled --settle steps first);
+///   --projectile R    a steel projectile of radius R hits the bed centre at --v0; timing starts at its contact;
+///   --liggghts X      the peer's figure, for the ratio; --csv FILE appends the row to a table.
+/// Its last line reads
 ///   bench: N=<grains> steps=<steps> threads=<threads> -> <X> particle-timesteps/s
 /// so that scripts compare it with ../shared/bench/liggghts/run.
+#include "DriverCommon.h"
 #include "ImpactScene.h"
 #include "core/BedFile.h"
 #include "dpm/Paths.h"
 
-#include <boost/program_options.hpp>
 #include <chrono>
 #include <cstring>
-#include <fmt/format.h>
-#include <iostream>
+#include <fstream>
 
 using namespace dpm;
 
@@ -21,43 +26,97 @@ class Bench : public Mercury3D {
 public:
     scene::SceneParameters scene;
     std::string bedFile;
+    unsigned tileX = 1, tileY = 1;
 
     void setupInitialConditions() override {
         auto* grain = speciesHandler.copyAndAddObject(scene::makeSpecies(scene, scene.density));
-        scene::makeBox(*this, scene, grain, true);
-        for (const auto& b : readBedFile(bedFile)) {
-            SphericalParticle p;
-            p.setSpecies(grain);
-            p.setRadius(b.radius);
-            p.setPosition(b.position);
-            particleHandler.copyAndAddObject(p);
+        scene::SceneParameters box = scene;
+        box.X0 *= tileX;
+        box.Y0 *= tileY;
+        scene::makeBox(*this, box, grain, true);
+        setMax(box.X0, box.Y0, box.Z0);
+        const auto bed = readBedFile(bedFile);
+        for (unsigned ix = 0; ix < tileX; ++ix)
+            for (unsigned iy = 0; iy < tileY; ++iy)
+                for (const auto& b : bed) {
+                    SphericalParticle p;
+                    p.setSpecies(grain);
+                    p.setRadius(b.radius);
+                    p.setPosition(b.position + Vec3D(ix * scene.X0, iy * scene.Y0, 0));
+                    particleHandler.copyAndAddObject(p);
+                }
+    }
+
+    /// The projectile at the bed centre, just above the highest grain beneath it, moving down at v.
+    SphericalParticle* addProjectile(double r, double v) {
+        auto steel = scene::makeSpecies(scene, scene.projectileDensity);
+        auto* s = speciesHandler.copyAndAddObject(steel);
+        const double xc = 0.5 * scene.X0 * tileX, yc = 0.5 * scene.Y0 * tileY;
+        double z = 0;
+        for (const SphericalParticle* g : particleHandler) {
+            const Vec3D x = g->getPosition();
+            const double reach = r + g->getRadius(), rho2 = (x.X - xc) * (x.X - xc) + (x.Y - yc) * (x.Y - yc);
+            if (rho2 < reach * reach) z = std::max(z, x.Z + std::sqrt(reach * reach - rho2));
         }
+        SphericalParticle q;
+        q.setSpecies(s);
+        q.setRadius(r);
+        q.setPosition(Vec3D(xc, yc, z + 1e-4));
+        q.setVelocity(Vec3D(0, 0, -v));
+        return particleHandler.copyAndAddObject(q);
     }
 };
 
-int main(int argc, char** argv) {
-    namespace po = boost::program_options;
-    Bench b;
-    unsigned steps = 5000, threads = 1, warmup = 200;
-    double skin = 0;
-    po::options_description opts("bench: particle-timesteps per second on a settled bed");
-    opts.add_options()("help", "show this help")(
-        "bed", po::value(&b.bedFile)->default_value(std::string(sourceDir) + "/../shared/bench/bed-12568.txt"),
-        "bed file, columns x y z r [m]")("steps", po::value(&steps)->default_value(5000), "timed steps")(
-        "warmup", po::value(&warmup)->default_value(200), "untimed steps before")(
-        "threads", po::value(&threads)->default_value(1), "threads of the force loop")(
-        "skin", po::value(&skin)->default_value(0), "Verlet skin [m] (0: 0.1 x mean diameter)")(
-        "reduced-mass-damping", po::bool_switch(&b.scene.reducedMassDamping), "damping per pair, Eq. 4 (as LIGGGHTS)");
-    try {
-        po::variables_map vm;
-        po::store(po::parse_command_line(argc, argv, opts), vm);
-        po::notify(vm);
-        if (vm.count("help")) {
-            std::cout << opts << '\n';
-            return 0;
+namespace {
+/// Peak resident memory of this process [bytes] (VmHWM).
+double peakMemory() {
+    std::ifstream in("/proc/self/status");
+    std::string key;
+    while (in >> key) {
+        if (key == "VmHWM:") {
+            double kb = 0;
+            in >> kb;
+            return kb * 1024;
         }
-        b.setNumberOfOMPThreads(static_cast<int>(threads));
+        std::getline(in, key);
+    }
+    return 0;
+}
+} // namespace
+
+int main(int argc, char** argv) {
+    return driver::run([&] {
+        namespace po = driver::po;
+        Bench b;
+        unsigned steps = 5000, warmup = 200, settle = 0;
+        int threads = 1;
+        double skin = 0, projectile = 0, v0 = 10, liggghts = 0;
+        std::vector<unsigned> tile;
+        std::string csv;
+        po::options_description opts("bench: particle-timesteps per second on a settled bed");
+        opts.add_options()(
+            "bed", po::value(&b.bedFile)->default_value(std::string(sourceDir) + "/../shared/bench/bed-12568.txt"),
+            "bed file, columns x y z r [m]")("steps", po::value(&steps)->default_value(steps), "timed steps")(
+            "warmup", po::value(&warmup)->default_value(warmup), "untimed steps before (after --settle)")(
+            "threads", po::value(&threads)->default_value(1), "threads of the force loop")(
+            "skin", po::value(&skin)->default_value(0), "Verlet skin [m] (0: 0.1 x mean diameter)")(
+            "reduced-mass-damping", po::bool_switch(&b.scene.reducedMassDamping), "damping per pair, Eq. 4 (as LIGGGHTS)")(
+            "tile", po::value(&tile)->multitoken(), "NX NY: a box NX x NY times wider with as many copies of the bed")(
+            "settle", po::value(&settle)->default_value(0), "untimed steps to settle a tiled bed [default 0]")(
+            "projectile", po::value(&projectile)->default_value(0), "radius of a projectile hitting the bed [m] (0: none)")(
+            "v0", po::value(&v0)->default_value(v0), "its speed at contact [m/s]")(
+            "liggghts", po::value(&liggghts)->default_value(0), "LIGGGHTS's particle-timesteps/s, for the ratio")(
+            "csv", po::value(&csv), "append the result as a row to this CSV file");
+        po::variables_map vm;
+        if (!driver::parseOptions(argc, argv, opts, vm)) return 0;
+        b.setNumberOfOMPThreads(threads);
         if (steps == 0) fail("--steps must be >= 1");
+        if (!tile.empty()) {
+            if (tile.size() != 2 || tile[0] == 0 || tile[1] == 0) fail("--tile needs two counts >= 1 (NX NY)");
+            b.tileX = tile[0];
+            b.tileY = tile[1];
+        }
+        driver::requireInRange("projectile", projectile, 0, 0.045, "m");
         b.setName("/tmp/dpm-bench");
         for (File* f : {&b.dataFile, &b.fStatFile, &b.eneFile, &b.restartFile}) f->setFileType(FileType::NO_FILE);
         b.setGravity(Vec3D(0, 0, -b.scene.gravity));
@@ -67,28 +126,40 @@ int main(int argc, char** argv) {
         b.setVerletSkin(skin);
         b.setTimeMax(1e9);
         b.initialiseSolve();
-        for (unsigned s = 0; s < warmup; ++s) b.computeOneTimeStep();
+        for (unsigned s = 0; s < settle + warmup; ++s) b.computeOneTimeStep();
+        if (projectile > 0) {
+            // run until the projectile touches the bed, then time the impact
+            SphericalParticle* p = b.addProjectile(projectile, v0);
+            const double m = p->getMass();
+            for (unsigned s = 0; s < 100000; ++s) {
+                b.computeOneTimeStep();
+                if ((p->getForce() - m * b.getGravity()).getLength() > 0) break;
+            }
+        }
         b.setTiming(true);
         const auto buildsBefore = b.getNeighbourList().getNumberOfBuilds();
+        const auto bigBefore = b.getNeighbourList().getNumberOfLargeParticleBuilds();
         const auto t0 = std::chrono::steady_clock::now();
         for (unsigned s = 0; s < steps; ++s) b.computeOneTimeStep();
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const unsigned n = b.particleHandler.getNumberOfObjects();
         const auto& T = b.getTimers();
         const double contacts = b.interactionHandler.getNumberOfObjects();
-        std::cout << fmt::format("bed {}: {} grains, skin {:.3g} m, cell {:.3g} m, {} neighbour pairs, {} rebuilds in {} "
-                                 "steps\n",
-                                 b.bedFile, n, b.getVerletSkin(), b.getNeighbourList().getCellSize(),
-                                 b.getNeighbourList().getNumberOfPairs(),
-                                 b.getNeighbourList().getNumberOfBuilds() - buildsBefore, steps);
-        std::cout << fmt::format("contacts per particle {:.3f} (pairs counted once, walls included)\n", contacts / n);
+        const double rate = double(n) * steps / wall;
+        const auto builds = b.getNeighbourList().getNumberOfBuilds() - buildsBefore;
+        const auto bigBuilds = b.getNeighbourList().getNumberOfLargeParticleBuilds() - bigBefore - builds;
+        const double memory = peakMemory();
         auto share = [&](double x) { return 100.0 * x / T.total; };
-        std::cout << fmt::format("time share: forces {:.1f} %, neighbour search {:.1f} %, integration {:.1f} %, walls "
-                                 "{:.1f} %, output {:.1f} %\n",
-                                 share(T.forces), share(T.neighbours), share(T.integration), share(T.walls),
-                                 share(T.output));
-        std::cout << fmt::format("base force {:.4f} N (weight {:.4f} N)\n", b.wallHandler.getObject(0)->getNormalForce(),
-                                 b.particleHandler.getMass() * b.scene.gravity);
+        fmt::print("bed {} x {}x{}: {} particles, skin {:.3g} m, cell {:.3g} m, {} neighbour pairs; {} rebuilds and {} "
+                   "projectile-list rebuilds in {} steps\n",
+                   b.bedFile, b.tileX, b.tileY, n, b.getVerletSkin(), b.getNeighbourList().getCellSize(),
+                   b.getNeighbourList().getNumberOfPairs(), builds, bigBuilds, steps);
+        fmt::print("contacts per particle {:.3f} (pairs counted once, walls included); peak memory {:.0f} bytes per "
+                   "particle\n",
+                   contacts / n, memory / n);
+        fmt::print("time share: forces {:.1f} %, neighbour search {:.1f} %, integration {:.1f} %, walls {:.1f} %, output "
+                   "{:.1f} %\n",
+                   share(T.forces), share(T.neighbours), share(T.integration), share(T.walls), share(T.output));
         // fingerprint of the final state (positions, velocities, spins by id): equal bits, equal physics
         std::uint64_t h = 1469598103934665603ULL;
         for (const auto* q : b.particleHandler)
@@ -98,12 +169,22 @@ int main(int argc, char** argv) {
                     std::memcpy(&bits, &c, sizeof bits);
                     h = (h ^ bits) * 1099511628211ULL;
                 }
-        std::cout << fmt::format("state fingerprint {:016x}\n", h);
-        std::cout << fmt::format("bench: N={} steps={} threads={} -> {:.3e} particle-timesteps/s\n", n, steps, threads,
-                                 double(n) * steps / wall);
-    } catch (const std::exception& e) {
-        std::cerr << "error: " << e.what() << '\n';
-        return 2;
-    }
-    return 0;
+        fmt::print("state fingerprint {:016x}\n", h);
+        if (liggghts > 0) fmt::print("ratio to LIGGGHTS ({:.3e}): {:.2f}\n", liggghts, rate / liggghts);
+        if (!csv.empty()) {
+            const bool header = !std::filesystem::exists(csv);
+            std::ofstream out(csv, std::ios::app);
+            if (header)
+                out << "N,threads,tile_x,tile_y,projectile_m,steps,particle_steps_per_s,ratio_liggghts,forces_pct,"
+                       "neighbours_pct,integration_pct,walls_pct,output_pct,contacts_per_particle,rebuilds,"
+                       "projectile_rebuilds,bytes_per_particle\n";
+            out << fmt::format("{},{},{},{},{},{},{:.4e},{},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.3f},{},{},{:.0f}\n", n,
+                               threads, b.tileX, b.tileY, projectile, steps, rate,
+                               liggghts > 0 ? fmt::format("{:.3f}", rate / liggghts) : "", share(T.forces),
+                               share(T.neighbours), share(T.integration), share(T.walls), share(T.output), contacts / n,
+                               builds, bigBuilds, memory / n);
+        }
+        fmt::print("bench: N={} steps={} threads={} -> {:.3e} particle-timesteps/s\n", n, steps, threads, rate);
+        return 0;
+    });
 }
