@@ -107,10 +107,28 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
             c[d] = std::clamp(static_cast<int>(std::floor((x[d] - lo_[d]) / cell_)), 0, n_[d] - 1);
         return static_cast<std::uint32_t>(c[0] + n_[0] * (c[1] + static_cast<std::size_t>(n_[1]) * c[2]));
     };
+    // cells are stored in the order of a space-filling (Morton) curve, so that neighbouring cells, and the grains in
+    // them, sit close in memory in all three directions; rankOf_ maps a cell's linear index to its place on the curve
+    if (rankOf_.size() != nCells || rankDims_[0] != n_[0] || rankDims_[1] != n_[1] || rankDims_[2] != n_[2]) {
+        for (int d = 0; d < 3; ++d) rankDims_[d] = n_[d];
+        auto spread = [](std::uint64_t v) { // bits of v at every third position
+            std::uint64_t r = 0;
+            for (int b = 0; b < 21; ++b) r |= ((v >> b) & 1u) << (3 * b);
+            return r;
+        };
+        std::vector<std::pair<std::uint64_t, std::uint32_t>> code(nCells);
+        for (std::size_t c = 0; c < nCells; ++c) {
+            const std::uint64_t cx = c % n_[0], cy = (c / n_[0]) % n_[1], cz = c / (static_cast<std::size_t>(n_[0]) * n_[1]);
+            code[c] = {spread(cx) | spread(cy) << 1 | spread(cz) << 2, static_cast<std::uint32_t>(c)};
+        }
+        std::sort(code.begin(), code.end());
+        rankOf_.resize(nCells);
+        for (std::size_t r = 0; r < nCells; ++r) rankOf_[code[r].second] = static_cast<std::uint32_t>(r);
+    }
     cellStart_.assign(nCells + 1, 0);
     cellOf_.resize(n);
     for (std::size_t k = 0; k < n; ++k)
-        if (!big(k)) ++cellStart_[(cellOf_[k] = cellOfPosition(p.x[k])) + 1];
+        if (!big(k)) ++cellStart_[rankOf_[cellOf_[k] = cellOfPosition(p.x[k])] + 1];
     for (std::size_t c = 0; c < nCells; ++c) cellStart_[c + 1] += cellStart_[c];
     std::vector<std::uint32_t>& perm = order_;
     perm.assign(n, 0);
@@ -119,7 +137,7 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
         std::uint32_t nextBig = static_cast<std::uint32_t>(ns);
         for (std::size_t k = 0; k < n; ++k) {
             if (big(k)) perm[nextBig++] = static_cast<std::uint32_t>(k);
-            else perm[fill[cellOf_[k]]++] = static_cast<std::uint32_t>(k);
+            else perm[fill[rankOf_[cellOf_[k]]]++] = static_cast<std::uint32_t>(k);
         }
     }
     p.reorder(perm);
@@ -154,12 +172,13 @@ void NeighbourList::buildGrainPairs(ParticleHandler& p) {
             const double reach = r[i] + r[j] + skin_;
             if ((x[i] - x[j]).getLengthSquared() < reach * reach && !(fixed[i] && fixed[j])) partner.push_back(j);
         };
-        for (std::uint32_t j = i + 1; j < cellStart_[c + 1]; ++j) test(j); // own cell, later slots
+        for (std::uint32_t j = i + 1; j < cellStart_[rankOf_[c] + 1]; ++j) test(j); // own cell, later slots
         for (const auto& o : forward) {
             const int nx = cx + o.x, ny = cy + o.y, nz = cz + o.z;
             if (nx < 0 || ny < 0 || nz < 0 || nx >= n_[0] || ny >= n_[1] || nz >= n_[2]) continue;
             const std::size_t nc = nx + static_cast<std::size_t>(n_[0]) * (ny + static_cast<std::size_t>(n_[1]) * nz);
-            for (std::uint32_t j = cellStart_[nc]; j < cellStart_[nc + 1]; ++j) test(j);
+            const std::uint32_t rc = rankOf_[nc];
+            for (std::uint32_t j = cellStart_[rc]; j < cellStart_[rc + 1]; ++j) test(j);
         }
     }
     rowStart[nSmall] = static_cast<std::uint32_t>(partner.size());
@@ -187,7 +206,8 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p) {
             for (int cy = c0[1]; cy <= c1[1]; ++cy)
                 for (int cx = c0[0]; cx <= c1[0]; ++cx) {
                     const std::size_t c = cx + static_cast<std::size_t>(n_[0]) * (cy + static_cast<std::size_t>(n_[1]) * cz);
-                    for (std::uint32_t j = cellStart_[c]; j < cellStart_[c + 1]; ++j) {
+                    const std::uint32_t rc = rankOf_[c];
+                    for (std::uint32_t j = cellStart_[rc]; j < cellStart_[rc + 1]; ++j) {
                         const double rr = rb + p.r[j] + bigSkin_;
                         if ((p.x[b] - p.x[j]).getLengthSquared() < rr * rr && !(p.fixed[b] && p.fixed[j]))
                             bigPairs.push_back({static_cast<std::uint32_t>(b), j, Vec3D{}});

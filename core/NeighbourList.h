@@ -6,7 +6,7 @@
 /// - Grains ("small" particles) are binned into cells of edge >= 2 r_max,small + skin; the half list holds every pair
 ///   closer than r_i + r_j + skin. It is rebuilt only when some particle has moved more than half the skin since the
 ///   last build (or a wall has moved more than the skin minus the largest grain displacement). At each rebuild the
-///   particles are re-ordered by cell, so neighbours sit close in memory.
+///   particles are re-ordered by cell along a Morton (space-filling) curve, so neighbours sit close in memory.
 /// - Particles much larger than the grains (radius > 1.5 x the median; the projectile) are kept out of the cells: each
 ///   gets its own list from the cells its reach covers, rebuilt on its own displacement criterion, so a large or fast
 ///   projectile neither inflates the cells nor forces grain-list rebuilds.
@@ -75,6 +75,8 @@ private:
     Vec3D lo_;
     int n_[3] = {1, 1, 1};
     std::vector<std::uint32_t> cellStart_, cellOf_, order_;
+    std::vector<std::uint32_t> rankOf_; ///< place of each cell (linear index) on the Morton curve
+    int rankDims_[3] = {0, 0, 0};       ///< grid dimensions rankOf_ was made for
     std::vector<std::uint8_t> isBig_;  ///< per slot
     std::vector<Vec3D> bigRef_;        ///< position of each large particle at its last list build
     double smallDispAtBigBuild_ = 0;

@@ -5,7 +5,8 @@
 /// prints particle-timesteps per second, contacts per particle, the share of time in forces, neighbour search,
 /// integration, walls and output, the peak memory per grain and a fingerprint of the final state (equal fingerprints:
 /// the same physics, bit for bit). Options scale the work:
-///   --tile NX NY      a box NX x NY times wider holding NX x NY copies of the bed (settled --settle steps first);
+///   --tile NX NY      a box NX x NY times wider holding NX x NY copies of the bed, every other one mirrored
+///                     (settled --settle steps first);
 ///   --projectile R    a steel projectile of radius R hits the bed centre at --v0; timing starts at its contact;
 ///   --liggghts X      the peer's figure, for the ratio; --csv FILE appends the row to a table.
 /// Its last line reads
@@ -42,7 +43,11 @@ public:
                     SphericalParticle p;
                     p.setSpecies(grain);
                     p.setRadius(b.radius);
-                    p.setPosition(b.position + Vec3D(ix * scene.X0, iy * scene.Y0, 0));
+                    // odd tiles are mirrored, so that every grain touching a former inner wall meets its mirror
+                    // image there: the seams stay at rest instead of releasing the wall contacts' elastic energy
+                    const double x = ix % 2 ? (ix + 1) * scene.X0 - b.position.X : ix * scene.X0 + b.position.X;
+                    const double y = iy % 2 ? (iy + 1) * scene.Y0 - b.position.Y : iy * scene.Y0 + b.position.Y;
+                    p.setPosition(Vec3D(x, y, b.position.Z));
                     particleHandler.copyAndAddObject(p);
                 }
     }
@@ -157,6 +162,9 @@ int main(int argc, char** argv) {
         fmt::print("contacts per particle {:.3f} (pairs counted once, walls included); peak memory {:.0f} bytes per "
                    "particle\n",
                    contacts / n, memory / n);
+        fmt::print("base force {:.4f} N, weight {:.4f} N, kinetic energy {:.3g} J\n",
+                   b.wallHandler.getObject(scene::BASE)->getNormalForce(), b.particleHandler.getMass() * b.scene.gravity,
+                   b.getKineticEnergy());
         fmt::print("time share: forces {:.1f} %, neighbour search {:.1f} %, integration {:.1f} %, walls {:.1f} %, output "
                    "{:.1f} %\n",
                    share(T.forces), share(T.neighbours), share(T.integration), share(T.walls), share(T.output));

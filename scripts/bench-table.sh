@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# The performance table of docs/performance.md: throughput against the number of grains (the shared bed, and boxes
+# 10x and 100x wider holding mirrored copies of it), threads, and during an impact (5 mm and 40 mm projectiles), for
+# the default build and the opt-in -march=native benchmark build, beside LIGGGHTS measured in the same sitting.
+# Each configuration runs ROUNDS times (default 3); the CSV keeps every run, the Markdown table the medians.
+# Writes docs/bench.csv, docs/bench-table.md and docs/throughput.png (gnuplot). About 15 minutes on 2 cores.
+# Usage: scripts/bench-table.sh [ROUNDS]
+set -eu
+cd "$(dirname "$0")/.."
+rounds=${1:-3}
+shared=${DPM_SHARED:-../shared}
+bed=$shared/bench/bed-12568.txt
+scripts/build.sh >/dev/null
+cmake -S . -B build-native -DCMAKE_BUILD_TYPE=Release -DDPM_NATIVE=ON -DDPM_BUILD_TESTS=OFF >/dev/null
+cmake --build build-native -j"$(nproc)" --target bench >/dev/null
+csv=docs/bench.csv
+rm -f "$csv.tmp"
+median() { sort -g | awk '{a[NR]=$1} END{print (NR%2)?a[(NR+1)/2]:(a[NR/2]+a[NR/2+1])/2}'; }
+lig1=() lig2=()
+for r in $(seq "$rounds"); do
+  lig1+=("$("$shared/bench/liggghts/run" 1 5000 | awk '{print $(NF-1)}')")
+  lig2+=("$("$shared/bench/liggghts/run" 2 5000 | awk '{print $(NF-1)}')")
+done
+L1=$(printf '%s\n' "${lig1[@]}" | median) L2=$(printf '%s\n' "${lig2[@]}" | median)
+echo "LIGGGHTS medians: 1 process $L1, 2 processes $L2"
+run() { # build label threads liggghts-figure bench-args...
+  local build=$1 label=$2 t=$3 lig=$4; shift 4
+  for r in $(seq "$rounds"); do
+    "$build/bench" --bed "$bed" --threads "$t" --liggghts "$lig" --csv "$csv.tmp" "$@" > /dev/null
+    sed -i "\$s/\$/,$label/" "$csv.tmp"
+  done
+}
+for b in build build-native; do
+  label=default; [ "$b" = build-native ] && label=native
+  for t in 1 2; do
+    lig=$L1; [ "$t" = 2 ] && lig=$L2
+    run "$b" "$label" "$t" "$lig" --steps 5000
+    run "$b" "$label" "$t" "$lig" --steps 600 --tile 5 2 --settle 200 --warmup 50
+    run "$b" "$label" "$t" "$lig" --steps 150 --tile 10 10 --settle 100 --warmup 20
+    run "$b" "$label" "$t" "$lig" --steps 3000 --projectile 0.005
+    run "$b" "$label" "$t" "$lig" --steps 3000 --projectile 0.04
+  done
+done
+{ head -1 "$csv.tmp" | sed 's/$/,build/'; grep -v '^N,' "$csv.tmp"; } > "$csv"
+rm -f "$csv.tmp"
+# medians per configuration, as Markdown
+python3 - "$csv" > docs/bench-table.md <<'PY'
+import csv, sys, statistics
+rows = list(csv.DictReader(open(sys.argv[1])))
+groups = {}
+for r in rows:
+    key = (r['build'], int(r['threads']), int(r['N']), float(r['projectile_m']))
+    groups.setdefault(key, []).append(r)
+print("| build | threads | grains | projectile | particle-timesteps/s | ratio to LIGGGHTS | vs 12 568 at rest | forces / neighbours / integration / walls % | contacts per particle | rebuilds per 1000 steps | bytes per grain |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
+base = {}
+for key in sorted(groups):
+    g = groups[key]
+    rate = statistics.median(float(r['particle_steps_per_s']) for r in g)
+    if key[2] == 12568 and key[3] == 0: base[(key[0], key[1])] = rate
+for key in sorted(groups, key=lambda k: (k[0], k[1], k[3], k[2])):
+    g = groups[key]
+    med = lambda f: statistics.median(float(r[f]) for r in g)
+    rate = med('particle_steps_per_s')
+    ratio = statistics.median(float(r['ratio_liggghts']) for r in g if r['ratio_liggghts'])
+    rel = rate / base[(key[0], key[1])]
+    steps = med('steps')
+    proj = "none" if key[3] == 0 else f"{key[3]*1000:.0f} mm"
+    print(f"| {key[0]} | {key[1]} | {key[2]} | {proj} | {rate:.3e} | {ratio:.2f} | {rel:.2f} | {med('forces_pct'):.0f} / {med('neighbours_pct'):.0f} / {med('integration_pct'):.0f} / {med('walls_pct'):.0f} | {med('contacts_per_particle'):.2f} | {1000*med('rebuilds')/steps:.1f} | {med('bytes_per_particle'):.0f} |")
+PY
+# the plot: throughput against N for each build and thread count, LIGGGHTS as reference lines
+if command -v gnuplot >/dev/null; then
+  for b in default native; do for t in 1 2; do
+    awk -F, -v b=$b -v t=$t 'NR>1 && $NF==b && $2==t && $5==0 {print $1, $7}' "$csv" | sort -n |
+      awk '{n[$1]=n[$1]" "$2} END{for(k in n){split(n[k],v," "); m=length(v); asort(v); print k, v[int((m+1)/2)]}}' | sort -n > "/tmp/bench-$b-$t.dat"
+  done; done
+  gnuplot <<GP
+set terminal pngcairo size 900,560
+set output 'docs/throughput.png'
+set logscale x
+set xlabel 'grains N'
+set ylabel 'particle-timesteps per second'
+set format y '%.0s%c'
+set key outside right
+set title 'Throughput on the settled bed and on 10x, 100x wider boxes (medians of $rounds runs)'
+plot '/tmp/bench-default-1.dat' w lp lw 2 t 'default build, 1 thread', \
+     '/tmp/bench-default-2.dat' w lp lw 2 t 'default build, 2 threads', \
+     '/tmp/bench-native-1.dat' w lp lw 2 dt 2 t '-march=native, 1 thread', \
+     '/tmp/bench-native-2.dat' w lp lw 2 dt 2 t '-march=native, 2 threads', \
+     $L1 w l lc rgb 'gray' t 'LIGGGHTS, 1 process', $L2 w l lc rgb 'black' t 'LIGGGHTS, 2 processes'
+GP
+fi
+cat docs/bench-table.md
