@@ -69,25 +69,6 @@ for key in sorted(groups, key=lambda k: (k[0], k[1], k[3], k[2])):
     print(f"| {key[0]} | {key[1]} | {key[2]} | {proj} | {rate:.3e} | {ratio:.2f} | {rel:.2f} | {med('forces_pct'):.0f} / {med('neighbours_pct'):.0f} / {med('integration_pct'):.0f} / {med('walls_pct'):.0f} | {med('contacts_per_particle'):.2f} | {1000*med('rebuilds')/steps:.1f} | {med('bytes_per_particle'):.0f} |")
 PY
 # the plot: throughput against N for each build and thread count, LIGGGHTS as reference lines
-if command -v gnuplot >/dev/null; then
-  for b in default native; do for t in 1 2; do
-    awk -F, -v b=$b -v t=$t 'NR>1 && $NF==b && $2==t && $5==0 {print $1, $7}' "$csv" | sort -n |
-      awk '{n[$1]=n[$1]" "$2} END{for(k in n){split(n[k],v," "); m=length(v); asort(v); print k, v[int((m+1)/2)]}}' | sort -n > "/tmp/bench-$b-$t.dat"
-  done; done
-  gnuplot <<GP
-set terminal pngcairo size 900,560
-set output 'docs/throughput.png'
-set logscale x
-set xlabel 'grains N'
-set ylabel 'particle-timesteps per second'
-set format y '%.0s%c'
-set key outside right
-set title 'Throughput on the settled bed and on 10x, 100x wider boxes (medians of $rounds runs)'
-plot '/tmp/bench-default-1.dat' w lp lw 2 t 'default build, 1 thread', \
-     '/tmp/bench-default-2.dat' w lp lw 2 t 'default build, 2 threads', \
-     '/tmp/bench-native-1.dat' w lp lw 2 dt 2 t '-march=native, 1 thread', \
-     '/tmp/bench-native-2.dat' w lp lw 2 dt 2 t '-march=native, 2 threads', \
-     $L1 w l lc rgb 'gray' t 'LIGGGHTS, 1 process', $L2 w l lc rgb 'black' t 'LIGGGHTS, 2 processes'
-GP
-fi
+command -v gnuplot >/dev/null && python3 scripts/plot-bench.py "$csv" docs/throughput.png "$L1" "$L2"
+echo "LIGGGHTS medians of $rounds runs: 1 process $L1, 2 processes $L2" >> docs/bench-table.md
 cat docs/bench-table.md

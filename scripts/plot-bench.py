@@ -1,0 +1,31 @@
+#!/usr/bin/env python3
+"""Plot docs/bench.csv (written by scripts/bench-table.sh): throughput against grains for each build and thread
+count, medians of the runs, LIGGGHTS as reference lines. Usage: plot-bench.py CSV PNG LIGGGHTS1 LIGGGHTS2"""
+import csv, statistics, subprocess, sys
+
+rows = list(csv.DictReader(open(sys.argv[1])))
+png, l1, l2 = sys.argv[2], sys.argv[3], sys.argv[4]
+series = {}
+for r in rows:
+    if float(r['projectile_m']) != 0:
+        continue
+    series.setdefault((r['build'], r['threads']), {}).setdefault(int(r['N']), []).append(float(r['particle_steps_per_s']))
+data, plots = [], []
+for (build, threads), pts in sorted(series.items()):
+    block = "\n".join(f"{n} {statistics.median(v)}" for n, v in sorted(pts.items()))
+    data.append(f"$d{len(data)} << EOD\n{block}\nEOD")
+    style = "dt 1" if build == "default" else "dt 2"
+    plots.append(f"$d{len(plots)} w lp lw 2 {style} t '{build} build, {threads} thread{'s' if threads != '1' else ''}'")
+script = "\n".join(data) + f"""
+set terminal pngcairo size 900,560
+set output '{png}'
+set logscale x
+set xrange [8000:2000000]
+set yrange [0:*]
+set xlabel 'grains N'
+set ylabel 'particle-timesteps per second'
+set key outside right
+set title 'Throughput against N (shared bed; 10x and 100x wider boxes of mirrored copies)'
+plot {", ".join(plots)}, {l1} w l lc rgb 'gray' lw 2 t 'LIGGGHTS, 1 process', {l2} w l lc rgb 'black' lw 2 t 'LIGGGHTS, 2 processes'
+"""
+subprocess.run(["gnuplot"], input=script.encode(), check=True)
