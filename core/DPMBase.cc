@@ -127,6 +127,13 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
             const std::uint32_t qEnd = L.rowStart[i + 1];
             for (; q < qEnd && nt < B; ++q) {
                 const std::uint32_t j = L.partner[q];
+                // prefetch the partner a few pairs ahead (large beds do not fit the caches)
+                const std::uint32_t ahead = L.partner[std::min<std::size_t>(q + 12, L.partner.size() - 1)];
+                __builtin_prefetch(&k.x[ahead]);
+                __builtin_prefetch(&k.v[ahead]);
+                __builtin_prefetch(&k.w[ahead]);
+                __builtin_prefetch(&k.fAcc[ahead], 1);
+                __builtin_prefetch(&k.tAcc[ahead], 1);
                 const Vec3D dx = xi - k.x[j];
                 const double rs = r + k.r[j];
                 const double d2 = dx.getLengthSquared();
