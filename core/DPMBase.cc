@@ -520,6 +520,7 @@ void DPMBase::computeAllForces(bool record) {
     }
     if (nSpecies_ != speciesHandler.getNumberOfObjects()) prepareContactTable();
     auto t0 = clock::now();
+    neighbours_.setTimeStep(dt_);
     if (neighbours_.update(P, wallPtrs_, maxDispSq_)) maxDispSq_ = 0;
     auto t1 = clock::now();
 

@@ -65,7 +65,14 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     std::size_t nBig = 0;
     for (double r : p.r) nBig += r > threshold;
     const bool useBig = nBig > 0 && nBig <= std::max<std::size_t>(8, n / 100);
-    auto big = [&](std::size_t k) { return useBig && p.r[k] > threshold; };
+    // Fast grains (ejecta, which would cross half the skin within 50 steps) join them while they are few, so that
+    // they do not force a rebuild of everything every few steps.
+    const double vFast = skin_ > 0 && dt_ > 0 ? skin_ / (100 * dt_) : std::numeric_limits<double>::infinity();
+    auto isFast = [&](std::size_t k) { return p.v[k].getLengthSquared() > vFast * vFast && !p.fixed[k]; };
+    std::size_t nFast = 0;
+    for (std::size_t k = 0; k < n; ++k) nFast += !(useBig && p.r[k] > threshold) && isFast(k);
+    const bool useFast = nFast > 0 && (useBig ? nBig : 0) + nFast <= std::max<std::size_t>(8, n / 20);
+    auto big = [&](std::size_t k) { return (useBig && p.r[k] > threshold) || (useFast && isFast(k)); };
 
     // Grain extent and cell size.
     rSmallMax_ = 0;

@@ -7,9 +7,10 @@
 ///   closer than r_i + r_j + skin. It is rebuilt only when some particle has moved more than half the skin since the
 ///   last build (or a wall has moved more than the skin minus the largest grain displacement). At each rebuild the
 ///   particles are re-ordered by cell along a Morton (space-filling) curve, so neighbours sit close in memory.
-/// - Particles much larger than the grains (radius > 1.5 x the median; the projectile) are kept out of the cells: each
-///   gets its own list from the cells its reach covers, rebuilt on its own displacement criterion, so a large or fast
-///   projectile neither inflates the cells nor forces grain-list rebuilds.
+/// - Particles much larger than the grains (radius > 1.5 x the median; the projectile), and grains fast enough to
+///   cross half the skin within 50 steps (ejecta), are kept out of the cells while they are few: each gets its own
+///   list from the cells its reach covers, rebuilt on its own displacement criterion with twice the skin, so a large
+///   or fast projectile and its ejecta neither inflate the cells nor force rebuilds of the whole grain list.
 /// - Every wall keeps the list of particles within radius + skin of its plane; large particles are always listed.
 /// - Tangential springs live beside the list entries and are carried over, by particle id, at every rebuild.
 #include "../walls/BaseWall.h"
@@ -24,6 +25,8 @@ class NeighbourList {
 public:
     /// Verlet skin [m]; 0 = choose at the first build (0.1 x the mean grain diameter).
     void setSkin(double s) { skin_ = s; }
+    /// The time step, which sets the speed above which a grain counts as fast.
+    void setTimeStep(double dt) { dt_ = dt; }
     double getSkin() const { return skin_; }
     /// Full rebuild: re-orders the particles, rebuilds grain pairs, large-particle pairs and wall lists.
     void build(ParticleHandler& p, const std::vector<BaseWall*>& walls);
@@ -70,7 +73,7 @@ private:
     void buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
     void saveBigHistory(const ParticleHandler& p);
 
-    double skin_ = 0, bigSkin_ = 0, cell_ = 0;
+    double skin_ = 0, bigSkin_ = 0, cell_ = 0, dt_ = 0;
     double rSmallMax_ = 0;
     Vec3D lo_;
     int n_[3] = {1, 1, 1};
