@@ -669,14 +669,7 @@ void DPMBase::finaliseSolve() {
     if (due(dataFile)) writeDataFrame();
     if (due(fStatFile)) writeFstatFrame();
     if (due(eneFile)) writeEneLine();
-    if (vtkEvery_ > 0 && lastVtkStep_ != step_) {
-        if (!vtk_) {
-            vtk_ = std::make_unique<VtkWriter>();
-            vtk_->setBaseName(name_);
-        }
-        vtk_->write(*this, vtkCounter_++);
-        lastVtkStep_ = step_;
-    }
+    if (vtkEvery_ > 0) writeVtkFrame();
     if (restartFile.getFileType() != FileType::NO_FILE) writeRestartFile();
     actionsAfterSolve();
     for (File* f : {&dataFile, &fStatFile, &eneFile}) f->commit();
@@ -812,15 +805,18 @@ void DPMBase::writeOutputFiles() {
     if (dataFile.isDue(step_)) writeDataFrame();
     if (fStatFile.isDue(step_)) writeFstatFrame();
     if (eneFile.isDue(step_)) writeEneLine();
-    if (vtkEvery_ > 0 && step_ % vtkEvery_ == 0 && lastVtkStep_ != step_) {
-        if (!vtk_) {
-            vtk_ = std::make_unique<VtkWriter>();
-            vtk_->setBaseName(name_);
-        }
-        vtk_->write(*this, vtkCounter_++);
-        lastVtkStep_ = step_;
-    }
+    if (vtkEvery_ > 0 && step_ % vtkEvery_ == 0) writeVtkFrame();
     if (restartFile.isDue(step_)) writeRestartFile();
+}
+
+void DPMBase::writeVtkFrame() {
+    if (lastVtkStep_ == step_) return; // this step's frame is written
+    if (!vtk_) {
+        vtk_ = std::make_unique<VtkWriter>();
+        vtk_->setBaseName(name_);
+    }
+    vtk_->write(*this, vtkCounter_++);
+    lastVtkStep_ = step_;
 }
 
 void DPMBase::writeDataFrame() {

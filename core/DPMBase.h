@@ -187,6 +187,7 @@ private:
     void integrateBeforeForceComputation();
     void integrateAfterForceComputation();
     void writeDataFrame();
+    void writeVtkFrame();
     void writeFstatFrame();
     void writeEneLine();
     std::string makeRestartText() const;

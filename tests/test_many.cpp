@@ -135,55 +135,40 @@ TEST_CASE("the neighbour list finds exactly the brute-force contacts, with one l
     }
 }
 
+namespace {
+/// 300 frictional grains and a 1 cm particle in the closed box under gravity; returns every particle's position,
+/// velocity and spin, and every wall's force, after `steps` steps, and the number of list builds.
+std::pair<std::vector<Vec3D>, std::uint64_t> boxRun(std::uint64_t seed, double tMax, const std::function<void(Sim&)>& configure) {
+    Sim s;
+    s.setup = [&](Sim& q) { fillBox(q, makeSpecies(1e-4, 0.8, sphereMass(2e-3), 0.4), 300, 1e-3, 3e-3, 0.04, 0.5, 0.01, seed); };
+    s.setGravity(Vec3D(0, 0, -9.8));
+    s.setTimeStep(2e-6);
+    s.setTimeMax(tMax);
+    configure(s);
+    s.solve();
+    std::vector<Vec3D> out;
+    for (auto* p : s.particleHandler) {
+        out.push_back(p->getPosition());
+        out.push_back(p->getVelocity());
+        out.push_back(p->getAngularVelocity());
+    }
+    for (auto* w : s.wallHandler) out.push_back(w->getForce());
+    return {out, s.getNeighbourList().getNumberOfBuilds()};
+}
+} // namespace
+
 TEST_CASE("trajectories are bit-identical whatever the Verlet skin (list history and particle ordering)") {
     // Fixed-point force sums make the result independent of which pairs the list holds and in which order; a run
     // with a tiny skin (rebuilt nearly every step, particles re-ordered each time) equals one with a wide skin.
-    auto run = [](double skin) {
-        Sim s;
-        s.setup = [&](Sim& q) {
-            fillBox(q, makeSpecies(1e-4, 0.8, sphereMass(2e-3), 0.4), 300, 1e-3, 3e-3, 0.04, 0.5, 0.01, 11);
-        };
-        s.setGravity(Vec3D(0, 0, -9.8));
-        s.setVerletSkin(skin);
-        s.setTimeStep(2e-6);
-        s.setTimeMax(4e-3);
-        s.solve();
-        std::vector<Vec3D> out;
-        for (auto* p : s.particleHandler) {
-            out.push_back(p->getPosition());
-            out.push_back(p->getVelocity());
-            out.push_back(p->getAngularVelocity());
-        }
-        return std::make_pair(out, s.getNeighbourList().getNumberOfBuilds());
-    };
-    const auto [a, buildsA] = run(2e-5);
-    const auto [b, buildsB] = run(1e-3);
+    const auto [a, buildsA] = boxRun(11, 4e-3, [](Sim& s) { s.setVerletSkin(2e-5); });
+    const auto [b, buildsB] = boxRun(11, 4e-3, [](Sim& s) { s.setVerletSkin(1e-3); });
     CHECK(buildsA > 5 * buildsB);
     CHECK(a == b);
 }
 
 TEST_CASE("trajectories are bit-identical whatever the number of threads") {
     // Thread t > 0 sums into its own fixed-point buffers; integer sums are exact, so 1, 2 and 3 threads agree.
-    auto run = [](int threads) {
-        Sim s;
-        s.setup = [&](Sim& q) {
-            fillBox(q, makeSpecies(1e-4, 0.8, sphereMass(2e-3), 0.4), 300, 1e-3, 3e-3, 0.04, 0.5, 0.01, 13);
-        };
-        s.setGravity(Vec3D(0, 0, -9.8));
-        s.setNumberOfOMPThreads(threads);
-        s.setTimeStep(2e-6);
-        s.setTimeMax(3e-3);
-        s.solve();
-        std::vector<Vec3D> out;
-        for (auto* p : s.particleHandler) {
-            out.push_back(p->getPosition());
-            out.push_back(p->getVelocity());
-            out.push_back(p->getAngularVelocity());
-        }
-        for (auto* w : s.wallHandler) out.push_back(w->getForce());
-        return out;
-    };
-    const auto one = run(1);
-    CHECK(run(2) == one);
-    CHECK(run(3) == one);
+    const auto one = boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(1); }).first;
+    CHECK(boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(2); }).first == one);
+    CHECK(boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(3); }).first == one);
 }
