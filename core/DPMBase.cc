@@ -49,12 +49,23 @@ struct Kernel {
     double dt, invqF, invqT;
 };
 
+/// The largest overlap of a force pass relative to the smaller radius of the pair, and who has it.
+struct OverlapTally {
+    double ratio = 0;
+    std::uint32_t idP = 0, idI = 0;
+    int wall = -1;
+    void see(double r, std::uint32_t p, std::uint32_t i, int w) {
+        if (r > ratio) ratio = r, idP = p, idI = i, wall = w;
+    }
+};
+
 /// One particle pair (i, j) in contact, given its separation dx = x_i - x_j, distance and inverse distance: contact
 /// force and torques into the accumulators, the spring advanced. The arithmetic is exactly antisymmetric in (i, j),
 /// so the result does not depend on which of the two the list stores first.
 template <bool Record>
 inline void pairForce(const Kernel& k, std::uint32_t i, std::uint32_t j, const Vec3D& dx, double dist, double invd,
-                      Vec3D& xi, FixedVec& fi, FixedVec& ti, DissipationTally& d, std::vector<PairRecord>* rec) {
+                      Vec3D& xi, FixedVec& fi, FixedVec& ti, DissipationTally& d, OverlapTally& o,
+                      std::vector<PairRecord>* rec) {
     // geometry
     const double rs = k.r[i] + k.r[j];
     const Vec3D n = dx * invd;
@@ -80,13 +91,14 @@ inline void pairForce(const Kernel& k, std::uint32_t i, std::uint32_t j, const V
     d.normal += c.dissipatedNormal;
     d.tangential += c.dissipatedTangential;
     d.sliding += c.dissipatedSliding;
+    o.see(overlap / std::min(k.r[i], k.r[j]), k.id[i], k.id[j], -1);
     if constexpr (Record) rec->push_back({k.id[i], k.id[j], c.fn, c.ft, xi});
 }
 
 /// One particle pair (i, j) from the list: the force if they touch, else the end of its tangential history.
 template <bool Record>
 inline void pairContact(const Kernel& k, std::uint32_t i, std::uint32_t j, Vec3D& xi, FixedVec& fi, FixedVec& ti,
-                        DissipationTally& d, std::vector<PairRecord>* rec) {
+                        DissipationTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
     const Vec3D dx = k.x[i] - k.x[j];
     const double rs = k.r[i] + k.r[j];
     const double d2 = dx.getLengthSquared();
@@ -95,7 +107,7 @@ inline void pairContact(const Kernel& k, std::uint32_t i, std::uint32_t j, Vec3D
         return;
     }
     const double dist = std::sqrt(d2);
-    pairForce<Record>(k, i, j, dx, dist, 1.0 / dist, xi, fi, ti, d, rec);
+    pairForce<Record>(k, i, j, dx, dist, 1.0 / dist, xi, fi, ti, d, o, rec);
 }
 
 /// The grain rows [begin, end) of the half list, batch by batch of touching pairs, in three passes: (1) distances,
@@ -104,7 +116,7 @@ inline void pairContact(const Kernel& k, std::uint32_t i, std::uint32_t j, Vec3D
 /// Pass 2 performs exactly the operations of pairForce and linearSpringDashpot, lane by lane: the same bits.
 template <bool Record>
 void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std::uint32_t end, Vec3D* springs,
-               DissipationTally& d, std::vector<PairRecord>* rec) {
+               DissipationTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
     constexpr int B = 64;
     // gathered per touching pair
     alignas(64) double dxs[B], dys[B], dzs[B], dist[B], invd[B], ri[B], rj[B], invM[B];
@@ -113,7 +125,7 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
     alignas(64) double pk[B], pg0[B], pg1[B], pkt[B], pgt0[B], pgt1[B], pmu[B];
     // results
     alignas(64) double Fx[B], Fy[B], Fz[B], ftx[B], fty[B], ftz[B], fnv[B], tix[B], tiy[B], tiz[B], tjx[B], tjy[B],
-        tjz[B], eN[B], eT[B], eS[B];
+        tjz[B], eN[B], eT[B], eS[B], ovr[B];
     std::uint32_t is[B], js[B], qs[B];
     const double dt = k.dt;
     std::uint32_t i = begin, q = begin < end ? L.rowStart[begin] : 0;
@@ -162,6 +174,7 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
             const double rs = ri[c] + rj[c];
             const double nx = dxs[c] * invd[c], ny = dys[c] * invd[c], nz = dzs[c] * invd[c];
             const double overlap = rs - dist[c];
+            ovr[c] = overlap / std::min(ri[c], rj[c]);
             const double ai = -(ri[c] - 0.5 * overlap), aj = rj[c] - 0.5 * overlap;
             const double aix = nx * ai, aiy = ny * ai, aiz = nz * ai;
             const double ajx = nx * aj, ajy = ny * aj, ajz = nz * aj;
@@ -226,6 +239,7 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
             d.normal += eN[c];
             d.tangential += eT[c];
             d.sliding += eS[c];
+            if (ovr[c] > o.ratio) o.see(ovr[c], k.id[a], k.id[b], -1);
             if constexpr (Record)
                 rec->push_back({k.id[a], k.id[b], fnv[c], Vec3D(ftx[c], fty[c], ftz[c]), springs[qs[c]]});
         }
@@ -351,7 +365,7 @@ void DPMBase::checkSettings() const {
     }
     std::string which;
     const double limit = getStabilityLimit(&which);
-    if (dt_ > limit)
+    if (stabilityCheck_ && dt_ > limit)
         fail("time step {:.6g} s exceeds the stability limit {:.6g} s of the stiffest contact, the {}", dt_, limit,
              which);
 }
@@ -467,13 +481,15 @@ void DPMBase::computeOneTimeStep() {
         timers_.total += s(t0, t4);
         (void)t3;
     }
+    if (energyCheckEvery_ > 0 && step_ % energyCheckEvery_ == 0) checkEnergy();
     if (progressInterval_ > 0 && (step_ & 255) == 0) progress();
 }
 
 void DPMBase::integrateBeforeForceComputation() {
     auto& P = particleHandler;
     const std::size_t n = P.getNumberOfObjects();
-    const double h = 0.5 * dt_;
+    // velocity Verlet: half-kick with F(t) now, half after the force pass; symplectic Euler: the whole kick now
+    const double h = integrator_ == Integrator::VELOCITY_VERLET ? 0.5 * dt_ : dt_;
     double maxSq = 0;
     int finite = 1;
     const std::size_t nSmall = neighbours_.nSmall;
@@ -502,7 +518,7 @@ void DPMBase::integrateBeforeForceComputation() {
 void DPMBase::integrateAfterForceComputation() {
     auto& P = particleHandler;
     const std::size_t n = P.getNumberOfObjects();
-    const double h = 0.5 * dt_;
+    const double h = integrator_ == Integrator::VELOCITY_VERLET ? 0.5 * dt_ : 0.0;
 #pragma omp parallel for schedule(static) num_threads(std::max(1, threads_)) if (threads_ > 1)
     for (std::size_t k = 0; k < n; ++k) {
         P.v[k] += P.f[k] * (P.invM[k] * h);
@@ -540,6 +556,7 @@ void DPMBase::computeAllForces(bool record) {
         threadRecords_.assign(T, {});
     }
     threadDiss_.assign(T, DissipationTally{});
+    threadOverlap_.assign(T, OverlapRecord{});
     wallAcc_.assign(static_cast<std::size_t>(T) * nw, WallAccumulator{});
     if (record) records_.clear();
     auto& L = neighbours_;
@@ -551,6 +568,7 @@ void DPMBase::computeAllForces(bool record) {
                  t == 0 ? P.fAcc.data() : threadF_[t].data(), t == 0 ? P.tAcc.data() : threadT_[t].data(),
                  table_.data(), nSpecies_, dt_, invqF_, invqT_};
         DissipationTally d; // thread-local: one shared cache line would bounce between the threads at every contact
+        OverlapTally o;
         std::vector<PairRecord>* rec = record ? (t == 0 ? &records_ : &threadRecords_[t]) : nullptr;
         if (rec && t > 0) rec->clear();
         // particle pairs: grains from the half list, then the large-particle pairs
@@ -559,12 +577,12 @@ void DPMBase::computeAllForces(bool record) {
             // each thread takes one contiguous block of grain rows
             const std::uint32_t rows = L.nSmall;
             grainRows<R>(k, L, static_cast<std::uint32_t>(std::uint64_t(rows) * t / T),
-                         static_cast<std::uint32_t>(std::uint64_t(rows) * (t + 1) / T), L.spring.data(), d, rec);
+                         static_cast<std::uint32_t>(std::uint64_t(rows) * (t + 1) / T), L.spring.data(), d, o, rec);
 #pragma omp for schedule(static) nowait
             for (std::size_t q = 0; q < L.bigPairs.size(); ++q) {
                 auto& b = L.bigPairs[q];
                 FixedVec fi{0, 0, 0}, ti{0, 0, 0};
-                pairContact<R>(k, b.i, b.j, b.spring, fi, ti, d, rec);
+                pairContact<R>(k, b.i, b.j, b.spring, fi, ti, d, o, rec);
                 for (int c = 0; c < 3; ++c) {
                     k.fAcc[b.i][c] += fi[c];
                     k.tAcc[b.i][c] += ti[c];
@@ -607,6 +625,7 @@ void DPMBase::computeAllForces(bool record) {
                 a.compressive += toFixed(std::max(c.fn, 0.0) * invqF_);
                 l.fn[q] = c.fn;
                 l.ft[q] = c.ft;
+                o.see(overlap / P.r[j], P.id[j], static_cast<std::uint32_t>(wi), static_cast<int>(wi));
                 d.normal += c.dissipatedNormal;
                 d.tangential += c.dissipatedTangential;
                 d.sliding += c.dissipatedSliding;
@@ -614,6 +633,7 @@ void DPMBase::computeAllForces(bool record) {
             wallAcc_[static_cast<std::size_t>(t) * nw + wi] = a;
         }
         threadDiss_[t] = d;
+        threadOverlap_[t] = {o.ratio, o.idP, o.idI, o.wall};
 #pragma omp barrier
         if (t == 0) t3 = clock::now();
         // totals: the threads' integer sums, back to double, plus gravity
@@ -640,6 +660,21 @@ void DPMBase::computeAllForces(bool record) {
                                   static_cast<double>(sum.normal) * qF_, static_cast<double>(sum.compressive) * qF_,
                                   sum.contacts);
     }
+    // the largest overlap of the pass: warn at 5 % of the radius, stop at the limit
+    OverlapRecord worst;
+    for (const auto& x : threadOverlap_)
+        if (x.ratio > worst.ratio) worst = x;
+    if (worst.ratio > maxOverlap_.ratio) maxOverlap_ = worst;
+    if (worst.ratio > overlapWarning_ && !overlapWarned_) {
+        overlapWarned_ = true;
+        std::cerr << fmt::format("warning: at step {} (t = {:.6g} s) {} overlap by {:.1f} % of the radius, beyond the {:.0f} % "
+                                 "up to which the linear spring-dashpot contact is accurate (warned once per run)\n",
+                                 step_, time_, describe(worst), 100 * worst.ratio, 100 * overlapWarning_);
+    }
+    if (worst.ratio > overlapLimit_)
+        fail("blow-up at step {} (t = {:.6g} s): {} overlap by {:.0f} % of the radius (limit {:.0f} %); the time step {:.3g} s "
+             "is too large for these contacts or the impact too violent for this stiffness",
+             step_, time_, describe(worst), 100 * worst.ratio, 100 * overlapLimit_, dt_);
     DissipationTally d;
     for (const auto& x : threadDiss_) {
         d.normal += x.normal;
@@ -693,6 +728,48 @@ void DPMBase::printTime() const {
     std::cout << fmt::format("t = {:.6f} s ({:5.1f} %)  {:.3g} particle-steps/s  Ekin = {:.4g} J  ETA {:.0f} s\n",
                              time_, 100 * frac, rate, getKineticEnergy(), eta)
               << std::flush;
+}
+
+double DPMBase::getEnergyBalance() const {
+    double walls = 0;
+    for (const BaseWall* w : wallHandler) walls += w->getEnergy();
+    return getKineticEnergy() + getRotationalEnergy() + getGravitationalEnergy() + getElasticEnergy() +
+           dissipation_.total() + walls;
+}
+
+void DPMBase::checkEnergy() {
+    const double e = getEnergyBalance();
+    if (energyParticles_ != particleHandler.getNumberOfObjects()) {
+        // first check, or particles added: new baseline; the scale is the energy the system holds (kinetic, elastic)
+        // and can still release (the grains' potential energy above the lowest particle bottom)
+        const auto& P = particleHandler;
+        energyParticles_ = P.getNumberOfObjects();
+        energyBase_ = e;
+        const double g = gravity_.getLength();
+        double floor = std::numeric_limits<double>::infinity();
+        const Vec3D up = g > 0 ? -gravity_ / g : Vec3D{};
+        for (std::size_t k = 0; k < P.getNumberOfObjects(); ++k)
+            if (!P.fixed[k]) floor = std::min(floor, Vec3D::dot(P.x[k], up) - P.r[k]);
+        const double m = P.getMass();
+        const double height = m > 0 && std::isfinite(floor) ? Vec3D::dot(P.getMassTimesPosition() / m, up) - floor : 0;
+        energyScale_ = getKineticEnergy() + getRotationalEnergy() + getElasticEnergy() + m * g * std::max(0.0, height);
+        return;
+    }
+    if (particleHandler.getNumberOfObjects() > 0 && energyScale_ > 0 && e - energyBase_ > energyBound_ * energyScale_) {
+        const auto& P = particleHandler;
+        std::size_t fast = 0;
+        for (std::size_t k = 1; k < P.getNumberOfObjects(); ++k)
+            if (P.m[k] * P.v[k].getLengthSquared() > P.m[fast] * P.v[fast].getLengthSquared()) fast = k;
+        fail("blow-up at step {} (t = {:.6g} s): the energy balance grew by {:.3g} J, {:.3g} x the energy scale {:.3g} J "
+             "(limit {}); the largest kinetic energy is particle {}'s (speed {:.3g} m/s); time step {:.3g} s",
+             step_, time_, e - energyBase_, (e - energyBase_) / energyScale_, energyScale_, energyBound_, P.id[fast],
+             P.v[fast].getLength(), dt_);
+    }
+}
+
+std::string DPMBase::describe(const OverlapRecord& o) const {
+    if (o.wall >= 0) return fmt::format("particle {} and wall {}", o.idP, o.wall);
+    return fmt::format("particles {} and {}", o.idP, o.idI);
 }
 
 double DPMBase::getGravitationalEnergy() const { return -Vec3D::dot(gravity_, particleHandler.getMassTimesPosition()); }
@@ -931,7 +1008,8 @@ std::string DPMBase::makeRestartText() const {
     s += fileLine("restartFile", restartFile);
     s += fmt::format("xMin {} xMax {} yMin {} yMax {} zMin {} zMax {}\n", exact(min_.X), exact(max_.X), exact(min_.Y),
                      exact(max_.Y), exact(min_.Z), exact(max_.Z));
-    s += fmt::format("timeStep {} time {} ntimeSteps {} timeMax {}\n", exact(dt_), exact(time_), step_, exact(timeMax_));
+    s += fmt::format("timeStep {} time {} ntimeSteps {} timeMax {} integrator {}\n", exact(dt_), exact(time_), step_,
+                     exact(timeMax_), integrator_ == Integrator::VELOCITY_VERLET ? "VELOCITY_VERLET" : "SYMPLECTIC_EULER");
     const auto& rs = random.getState();
     s += fmt::format("gravity {} random {} {} {} {} forceQuantum {} torqueQuantum {} wallTorqueQuantum {} dissipatedNormal {} "
                      "dissipatedTangential {} dissipatedSliding {} skin {}\n",
@@ -1018,6 +1096,8 @@ void DPMBase::parseRestart(std::istream& is, const std::string& path) {
     time_ = tl.getDouble("time");
     step_ = static_cast<std::uint64_t>(tl.getInt("ntimeSteps"));
     timeMax_ = tl.getDouble("timeMax");
+    if (tl.has("integrator"))
+        integrator_ = tl.after("integrator") == "SYMPLECTIC_EULER" ? Integrator::SYMPLECTIC_EULER : Integrator::VELOCITY_VERLET;
     auto gl = next("gravity line");
     gravity_ = gl.getVec3D("gravity");
     std::array<std::uint64_t, 4> st{};

@@ -35,6 +35,10 @@ namespace dpm {
 
 class DPMBase;
 
+/// Time integration of the particles: velocity Verlet (MercuryDPM's, the default) or symplectic Euler (kick with the
+/// force at t, then drift; first order).
+enum class Integrator { VELOCITY_VERLET, SYMPLECTIC_EULER };
+
 /// The active contacts of the last force pass (MercuryDPM: InteractionHandler).
 class InteractionHandler {
 public:
@@ -51,6 +55,14 @@ private:
 struct DissipationTally {
     double normal = 0, tangential = 0, sliding = 0;
     double total() const { return normal + tangential + sliding; }
+};
+
+/// The largest overlap of a force pass relative to the smaller radius of the pair (a wall contact: the particle's),
+/// with its partners (idI = wall index when wall >= 0).
+struct OverlapRecord {
+    double ratio = 0;
+    std::uint32_t idP = 0, idI = 0;
+    int wall = -1;
 };
 
 /// A pair contact recorded in a force pass (for .fstat, .ene and restart output).
@@ -129,6 +141,24 @@ public:
     };
     const Timers& getTimers() const { return timers_; }
     void setTiming(bool b) { timing_ = b; }
+    void setIntegrator(Integrator i) { integrator_ = i; }
+    Integrator getIntegrator() const { return integrator_; }
+    /// Total energy: kinetic + rotational + gravitational + elastic + dissipated by the contacts + what walls hold
+    /// (a movable wall's kinetic energy and friction losses). Constant up to the integration error unless something
+    /// outside does work (a wall moved by hand, a particle added) [J].
+    double getEnergyBalance() const;
+    /// Every `every` steps (0: never) the energy balance is compared with its value at the first check (taken again
+    /// when particles are added); the run stops with an error when it has grown by more than `bound` x the energy
+    /// scale (the kinetic and elastic energy at that check plus the potential energy the grains can still release). Default:
+    /// every 1000 steps, bound 1.
+    void setEnergyCheck(unsigned every, double bound) { energyCheckEvery_ = every; energyBound_ = bound; }
+    /// Refuse time steps above the stability limit (default). Switch off only to map where methods fail.
+    void setStabilityCheck(bool b) { stabilityCheck_ = b; }
+    /// Largest overlap so far relative to the smaller radius of the pair, with its partners.
+    const OverlapRecord& getMaxOverlap() const { return maxOverlap_; }
+    /// A warning is printed once when an overlap passes `warn` x the radius (default 5 %, the linear contact's
+    /// accuracy limit); the run stops with an error beyond `limit` (default 50 %: a blow-up).
+    void setOverlapLimits(double warn, double limit) { overlapWarning_ = warn; overlapLimit_ = limit; }
     /// Force quantum of the fixed-point sums [N].
     double getForceQuantum() const { return qF_; }
     /// Threads of the force loop and the integrator (MercuryDPM's name); the result is the same for any number.
@@ -226,6 +256,16 @@ private:
     bool timing_ = false;
     Timers timers_;
     std::vector<BaseWall*> wallPtrs_;
+    std::string describe(const OverlapRecord& o) const;
+    OverlapRecord maxOverlap_;
+    double overlapWarning_ = 0.05, overlapLimit_ = 0.5;
+    bool overlapWarned_ = false;
+    Integrator integrator_ = Integrator::VELOCITY_VERLET;
+    unsigned energyCheckEvery_ = 1000;
+    double energyBound_ = 1.0, energyBase_ = 0, energyScale_ = 0;
+    std::size_t energyParticles_ = ~std::size_t(0);
+    bool stabilityCheck_ = true;
+    void checkEnergy();
     // threaded force loop
     struct WallAccumulator {
         FixedVec force{0, 0, 0}, torque{0, 0, 0};
@@ -243,6 +283,7 @@ private:
         }
     };
     int threads_ = 1;
+    std::vector<OverlapRecord> threadOverlap_;
     std::vector<std::vector<FixedVec>> threadF_, threadT_;
     std::vector<std::vector<PairRecord>> threadRecords_;
     std::vector<DissipationTally> threadDiss_;

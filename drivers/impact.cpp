@@ -97,6 +97,7 @@ public:
         q.setVelocity(Vec3D(0, 0, -vPlace_));
         projectile_ = particleHandler.copyAndAddObject(q);
         placeTime_ = getTime() + getTimeStep();
+        placeStep_ = getNumberOfTimeSteps() + 1;
         const double m = projectile_->getMass();
         std::cout << fmt::format("impact: W* = {:.4f} N over {} s at rest; projectile ({:.4g} kg) placed at z = {:.6f} m "
                                  "with v = {:.5f} m/s (free fall from h0 = {} m, v0 = {} m/s); analytic impact speed "
@@ -145,6 +146,13 @@ public:
             vImpact_ = -projectile_->getVelocity().Z;
         }
         dxMax_ = std::max(dxMax_, wall_->getX() - x0_);
+        // energy balance (gravity and the projectile's energy against kinetic + elastic + dissipated), every 100 steps
+        if ((getNumberOfTimeSteps() - placeStep_) % 100 == 0) {
+            const double e = getEnergyBalance();
+            if (!energyBaseSet_) energyBase_ = e, energyBaseSet_ = true;
+            const double ek = 0.5 * projectile_->getMass() * vPlace_ * vPlace_;
+            energyError_ = std::max(energyError_, std::abs(e - energyBase_) / ek);
+        }
         if (contact_ && F > fMax_) {
             fMax_ = F;
             peakTime_ = t;
@@ -174,6 +182,8 @@ public:
     double vPlace() const { return vPlace_; }
     double weight() const { return weight_; }
     bool finished() const { return done_; }
+    /// Largest drift of the energy balance after the projectile's placement, relative to its kinetic energy there.
+    double energyError() const { return energyError_; }
 
 private:
     enum class Phase { REST, PLACE, IMPACT } phase_ = Phase::REST;
@@ -186,6 +196,9 @@ private:
     bool contact_ = false, done_ = false;
     double contactTime_ = 0, vImpact_ = 0, fMax_ = -std::numeric_limits<double>::infinity(), fMaxClipped_ = 0;
     double peakTime_ = 0, dxMax_ = 0;
+    std::uint64_t placeStep_ = 0;
+    double energyBase_ = 0, energyError_ = 0;
+    bool energyBaseSet_ = false;
 };
 
 int main(int argc, char** argv) {
@@ -195,6 +208,8 @@ int main(int argc, char** argv) {
         auto& p = sim.p;
         std::string out;
         double stiffness = p.stiffness;
+        std::string integrator;
+        bool unchecked = false;
         unsigned vtkEvery = 0;
         int threads = 1;
         po::options_description opts("impact: a steel projectile hits the bed; force at the base (Sec. II A, Fig. 6)");
@@ -216,6 +231,10 @@ int main(int argc, char** argv) {
             "placement-gap", po::value(&p.placementGap)->default_value(p.placementGap),
             "gap above the highest grain beneath the projectile at placement [m]")(
             "flight", po::bool_switch(&p.flight), "simulate the free fall from h0 instead of integrating it analytically")(
+            "integrator", po::value(&integrator)->default_value("verlet"),
+            "'verlet' (velocity Verlet, MercuryDPM's) or 'euler' (symplectic Euler)")(
+            "unchecked-time-step", po::bool_switch(&unchecked),
+            "accept a time step above the stability limit (to map where the integrators fail)")(
             "after-peak", po::value(&p.afterPeak)->default_value(p.afterPeak), "run time after the peak of F_base [s]")(
             "fstat-every", po::value(&p.fstatEvery)->default_value(p.fstatEvery), "steps between .fstat frames")(
             "vtk-every", po::value(&vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
@@ -235,6 +254,8 @@ int main(int argc, char** argv) {
         driver::requireInRange("placement-gap", p.placementGap, 0, 0.1, "m");
         driver::requireInRange("after-peak", p.afterPeak, 0, 10, "s");
         if (p.fstatEvery == 0) fail("--fstat-every must be >= 1");
+        if (integrator != "verlet" && integrator != "euler")
+            fail("--integrator '{}' is not one of: verlet, euler", integrator);
         if (p.stiffnessGiven) p.setStiffnessKeepingRestitution(stiffness);
         const bool restart = scene::isRestartFile(p.from);
         driver::makeOutputDirectory(out);
@@ -251,6 +272,8 @@ int main(int argc, char** argv) {
         sim.setTimeMax(sim.getTime() + p.restWindow + fall + p.afterPeak + 1.0);
         sim.setVtkEvery(vtkEvery);
         sim.setNumberOfOMPThreads(threads);
+        sim.setIntegrator(integrator == "euler" ? Integrator::SYMPLECTIC_EULER : Integrator::VELOCITY_VERLET);
+        sim.setStabilityCheck(!unchecked);
         sim.setProgressInterval(1.0);
         sim.log.setBaseName(out + "/impact.log");
         sim.log.setFileType(FileType::ONE_FILE);
@@ -283,6 +306,8 @@ int main(int argc, char** argv) {
             .add("z_place_m", sim.zPlace())
             .add("v_place_mps", sim.vPlace())
             .add("v_impact_analytic_mps", sim.vImpactAnalytic())
+            .add("max_overlap_ratio", sim.getMaxOverlap().ratio)
+            .add("energy_error", sim.energyError())
             .add("wall_mass_kg", p.wallMass)
             .add("time_step_s", sim.getTimeStep())
             .addOptions(vm)

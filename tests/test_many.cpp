@@ -115,6 +115,7 @@ TEST_CASE("the neighbour list finds exactly the brute-force contacts, with one l
         s.setTimeStep(tc / 50);
         s.setTimeMax(3000 * tc / 50);
         s.setRecordContactForces(true);
+        s.setOverlapLimits(1, 2); // a violent test of the search, not of the contact law's accuracy
         int checks = 0, nonEmpty = 0;
         bool allEqual = true;
         s.afterStep = [&](Sim& q) {

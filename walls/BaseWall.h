@@ -63,6 +63,9 @@ public:
     virtual void actionsOnRestart() {}
     /// Refuse a wall that cannot run (e.g. a movable wall without a mass).
     virtual void checkSettings() const {}
+    /// Energy the wall has taken from the grains (a movable wall: kinetic energy plus friction losses, less the work
+    /// of external forces on it) [J]; part of DPMBase::getEnergyBalance.
+    virtual double getEnergy() const { return 0; }
 
     /// One restart line; type-specific data appended by writeExtra/readExtra.
     std::string write() const;

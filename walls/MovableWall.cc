@@ -22,7 +22,7 @@ void MovableWall::release(double mass, double eta) {
     x0_ = position_.X;
     velocity_ = Vec3D{};
     sliding_ = false;
-    work_ = frictionLoss_ = 0;
+    work_ = frictionLoss_ = externalWork_ = 0;
     lastPush_ = push();
 }
 
@@ -51,6 +51,7 @@ void MovableWall::integrateBeforeForceComputation(double, double dt) {
     if (!released_) return;
     // first half-kick with the push of the last force pass, then drift
     halfKick(dt, lastPush_ = push());
+    lastExternal_ = external_;
     lastDx_ = velocity_.X * dt;
     position_.X += lastDx_;
 }
@@ -60,6 +61,7 @@ void MovableWall::integrateAfterForceComputation(double, double dt) {
     const double F = push();
     // energy bookkeeping of this step: trapezoidal work of the push over the drift, friction over the same path
     work_ += 0.5 * (lastPush_ + F) * lastDx_;
+    externalWork_ += 0.5 * (lastExternal_ + external_) * lastDx_;
     frictionLoss_ += getFrictionForce() * lastDx_;
     halfKick(dt, F);
 }
@@ -67,9 +69,9 @@ void MovableWall::integrateAfterForceComputation(double, double dt) {
 std::string MovableWall::writeExtra() const {
     return InfiniteWall::writeExtra() +
            fmt::format(" released {} mass {} eta {} sliding {} releasePosition {} externalForce {} workDone {} "
-                       "frictionLoss {}",
+                       "frictionLoss {} externalWork {}",
                        int(released_), exact(mass_), exact(eta_), int(sliding_), exact(x0_), exact(external_),
-                       exact(work_), exact(frictionLoss_));
+                       exact(work_), exact(frictionLoss_), exact(externalWork_));
 }
 
 void MovableWall::readExtra(const KeyValueLine& l) {
@@ -82,6 +84,7 @@ void MovableWall::readExtra(const KeyValueLine& l) {
     external_ = l.getDouble("externalForce");
     work_ = l.getDouble("workDone");
     frictionLoss_ = l.getDouble("frictionLoss");
+    externalWork_ = l.getDoubleOr("externalWork", 0.0);
 }
 
 } // namespace dpm

@@ -39,6 +39,9 @@ public:
     double getWorkDone() const { return work_; }
     double getFrictionLoss() const { return frictionLoss_; }
     double getKineticEnergy() const { return 0.5 * mass_ * velocity_.X * velocity_.X; }
+    /// Work of the external force since release [J].
+    double getExternalWork() const { return externalWork_; }
+    double getEnergy() const override { return getKineticEnergy() + frictionLoss_ - externalWork_; }
 
     std::unique_ptr<BaseWall> copy() const override { return std::make_unique<MovableWall>(*this); }
     std::string getName() const override { return "MovableWall"; }
@@ -59,8 +62,8 @@ private:
 
     bool released_ = false, sliding_ = false;
     double mass_ = 0, eta_ = 0, x0_ = 0, external_ = 0;
-    double work_ = 0, frictionLoss_ = 0;
-    double lastPush_ = 0, lastDx_ = 0;
+    double work_ = 0, frictionLoss_ = 0, externalWork_ = 0;
+    double lastPush_ = 0, lastDx_ = 0, lastExternal_ = 0;
 };
 
 } // namespace dpm

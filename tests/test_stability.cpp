@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: MIT
+// Where methods fail: the stability limit is enforced, blow-ups are caught with the step, the particles and the
+// quantity, the symplectic Euler integrator works, and a step just inside the limit is stable and accurate.
+#include "TestHelpers.h"
+#include "core/Error.h"
+
+#include <doctest/doctest.h>
+
+using namespace dpm;
+using namespace dpm::test;
+
+namespace {
+/// Two 2 mm grains colliding head-on at 0.5 m/s with the study's contact law (k = 1.2e5 N/m, constant gamma).
+struct Pair {
+    Sim s;
+    SphericalParticle *a = nullptr, *b = nullptr;
+    explicit Pair(Integrator integrator, double dtOverLimit, bool check = true) {
+        s.setup = [this](Sim& q) {
+            LinearViscoelasticSlidingFrictionSpecies sp;
+            sp.setDensity(1130);
+            sp.setStiffness(1.2e5);
+            sp.setDissipation(0.1417);
+            auto* p = q.speciesHandler.copyAndAddObject(sp);
+            a = addParticle(q, p, 2e-3, Vec3D(4.001e-3, 0, 0), Vec3D(-0.25, 0, 0));
+            b = addParticle(q, p, 2e-3, Vec3D(0, 0, 0), Vec3D(0.25, 0, 0));
+        };
+        s.setIntegrator(integrator);
+        s.setStabilityCheck(check);
+        Sim probe; // the limit of the same pair
+        probe.setup = s.setup;
+        probe.setTimeStep(1e-9);
+        probe.setTimeMax(0);
+        probe.solve();
+        limit = probe.getStabilityLimit();
+        s.setTimeStep(dtOverLimit * limit);
+        s.setTimeMax(2e-4);
+    }
+    double limit = 0;
+    double restitution() const { return (a->getVelocity().X - b->getVelocity().X) / 0.5; }
+};
+} // namespace
+
+TEST_CASE("the stability limit of the study's smallest pair is the damped central-difference bound") {
+    Pair p(Integrator::VELOCITY_VERLET, 0.5);
+    // two 2 mm nylon grains: m_eff = m/2 = 1.893e-5 kg, w0 = sqrt(k/m_eff) = 7.962e4 1/s, zeta = gamma/(2 m_eff w0)
+    const double meff = sphereMass(2e-3) / 2, w0 = std::sqrt(1.2e5 / meff), z = 0.1417 / (2 * meff * w0);
+    CHECK(p.limit == doctest::Approx(2 / w0 * (std::sqrt(1 + z * z) - z)).epsilon(1e-12));
+    CHECK(p.limit > 20e-6); // 22.6 us against the paper's 1.1 us
+}
+
+namespace {
+/// A 2 mm grain resting on the base under gravity: a persistent contact, the case in which an integrator beyond its
+/// stability limit blows up (an oscillation that grows every step). The engine's limit is that of the stiffest pair
+/// type present, two such grains (m_eff = m/2); the wall contact alone (m_eff = m) is stable up to ~sqrt(2) times it.
+void resting(Sim& s, double dtOverLimit, bool check) {
+    s.setup = [](Sim& q) {
+        LinearViscoelasticSlidingFrictionSpecies sp;
+        sp.setDensity(1130);
+        sp.setStiffness(1.2e5);
+        sp.setDissipation(0.1417);
+        auto* p = q.speciesHandler.copyAndAddObject(sp);
+        q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, 0), p));
+        addParticle(q, p, 2e-3, Vec3D(0, 0, 2e-3));
+    };
+    s.setGravity(Vec3D(0, 0, -9.8));
+    s.setStabilityCheck(check);
+    Sim probe;
+    probe.setup = s.setup;
+    probe.setTimeStep(1e-9);
+    probe.setTimeMax(0);
+    probe.solve();
+    s.setTimeStep(dtOverLimit * probe.getStabilityLimit());
+    s.setTimeMax(20000 * s.getTimeStep());
+    s.setEnergyCheck(100, 1.0);
+}
+} // namespace
+
+TEST_CASE("a time step just inside the limit is stable; beyond it the run is refused, or caught if forced") {
+    // just inside (0.95 of the limit): 20 000 steps of a grain at rest stay at rest
+    Sim inside;
+    resting(inside, 0.95, true);
+    CHECK_NOTHROW(inside.solve());
+    CHECK(inside.getKineticEnergy() < 1e-6 * sphereMass(2e-3) * 9.8 * 2e-3);
+    // just beyond: refused before the first step, with the limit and the pair in the message
+    Sim beyond;
+    resting(beyond, 1.01, true);
+    CHECK_THROWS_WITH_AS(beyond.solve(), doctest::Contains("exceeds the stability limit"), Error);
+    // forced beyond the wall contact's own limit (check off): the growing oscillation is caught, naming the step,
+    // the particle and the quantity
+    Sim forced;
+    resting(forced, 1.6, false);
+    CHECK_THROWS_WITH_AS(forced.solve(), doctest::Contains("blow-up at step"), Error);
+}
+
+TEST_CASE("at the paper's t_c/50 both integrators give the restitution of the spring-dashpot formula") {
+    // theory for this pair: e from eta = gamma/(2 m_eff) and omega; velocity Verlet within 1 %, symplectic Euler
+    // (first order in the dashpot) within 3 %: measured 0.2 % and 1.6 %
+    const double meff = sphereMass(2e-3) / 2;
+    const Oscillator th{1.2e5, 0.1417, meff};
+    const double tc = th.contactTime();
+    for (auto [integrator, tolerance] : {std::pair{Integrator::VELOCITY_VERLET, 0.01}, std::pair{Integrator::SYMPLECTIC_EULER, 0.03}}) {
+        Pair p(integrator, 1.0);
+        p.s.setTimeStep(tc / 50);
+        p.s.solve();
+        CAPTURE(int(integrator));
+        CHECK(p.restitution() == doctest::Approx(th.restitution()).epsilon(tolerance));
+    }
+}
+
+TEST_CASE("an overlap beyond the stated fraction of the radius stops the run") {
+    // a grain shot into the base at 20 m/s with a soft contact: the overlap passes 50 % of its radius
+    Sim s;
+    s.setup = [](Sim& q) {
+        LinearViscoelasticSlidingFrictionSpecies sp;
+        sp.setDensity(1130);
+        sp.setStiffness(100);
+        auto* p = q.speciesHandler.copyAndAddObject(sp);
+        q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, 0), p));
+        addParticle(q, p, 2e-3, Vec3D(0, 0, 2.001e-3), Vec3D(0, 0, -20));
+    };
+    s.setTimeStep(1e-6);
+    s.setTimeMax(1e-3);
+    CHECK_THROWS_WITH_AS(s.solve(), doctest::Contains("particle 0 and wall 0 overlap by"), Error);
+    CHECK_THROWS_WITH_AS(s.solve(), doctest::Contains("% of the radius (limit 50 %)"), Error);
+}
