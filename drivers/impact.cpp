@@ -210,6 +210,7 @@ int main(int argc, char** argv) {
         double stiffness = p.stiffness;
         std::string integrator;
         bool unchecked = false;
+        double overlapLimit = 0.5;
         unsigned vtkEvery = 0;
         int threads = 1;
         po::options_description opts("impact: a steel projectile hits the bed; force at the base (Sec. II A, Fig. 6)");
@@ -233,6 +234,8 @@ int main(int argc, char** argv) {
             "flight", po::bool_switch(&p.flight), "simulate the free fall from h0 instead of integrating it analytically")(
             "integrator", po::value(&integrator)->default_value("verlet"),
             "'verlet' (velocity Verlet, MercuryDPM's) or 'euler' (symplectic Euler)")(
+            "overlap-limit", po::value(&overlapLimit)->default_value(0.5),
+            "stop when an overlap exceeds this fraction of the radius (a blow-up)")(
             "unchecked-time-step", po::bool_switch(&unchecked),
             "accept a time step above the stability limit (to map where the integrators fail)")(
             "after-peak", po::value(&p.afterPeak)->default_value(p.afterPeak), "run time after the peak of F_base [s]")(
@@ -274,6 +277,8 @@ int main(int argc, char** argv) {
         sim.setNumberOfOMPThreads(threads);
         sim.setIntegrator(integrator == "euler" ? Integrator::SYMPLECTIC_EULER : Integrator::VELOCITY_VERLET);
         sim.setStabilityCheck(!unchecked);
+        driver::requirePositive("overlap-limit", overlapLimit, "");
+        sim.setOverlapLimits(std::min(0.05, overlapLimit), overlapLimit);
         sim.setProgressInterval(1.0);
         sim.log.setBaseName(out + "/impact.log");
         sim.log.setFileType(FileType::ONE_FILE);

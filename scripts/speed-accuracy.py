@@ -1,0 +1,98 @@
+#!/usr/bin/env python3
+"""Tabulates and plots the runs of scripts/speed-accuracy.sh. Usage: speed-accuracy.py OUT"""
+import json, math, os, subprocess, sys
+
+out = sys.argv[1]
+TC = 0.55e-4  # the paper's contact time [s]
+runs = {}
+for name in sorted(os.listdir(out)):
+    f = os.path.join(out, name, "summary.json")
+    if os.path.isfile(f):
+        runs[name] = json.load(open(f))
+ref = runs["verlet-tc200"]["F_max_N"]
+
+def log_rows(path):
+    rows = []
+    for line in open(path):
+        p = line.split()
+        if not p or p[0].startswith("#") or p[0] == "time":
+            continue
+        rows.append((float(p[0]), float(p[1])))
+    return rows
+
+table = []
+for name, s in runs.items():
+    dt = s["time_step_s"]
+    table.append(dict(name=name, dt_over_tc=dt / TC, integrator=s["input_integrator"], stiffness=s["input_stiffness"],
+                      wall_s=s["wall_s"], rate=s["particle_steps_per_s"], F_max=s["F_max_N"], W_star=s["W_star_N"],
+                      t_peak=s["t_peak_s"], energy_error=s["energy_error"], max_overlap=s["max_overlap_ratio"],
+                      rel_error=abs(s["F_max_N"] - ref) / ref, sampling=1))
+# F_base sampled every n steps (a coarse .fstat interval), from the paper's setting
+base = runs["verlet-tc50"]
+rows = log_rows(os.path.join(out, "verlet-tc50", "impact.log"))
+t0 = base["t_contact_s"]
+for n in (2, 5, 10, 50, 100, 500, 1000):
+    fmax = max(F for i, (t, F) in enumerate(rows) if i % n == 0 and t >= t0)
+    table.append(dict(name=f"sampling-every-{n}", dt_over_tc=base["time_step_s"] / TC, integrator="verlet",
+                      stiffness=base["input_stiffness"], wall_s=base["wall_s"], rate=base["particle_steps_per_s"],
+                      F_max=fmax, W_star=base["W_star_N"], t_peak=float("nan"), energy_error=base["energy_error"],
+                      max_overlap=base["max_overlap_ratio"], rel_error=abs(fmax - ref) / ref, sampling=n))
+cols = ["name", "dt_over_tc", "integrator", "stiffness", "sampling", "wall_s", "rate", "F_max", "W_star", "t_peak",
+        "energy_error", "max_overlap", "rel_error"]
+with open(os.path.join(out, "speed-accuracy.csv"), "w") as f:
+    f.write(",".join(cols) + "\n")
+    for r in table:
+        f.write(",".join(str(r[c]) for c in cols) + "\n")
+print("| run | dt / t_c | integrator | k [N/m] | F_base sampled every | wall-clock [s] | F_max [N] | error vs t_c/200 | W* [N] | energy error | max overlap / r |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
+for r in sorted(table, key=lambda r: (r["name"].split("-")[0], -r["dt_over_tc"], r["sampling"])):
+    print(f"| {r['name']} | 1/{1/r['dt_over_tc']:.0f} | {r['integrator']} | {float(r['stiffness']):.3g} | {r['sampling']} | "
+          f"{r['wall_s']:.1f} | {r['F_max']:.2f} | {100*r['rel_error']:.2f} % | {r['W_star']:.3f} | "
+          f"{100*r['energy_error']:.2f} % | {100*r['max_overlap']:.1f} % |")
+# observed order of convergence of F_max in dt, per integrator (least squares of log error against log dt, finest
+# excluded since it is the reference)
+for integ in ("verlet", "euler"):
+    pts = [(math.log(r["dt_over_tc"]), math.log(max(r["rel_error"], 1e-12))) for r in table
+           if r["name"].startswith(integ + "-tc") and r["name"] != "verlet-tc200"]
+    if len(pts) >= 2:
+        n = len(pts); mx = sum(p[0] for p in pts) / n; my = sum(p[1] for p in pts) / n
+        slope = sum((p[0] - mx) * (p[1] - my) for p in pts) / sum((p[0] - mx) ** 2 for p in pts)
+        print(f"\nobserved order of F_max in dt, {integ}: {slope:.2f}")
+# plots
+def block(name, pts):
+    return f"${name} << EOD\n" + "\n".join(" ".join(str(v) for v in p) for p in pts) + "\nEOD\n"
+timing = [r for r in table if r["sampling"] == 1 and r["rel_error"] > 0]
+pareto, best = [], float("inf")
+for r in sorted(timing, key=lambda r: r["wall_s"]):
+    if r["rel_error"] < best:
+        best = r["rel_error"]; pareto.append(r)
+paper = [r for r in timing if r["name"] == "verlet-tc50"]
+script = block("all", [(r["rel_error"], r["wall_s"], '"' + r["name"] + '"') for r in timing])
+script += block("pareto", [(r["rel_error"], r["wall_s"]) for r in sorted(pareto, key=lambda r: r["rel_error"])])
+script += block("paper", [(r["rel_error"], r["wall_s"]) for r in paper])
+script += """set terminal pngcairo size 900,600
+set output 'docs/speed-accuracy.png'
+set logscale xy
+set xlabel 'relative error of F_base^max against velocity Verlet at t_c/200'
+set ylabel 'wall-clock time of the impact [s]'
+set title 'Speed against accuracy, reference impact (M_w = 3.49 kg, v0 = 10 m/s)'
+set key top right
+plot $all u 1:2 w p pt 7 ps 1.2 t 'runs', $all u 1:2:3 w labels offset 1,0.6 font ',8' notitle, \\
+     $pareto u 1:2 w l lw 2 t 'Pareto front', $paper u 1:2 w p pt 6 ps 3 lw 2 t "the paper's choice (Verlet, t_c/50)"
+"""
+subprocess.run(["gnuplot"], input=script.encode(), check=True)
+conv = ""
+for integ in ("verlet", "euler"):
+    pts = sorted((r["dt_over_tc"], r["rel_error"]) for r in table if r["name"].startswith(integ + "-tc") and r["rel_error"] > 0)
+    conv += block(integ, pts)
+conv += """set terminal pngcairo size 800,560
+set output 'docs/convergence.png'
+set logscale xy
+set xlabel 'dt / t_c (t_c = 55 us)'
+set ylabel 'relative error of F_base^max'
+set title 'Convergence of the peak force with the time step'
+set key top left
+plot $verlet w lp pt 7 lw 2 t 'velocity Verlet', $euler w lp pt 5 lw 2 t 'symplectic Euler', \\
+     0.05*(x/0.02) w l dt 2 t 'order 1', 0.05*(x/0.02)**2 w l dt 3 t 'order 2'
+"""
+subprocess.run(["gnuplot"], input=conv.encode(), check=True)
