@@ -286,6 +286,21 @@ void DPMBase::setTimeMax(double t) {
     timeMax_ = t;
 }
 
+const char* toString(Integrator i) {
+    switch (i) {
+    case Integrator::SYMPLECTIC_EULER: return "SYMPLECTIC_EULER";
+    case Integrator::EXPLICIT_EULER: return "EXPLICIT_EULER";
+    default: return "VELOCITY_VERLET";
+    }
+}
+
+Integrator integratorFromString(const std::string& s) {
+    if (s == "VELOCITY_VERLET" || s == "verlet") return Integrator::VELOCITY_VERLET;
+    if (s == "SYMPLECTIC_EULER" || s == "euler") return Integrator::SYMPLECTIC_EULER;
+    if (s == "EXPLICIT_EULER" || s == "explicit-euler") return Integrator::EXPLICIT_EULER;
+    fail("unknown integrator '{}' (verlet, euler, explicit-euler)", s);
+}
+
 void DPMBase::setNumberOfOMPThreads(int n) {
 #ifdef _OPENMP
     const int limit = 256;
@@ -488,8 +503,10 @@ void DPMBase::computeOneTimeStep() {
 void DPMBase::integrateBeforeForceComputation() {
     auto& P = particleHandler;
     const std::size_t n = P.getNumberOfObjects();
-    // velocity Verlet: half-kick with F(t) now, half after the force pass; symplectic Euler: the whole kick now
+    // velocity Verlet: half-kick with F(t) now, half after the force pass; symplectic Euler: the whole kick now, then
+    // the drift; explicit Euler: the drift with the old velocity, then the whole kick
     const double h = integrator_ == Integrator::VELOCITY_VERLET ? 0.5 * dt_ : dt_;
+    const bool driftFirst = integrator_ == Integrator::EXPLICIT_EULER;
     double maxSq = 0;
     int finite = 1;
     const std::size_t nSmall = neighbours_.nSmall;
@@ -497,8 +514,9 @@ void DPMBase::integrateBeforeForceComputation() {
     reduction(max : maxSq) reduction(& : finite)
     for (std::size_t k = 0; k < n; ++k) {
         // half-kick, drift
+        if (driftFirst) P.x[k] += P.v[k] * dt_;
         P.v[k] += P.f[k] * (P.invM[k] * h);
-        P.x[k] += P.v[k] * dt_;
+        if (!driftFirst) P.x[k] += P.v[k] * dt_;
         P.w[k] += P.t[k] * (P.invI[k] * h);
         const double d2 = (P.x[k] - P.xRef[k]).getLengthSquared();
         finite &= d2 < std::numeric_limits<double>::max();
@@ -1009,7 +1027,7 @@ std::string DPMBase::makeRestartText() const {
     s += fmt::format("xMin {} xMax {} yMin {} yMax {} zMin {} zMax {}\n", exact(min_.X), exact(max_.X), exact(min_.Y),
                      exact(max_.Y), exact(min_.Z), exact(max_.Z));
     s += fmt::format("timeStep {} time {} ntimeSteps {} timeMax {} integrator {}\n", exact(dt_), exact(time_), step_,
-                     exact(timeMax_), integrator_ == Integrator::VELOCITY_VERLET ? "VELOCITY_VERLET" : "SYMPLECTIC_EULER");
+                     exact(timeMax_), toString(integrator_));
     const auto& rs = random.getState();
     s += fmt::format("gravity {} random {} {} {} {} forceQuantum {} torqueQuantum {} wallTorqueQuantum {} dissipatedNormal {} "
                      "dissipatedTangential {} dissipatedSliding {} skin {}\n",
@@ -1096,8 +1114,7 @@ void DPMBase::parseRestart(std::istream& is, const std::string& path) {
     time_ = tl.getDouble("time");
     step_ = static_cast<std::uint64_t>(tl.getInt("ntimeSteps"));
     timeMax_ = tl.getDouble("timeMax");
-    if (tl.has("integrator"))
-        integrator_ = tl.after("integrator") == "SYMPLECTIC_EULER" ? Integrator::SYMPLECTIC_EULER : Integrator::VELOCITY_VERLET;
+    if (tl.has("integrator")) integrator_ = integratorFromString(tl.after("integrator"));
     auto gl = next("gravity line");
     gravity_ = gl.getVec3D("gravity");
     std::array<std::uint64_t, 4> st{};

@@ -35,9 +35,15 @@ namespace dpm {
 
 class DPMBase;
 
-/// Time integration of the particles: velocity Verlet (MercuryDPM's, the default) or symplectic Euler (kick with the
-/// force at t, then drift; first order).
-enum class Integrator { VELOCITY_VERLET, SYMPLECTIC_EULER };
+/// Time integration of the particles:
+///  - VELOCITY_VERLET (MercuryDPM's, the default): half-kick, drift, forces, half-kick;
+///  - SYMPLECTIC_EULER: kick with the force at t, then drift. Its positions are those of velocity Verlet (both are
+///    the leapfrog scheme); only the velocity it reports, and the one the dashpots see, differ;
+///  - EXPLICIT_EULER: drift with the velocity at t, kick with the force at t. First order and not symplectic: an
+///    undamped spring gains energy at every step. The textbook counter-example, for the stability map.
+enum class Integrator { VELOCITY_VERLET, SYMPLECTIC_EULER, EXPLICIT_EULER };
+const char* toString(Integrator i);
+Integrator integratorFromString(const std::string& s);
 
 /// The active contacts of the last force pass (MercuryDPM: InteractionHandler).
 class InteractionHandler {

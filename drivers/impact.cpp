@@ -233,7 +233,7 @@ int main(int argc, char** argv) {
             "gap above the highest grain beneath the projectile at placement [m]")(
             "flight", po::bool_switch(&p.flight), "simulate the free fall from h0 instead of integrating it analytically")(
             "integrator", po::value(&integrator)->default_value("verlet"),
-            "'verlet' (velocity Verlet, MercuryDPM's) or 'euler' (symplectic Euler)")(
+            "'verlet' (velocity Verlet, MercuryDPM's), 'euler' (symplectic Euler) or 'explicit-euler'")(
             "overlap-limit", po::value(&overlapLimit)->default_value(0.5),
             "stop when an overlap exceeds this fraction of the radius (a blow-up)")(
             "unchecked-time-step", po::bool_switch(&unchecked),
@@ -257,8 +257,7 @@ int main(int argc, char** argv) {
         driver::requireInRange("placement-gap", p.placementGap, 0, 0.1, "m");
         driver::requireInRange("after-peak", p.afterPeak, 0, 10, "s");
         if (p.fstatEvery == 0) fail("--fstat-every must be >= 1");
-        if (integrator != "verlet" && integrator != "euler")
-            fail("--integrator '{}' is not one of: verlet, euler", integrator);
+        const Integrator scheme = integratorFromString(integrator);
         if (p.stiffnessGiven) p.setStiffnessKeepingRestitution(stiffness);
         const bool restart = scene::isRestartFile(p.from);
         driver::makeOutputDirectory(out);
@@ -275,7 +274,7 @@ int main(int argc, char** argv) {
         sim.setTimeMax(sim.getTime() + p.restWindow + fall + p.afterPeak + 1.0);
         sim.setVtkEvery(vtkEvery);
         sim.setNumberOfOMPThreads(threads);
-        sim.setIntegrator(integrator == "euler" ? Integrator::SYMPLECTIC_EULER : Integrator::VELOCITY_VERLET);
+        sim.setIntegrator(scheme);
         sim.setStabilityCheck(!unchecked);
         driver::requirePositive("overlap-limit", overlapLimit, "");
         sim.setOverlapLimits(std::min(0.05, overlapLimit), overlapLimit);

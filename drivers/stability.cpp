@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 /// \file stability.cpp
-/// Where the integrators fail: for velocity Verlet and symplectic Euler, the largest stable time step (in units of
+/// Where the integrators fail: for velocity Verlet, symplectic and explicit Euler, the largest stable time step (in units of
 /// the contact time t_c,min of the study's smallest pair, two 2 mm grains: 39 us) for
 ///   (a) a binary collision (two 2 mm grains, head-on at 0.5 m/s): stable = completes with no energy gain;
 ///   (b) a grain resting on the base: stable = 20 000 steps without a blow-up;
@@ -98,7 +98,7 @@ bool impactStable(Integrator integrator, double dtOverTc, double tcMin) {
     const std::string cmd =
         fmt::format("{} --out {} --after-peak 0.002 --rest-window 0.001 --unchecked-time-step --time-step-factor {} "
                     "--integrator {} --overlap-limit 0.5 > {}.log 2>&1",
-                    impactProgram, dir, factor, integrator == Integrator::VELOCITY_VERLET ? "verlet" : "euler", dir);
+                    impactProgram, dir, factor, toString(integrator), dir);
     if (std::system(cmd.c_str()) != 0) return false;
     return analysis::readJson(dir + "/summary.json").number("energy_error") < 0.5;
 }
@@ -139,7 +139,8 @@ int main(int argc, char** argv) {
         std::string dat;
         int row = 0;
         for (auto [name, integrator] : {std::pair{"verlet", Integrator::VELOCITY_VERLET},
-                                        std::pair{"euler", Integrator::SYMPLECTIC_EULER}}) {
+                                        std::pair{"euler", Integrator::SYMPLECTIC_EULER},
+                                        std::pair{"explicit-euler", Integrator::EXPLICIT_EULER}}) {
             const double a = bisect([&](double x) { return binaryStable(integrator, x * tcMin); }, 0.005, 3, halvings);
             const double b = bisect([&](double x) { return restingStable(integrator, x * tcMin); }, 0.005, 3, halvings);
             const double c = skipImpact ? std::nan("")
@@ -157,7 +158,7 @@ int main(int argc, char** argv) {
         std::ofstream(out + "/stability.dat") << dat;
         const double paper = 1.1e-6 / tcMin, limit = 22.6e-6 / tcMin;
         const std::string gp = fmt::format(
-            "set terminal pngcairo size 900,520\nset output '{0}/stability.png'\nset style fill solid 0.6\n"
+            "set terminal pngcairo size 1000,520\nset output '{0}/stability.png'\nset style fill solid 0.6\n"
             "set boxwidth 0.7\nset logscale y\nset yrange [0.01:5]\nset ylabel 'largest stable dt / t_c,min'\n"
             "set title 'Where the integrators fail (t_c,min = {1:.3g} s, two 2 mm grains)'\nset xtics rotate by -30\n"
             "plot '{0}/stability.dat' u 1:3:xtic(2) w boxes t 'largest stable step', {2} w l lw 2 t 'the engine refuses "

@@ -21,7 +21,11 @@ def log_rows(path):
     return rows
 
 table = []
+velocity = []
 for name, s in runs.items():
+    if name.startswith("v0-"):
+        velocity.append(s)
+        continue
     dt = s["time_step_s"]
     table.append(dict(name=name, dt_over_tc=dt / TC, integrator=s["input_integrator"], stiffness=s["input_stiffness"],
                       wall_s=s["wall_s"], rate=s["particle_steps_per_s"], F_max=s["F_max_N"], W_star=s["W_star_N"],
@@ -43,6 +47,12 @@ with open(os.path.join(out, "speed-accuracy.csv"), "w") as f:
     f.write(",".join(cols) + "\n")
     for r in table:
         f.write(",".join(str(r[c]) for c in cols) + "\n")
+failed = os.path.join(out, "failed.txt")
+if os.path.isfile(failed):
+    print("Runs stopped by the blow-up detection:\n")
+    for line in open(failed):
+        print("- " + line.strip())
+    print()
 print("| run | dt / t_c | integrator | k [N/m] | F_base sampled every | wall-clock [s] | F_max [N] | error vs t_c/200 | W* [N] | energy error | max overlap / r |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
 for r in sorted(table, key=lambda r: (r["name"].split("-")[0], -r["dt_over_tc"], r["sampling"])):
@@ -51,48 +61,63 @@ for r in sorted(table, key=lambda r: (r["name"].split("-")[0], -r["dt_over_tc"],
           f"{100*r['energy_error']:.2f} % | {100*r['max_overlap']:.1f} % |")
 # observed order of convergence of F_max in dt, per integrator (least squares of log error against log dt, finest
 # excluded since it is the reference)
-for integ in ("verlet", "euler"):
-    pts = [(math.log(r["dt_over_tc"]), math.log(max(r["rel_error"], 1e-12))) for r in table
-           if r["name"].startswith(integ + "-tc") and r["name"] != "verlet-tc200"]
+for integ in ("verlet", "euler", "explicit"):
+    pts = [(math.log(r["dt_over_tc"]), math.log(r["rel_error"])) for r in table
+           if r["name"].startswith(integ + "-tc") and r["rel_error"] > 1e-6]
     if len(pts) >= 2:
         n = len(pts); mx = sum(p[0] for p in pts) / n; my = sum(p[1] for p in pts) / n
         slope = sum((p[0] - mx) * (p[1] - my) for p in pts) / sum((p[0] - mx) ** 2 for p in pts)
         print(f"\nobserved order of F_max in dt, {integ}: {slope:.2f}")
+# where faster impacts leave the linear contact's accurate range (overlap above 5 % of a radius)
+if velocity:
+    print("\n| v0 [m/s] | impact speed [m/s] | F_max [N] | W* [N] | max overlap / r | energy error |")
+    print("|---|---|---|---|---|---|")
+    for s in sorted(velocity, key=lambda s: float(s["input_v0"])):
+        print(f"| {float(s['input_v0']):g} | {s['v_impact_mps']:.2f} | {s['F_max_N']:.2f} | {s['W_star_N']:.3f} | "
+              f"{100*s['max_overlap_ratio']:.1f} % | {100*s['energy_error']:.2f} % |")
+    safe = [float(s["input_v0"]) for s in velocity if s["max_overlap_ratio"] <= 0.05]
+    print(f"\nlargest v0 with every overlap below 5 % of the radius: {max(safe) if safe else 'none'} m/s")
 # plots
 def block(name, pts):
     return f"${name} << EOD\n" + "\n".join(" ".join(str(v) for v in p) for p in pts) + "\nEOD\n"
-timing = [r for r in table if r["sampling"] == 1 and r["rel_error"] > 0]
+timing = [r for r in table if r["sampling"] == 1 and r["rel_error"] > 1e-6]
 pareto, best = [], float("inf")
 for r in sorted(timing, key=lambda r: r["wall_s"]):
     if r["rel_error"] < best:
         best = r["rel_error"]; pareto.append(r)
 paper = [r for r in timing if r["name"] == "verlet-tc50"]
-script = block("all", [(r["rel_error"], r["wall_s"], '"' + r["name"] + '"') for r in timing])
+labelled = [r for r in timing if not r["name"].startswith("euler")]
+script = block("all", [(r["rel_error"], r["wall_s"], '"' + r["name"] + '"') for r in labelled])
+script += block("euler", [(r["rel_error"], r["wall_s"]) for r in timing if r["name"].startswith("euler")])
 script += block("pareto", [(r["rel_error"], r["wall_s"]) for r in sorted(pareto, key=lambda r: r["rel_error"])])
 script += block("paper", [(r["rel_error"], r["wall_s"]) for r in paper])
 script += """set terminal pngcairo size 900,600
 set output 'docs/speed-accuracy.png'
 set logscale xy
-set xlabel 'relative error of F_base^max against velocity Verlet at t_c/200'
+set format x '10^{%L}'
+set xlabel 'relative error of F_{base}^{max} against velocity Verlet at t_c/200'
 set ylabel 'wall-clock time of the impact [s]'
 set title 'Speed against accuracy, reference impact (M_w = 3.49 kg, v0 = 10 m/s)'
 set key top right
 plot $all u 1:2 w p pt 7 ps 1.2 t 'runs', $all u 1:2:3 w labels offset 1,0.6 font ',8' notitle, \\
+     $euler u 1:2 w p pt 4 ps 1.6 t 'symplectic Euler (same positions as Verlet)', \\
      $pareto u 1:2 w l lw 2 t 'Pareto front', $paper u 1:2 w p pt 6 ps 3 lw 2 t "the paper's choice (Verlet, t_c/50)"
 """
 subprocess.run(["gnuplot"], input=script.encode(), check=True)
 conv = ""
-for integ in ("verlet", "euler"):
-    pts = sorted((r["dt_over_tc"], r["rel_error"]) for r in table if r["name"].startswith(integ + "-tc") and r["rel_error"] > 0)
+for integ in ("verlet", "euler", "explicit"):
+    pts = sorted((r["dt_over_tc"], r["rel_error"]) for r in table if r["name"].startswith(integ + "-tc") and r["rel_error"] > 1e-6)
     conv += block(integ, pts)
 conv += """set terminal pngcairo size 800,560
 set output 'docs/convergence.png'
 set logscale xy
+set format y '10^{%L}'
 set xlabel 'dt / t_c (t_c = 55 us)'
-set ylabel 'relative error of F_base^max'
+set ylabel 'relative error of F_{base}^{max}'
 set title 'Convergence of the peak force with the time step'
 set key top left
 plot $verlet w lp pt 7 lw 2 t 'velocity Verlet', $euler w lp pt 5 lw 2 t 'symplectic Euler', \\
+     $explicit w lp pt 9 lw 2 t 'explicit Euler (the runs that did not blow up)', \\
      0.05*(x/0.02) w l dt 2 t 'order 1', 0.05*(x/0.02)**2 w l dt 3 t 'order 2'
 """
 subprocess.run(["gnuplot"], input=conv.encode(), check=True)
