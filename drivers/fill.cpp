@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
         driver::requireInRange("N", p.N, 1, 1e7, "");
         driver::requirePositive("r-min", p.rMin, "m");
         driver::requireInRange("r-max", p.rMax, p.rMin, 0.25 * std::min(p.X0, p.Y0), "m");
-        driver::requireInRange("column-fraction", p.columnFraction, 1e-3, 0.35, "");
+        driver::requireInRange("column-fraction", p.columnFraction, 1e-3, 0.3, ""); // random placement jams near 0.3
         driver::requireInRange("restitution", p.restitution, 1e-3, 1, "");
         driver::requirePositive("collision-time", p.collisionTime, "s");
         driver::requirePositive("stiffness", p.stiffness, "N/m");
