@@ -27,6 +27,7 @@ struct SceneParameters {
     double restitution = 0.9;     ///< e
     double collisionTime = 0.55e-4; ///< t_c [s]
     double friction = 0.25;       ///< mu (grain-grain, grain-wall, grain-projectile)
+    double wallFriction = -1;     ///< grain-wall mu when >= 0 and != friction (a calibration variant; not the paper's)
     double tangentialRatio = 2.0 / 7.0; ///< k_t/k_n and gamma_t/gamma_n (SCENE.md; not in the paper)
     bool reducedMassDamping = false;    ///< false: constant gamma = -m(2.5 mm) ln(e)/t_c (MercuryDPM); true: Eq. 4 per pair
     double timeStepFactor = 0.02; ///< dt = factor x t_c (Sec. II C)

@@ -13,8 +13,7 @@
 /// --resume continues from it after a kill, with the same result as an uninterrupted run.
 ///   fill --out data-new --seed 1
 #include "DriverCommon.h"
-#include "ImpactScene.h"
-#include "analysis/BedStatistics.h"
+#include "Settling.h"
 #include "core/TextIO.h"
 #include "walls/MovableWall.h"
 
@@ -29,14 +28,12 @@ public:
         std::uint64_t seed = 1;          ///< random seed of the radii and positions
         bool radiusSquaredUniform = false; ///< radii uniform in r^2 instead of r (SCENE.md: fits the paper's 9.87 N)
         double columnFraction = 0.25;    ///< solid fraction of the random column
-        double settleTolerance = 1e-7;   ///< settled when E_kin < tolerance x M g d
-        unsigned checkEvery = 500;       ///< steps between settling checks
     } p;
 
     void setupInitialConditions() override {
-        grain_ = speciesHandler.copyAndAddObject(scene::makeSpecies(p, p.density));
-        scene::makeBox(*this, p, grain_, false);
-        wallHandler.copyAndAddObject(MovableWall(p.X0, grain_)); // fixed during the fill
+        auto* wallSpecies = scene::makeSpecies(*this, p, &grain_);
+        scene::makeBox(*this, p, wallSpecies, false);
+        wallHandler.copyAndAddObject(MovableWall(p.X0, wallSpecies)); // fixed during the fill
         fillColumn();
     }
 
@@ -96,53 +93,32 @@ public:
     }
 
     /// Settling criterion, checked every checkEvery steps.
-    void actionsAfterTimeStep() override {
-        if ((getNumberOfTimeSteps() + 1) % p.checkEvery != 0) return;
-        if (getKineticEnergy() > threshold()) {
-            moving_ = true;
-            quietChecks_ = 0;
-        } else if (moving_ && ++quietChecks_ >= 3) {
-            settled_ = true;
-        }
-    }
-    bool continueSolve() const override { return !settled_; }
-    bool isSettled() const { return settled_; }
-    double threshold() const {
-        const double d = 2 * meanRadius();
-        return p.settleTolerance * particleHandler.getMass() * p.gravity * d;
-    }
-    double meanRadius() const {
-        double s = 0;
-        for (double r : particleHandler.r) s += r;
-        return particleHandler.getNumberOfObjects() ? s / particleHandler.getNumberOfObjects() : 0;
-    }
+    void actionsAfterTimeStep() override { settling.check(*this); }
+    bool continueSolve() const override { return !settling.isSettled(); }
+    bool isSettled() const { return settling.isSettled(); }
     double getColumnHeight() const { return columnHeight_; }
 
     void printTime() const override {
         DPMBase::printTime();
-        std::cout << fmt::format("    E_kin / settling threshold = {:.3g}{} (rotational {:.3g} J)\n",
-                                 getKineticEnergy() / threshold(), moving_ ? "" : " (falling)", getRotationalEnergy());
+        std::cout << settling.progress(*this);
     }
+
+    scene::SettlingCheck settling;
 
 protected:
     std::string writeUserRestartData() const override {
-        return fmt::format("phase fill moving {} settled {} quietChecks {} columnHeight {}", int(moving_), int(settled_),
-                           quietChecks_, exact(columnHeight_));
+        return fmt::format("phase fill {} columnHeight {}", settling.write(), exact(columnHeight_));
     }
     void readUserRestartData(const std::string& line) override {
         KeyValueLine l(tokenize(line), "fill restart data");
         if (!l.has("phase")) return; // a restart of another program: start the settling checks afresh
-        moving_ = l.getInt("moving") != 0;
-        settled_ = l.getInt("settled") != 0;
-        quietChecks_ = static_cast<unsigned>(l.getInt("quietChecks"));
+        settling.read(l);
         columnHeight_ = l.getDouble("columnHeight");
     }
 
 private:
     LinearViscoelasticSlidingFrictionSpecies* grain_ = nullptr;
     double columnHeight_ = 0;
-    bool moving_ = false, settled_ = false;
-    unsigned quietChecks_ = 0;
 };
 
 int main(int argc, char** argv) {
@@ -163,44 +139,34 @@ int main(int argc, char** argv) {
             "radius-distribution", po::value(&distribution)->default_value("uniform"),
             "'uniform' in r (the paper's text), or 'r2' (uniform in r^2, fits its 9.87 N)")(
             "density", po::value(&p.density)->default_value(p.density), "grain density [kg/m^3]")(
-            "stiffness", po::value(&p.stiffness)->default_value(p.stiffness), "normal stiffness k_n [N/m]")(
-            "restitution", po::value(&p.restitution)->default_value(p.restitution), "restitution coefficient e")(
-            "collision-time", po::value(&p.collisionTime)->default_value(p.collisionTime),
-            "contact time t_c [s] (sets the damping and the time step)")(
-            "friction", po::value(&p.friction)->default_value(p.friction), "sliding friction coefficient mu")(
-            "damping", po::value(&damping)->default_value("constant"),
-            "'constant' gamma = -m(2.5 mm) ln(e)/t_c (MercuryDPM), or 'reduced-mass' (Eq. 4 per pair)")(
             "time-step-factor", po::value(&p.timeStepFactor)->default_value(p.timeStepFactor), "dt = factor x t_c")(
             "column-fraction", po::value(&p.columnFraction)->default_value(p.columnFraction),
             "solid fraction of the random starting column")(
-            "settle-tolerance", po::value(&p.settleTolerance)->default_value(p.settleTolerance),
+            "settle-tolerance", po::value(&fill.settling.tolerance)->default_value(fill.settling.tolerance),
             "settled when the translational E_kin < tolerance x M g d at 3 checks in a row")(
-            "check-every", po::value(&p.checkEvery)->default_value(p.checkEvery), "steps between settling checks")(
+            "check-every", po::value(&fill.settling.checkEvery)->default_value(fill.settling.checkEvery),
+            "steps between settling checks")(
             "t-max", po::value(&tMax)->default_value(tMax), "give up after this simulated time [s]")(
             "checkpoint-every", po::value(&checkpointEvery)->default_value(checkpointEvery),
             "simulated time between checkpoints [s]")(
             "resume", "continue an interrupted fill from <out>/fill.restart")(
             "vtk-every", po::value(&vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
             "threads", po::value(&threads)->default_value(1), "threads of the force loop (same result for any number)");
+        scene::addContactOptions(opts, p, damping);
         po::variables_map vm;
         if (!driver::parseOptions(argc, argv, opts, vm)) return 0;
+        scene::applyContactOptions(p, damping);
         if (distribution != "uniform" && distribution != "r2")
             fail("--radius-distribution '{}' is not one of: uniform, r2", distribution);
-        if (damping != "constant" && damping != "reduced-mass")
-            fail("--damping '{}' is not one of: constant, reduced-mass", damping);
         p.radiusSquaredUniform = distribution == "r2";
-        p.reducedMassDamping = damping == "reduced-mass";
         driver::requireInRange("N", p.N, 1, 1e7, "");
         driver::requirePositive("r-min", p.rMin, "m");
         driver::requireInRange("r-max", p.rMax, p.rMin, 0.25 * std::min(p.X0, p.Y0), "m");
         driver::requireInRange("column-fraction", p.columnFraction, 1e-3, 0.3, ""); // random placement jams near 0.3
-        driver::requireInRange("restitution", p.restitution, 1e-3, 1, "");
-        driver::requirePositive("collision-time", p.collisionTime, "s");
-        driver::requirePositive("stiffness", p.stiffness, "N/m");
         driver::requireInRange("time-step-factor", p.timeStepFactor, 1e-4, 1, "");
         driver::requirePositive("t-max", tMax, "s");
         driver::requirePositive("checkpoint-every", checkpointEvery, "s");
-        if (p.checkEvery == 0) fail("--check-every must be >= 1");
+        if (fill.settling.checkEvery == 0) fail("--check-every must be >= 1");
         driver::makeOutputDirectory(out);
 
         const bool resume = vm.count("resume") > 0;
@@ -215,7 +181,7 @@ int main(int argc, char** argv) {
             fill.setTimeStep(p.timeStep());
             fill.dataFile.setFileType(FileType::NO_FILE);
             fill.fStatFile.setFileType(FileType::NO_FILE);
-            fill.eneFile.setSaveCount(p.checkEvery);
+            fill.eneFile.setSaveCount(fill.settling.checkEvery);
         }
         fill.setTimeMax(tMax);
         fill.restartFile.setFileType(FileType::ONE_FILE);
@@ -230,37 +196,14 @@ int main(int argc, char** argv) {
 
         // the bed at rest
         const auto& P = fill.particleHandler;
-        const auto stats = analysis::bedStatistics(P.x, P.r, p.X0, p.Y0, p.Z0);
-        const double weight = P.getMass() * p.gravity;
-        const auto* base = fill.wallHandler.getObject(scene::BASE);
-        double sideZ = 0;
-        for (unsigned w = 1; w < fill.wallHandler.getNumberOfObjects(); ++w) sideZ -= fill.wallHandler.getObject(w)->getForce().Z;
         const double steps = static_cast<double>(fill.getNumberOfTimeSteps() - step0);
-        fmt::print("fill: {} after {:.4f} s ({} steps); N = {}, weight {:.4f} N\n",
+        fmt::print("fill: {} after {:.4f} s ({} steps); N = {}; wall-clock {:.1f} s, {:.3g} particle-steps/s\n",
                    fill.isSettled() ? "settled" : "NOT settled", fill.getTime(), fill.getNumberOfTimeSteps(),
-                   P.getNumberOfObjects(), weight);
-        fmt::print("fill: packing fraction bulk {:.4f}, grain volume / container volume {:.4f}, fill height {:.4f} m "
-                   "(surface {:.4f} m, top {:.4f} m)\n",
-                   stats.phiBulk, stats.phiContainer, stats.fillHeight, stats.surfaceHeight, stats.topHeight);
-        fmt::print("fill: base force {:.4f} N ({:.2f} % of the weight), side walls {:.4f} N; wall-clock {:.1f} s, "
-                   "{:.3g} particle-steps/s\n",
-                   base->getNormalForce(), 100 * base->getNormalForce() / weight, sideZ, wall,
-                   steps * P.getNumberOfObjects() / wall);
+                   P.getNumberOfObjects(), wall, steps * P.getNumberOfObjects() / wall);
         driver::Json j;
-        j.add("settled", fill.isSettled())
-            .add("t_s", fill.getTime())
-            .add("steps", static_cast<double>(fill.getNumberOfTimeSteps()))
-            .add("N", static_cast<double>(P.getNumberOfObjects()))
-            .add("weight_N", weight)
-            .add("phi_bulk", stats.phiBulk)
-            .add("phi_container", stats.phiContainer)
-            .add("fill_height_m", stats.fillHeight)
-            .add("surface_height_m", stats.surfaceHeight)
-            .add("top_height_m", stats.topHeight)
-            .add("column_height_m", fill.getColumnHeight())
-            .add("F_base_N", base->getNormalForce())
-            .add("F_base_clipped_N", base->getCompressiveNormalForce())
-            .add("side_walls_Fz_N", sideZ)
+        j.add("settled", fill.isSettled()).add("t_s", fill.getTime()).add("steps", static_cast<double>(fill.getNumberOfTimeSteps()));
+        scene::summariseBed(fill, p, "fill", j);
+        j.add("column_height_m", fill.getColumnHeight())
             .add("wall_s", wall)
             .add("particle_steps_per_s", steps * P.getNumberOfObjects() / wall)
             .addOptions(vm)

@@ -31,6 +31,7 @@ public:
         bool wallMassGiven = false, stiffnessGiven = false;
         double restWindow = 5e-3;     ///< window of the bed at rest for W* [s]
         double placementGap = 1e-4;   ///< gap between projectile and the highest grain beneath it at placement [m]
+        double offsetX = 0, offsetY = 0; ///< impact point relative to the centre of the footprint [m]
         double afterPeak = 0.02;      ///< run this long after the peak of F_base [s]: shows the drop and the return
         bool flight = false;          ///< simulate the free fall from h0
         unsigned fstatEvery = 100;    ///< steps between .fstat frames of the wall contacts
@@ -53,6 +54,9 @@ public:
         p.wallMass = wall_->getMass();
         grain_ = speciesHandler.getObject(0);
         if (p.stiffnessGiven) {
+            if (speciesHandler.getNumberOfObjects() > 1)
+                fail("--stiffness: the bed has {} species (its walls their own friction); change the stiffness in its "
+                     "fill or prepare run instead", speciesHandler.getNumberOfObjects());
             const double density = grain_->getDensity();
             static_cast<LinearViscoelasticSlidingFrictionParameters&>(*grain_) = scene::makeSpecies(p, density);
         }
@@ -68,7 +72,7 @@ public:
 
     /// Height of the projectile's centre when it first touches a grain on its vertical path [m].
     double contactHeight() const {
-        const double xc = 0.5 * p.X0, yc = 0.5 * p.Y0;
+        const double xc = 0.5 * p.X0 + p.offsetX, yc = 0.5 * p.Y0 + p.offsetY;
         double z = 0;
         for (const SphericalParticle* g : particleHandler) {
             const Vec3D x = g->getPosition();
@@ -93,7 +97,7 @@ public:
         SphericalParticle q;
         q.setSpecies(s);
         q.setRadius(p.projectileRadius);
-        q.setPosition(Vec3D(0.5 * p.X0, 0.5 * p.Y0, zPlace_));
+        q.setPosition(Vec3D(0.5 * p.X0 + p.offsetX, 0.5 * p.Y0 + p.offsetY, zPlace_));
         q.setVelocity(Vec3D(0, 0, -vPlace_));
         projectile_ = particleHandler.copyAndAddObject(q);
         placeTime_ = getTime() + getTimeStep();
@@ -229,6 +233,8 @@ int main(int argc, char** argv) {
             "normal stiffness k_n of all contacts [N/m]; e is kept, t_c and dt scale as 1/sqrt(k)")(
             "time-step-factor", po::value(&p.timeStepFactor)->default_value(p.timeStepFactor), "dt = factor x t_c")(
             "rest-window", po::value(&p.restWindow)->default_value(p.restWindow), "window at rest for W* [s]")(
+            "offset-x", po::value(&p.offsetX)->default_value(0), "impact point: x offset from the centre [m]")(
+            "offset-y", po::value(&p.offsetY)->default_value(0), "impact point: y offset from the centre [m]")(
             "placement-gap", po::value(&p.placementGap)->default_value(p.placementGap),
             "gap above the highest grain beneath the projectile at placement [m]")(
             "flight", po::bool_switch(&p.flight), "simulate the free fall from h0 instead of integrating it analytically")(
@@ -254,6 +260,8 @@ int main(int argc, char** argv) {
         driver::requireInRange("stiffness", stiffness, 1e2, 1e9, "N/m");
         driver::requireInRange("time-step-factor", p.timeStepFactor, 1e-4, 1, "");
         driver::requireInRange("rest-window", p.restWindow, 1e-5, 1, "s");
+        driver::requireInRange("offset-x", p.offsetX, -0.5 * p.X0 + p.projectileRadius, 0.5 * p.X0 - p.projectileRadius, "m");
+        driver::requireInRange("offset-y", p.offsetY, -0.5 * p.Y0 + p.projectileRadius, 0.5 * p.Y0 - p.projectileRadius, "m");
         driver::requireInRange("placement-gap", p.placementGap, 0, 0.1, "m");
         driver::requireInRange("after-peak", p.afterPeak, 0, 10, "s");
         if (p.fstatEvery == 0) fail("--fstat-every must be >= 1");
