@@ -95,6 +95,30 @@ inline void pairForce(const Kernel& k, std::uint32_t i, std::uint32_t j, const V
     if constexpr (Record) rec->push_back({k.id[i], k.id[j], c.fn, c.ft, xi});
 }
 
+/// Rolling resistance of one contact (MercuryDPM's FrictionInteraction with a rolling spring): the spring xi_r, kept
+/// in the tangent plane, advances with the rolling velocity v_r = R (w_P - w_I) x n; f_r = -k_r xi_r - gamma_r v_r
+/// is capped at mu_r |f_n| (spring reset when it slips); the torque R n x f_r acts on P, minus it on I, so the work
+/// done is f_r . v_r (dissipative). R is the effective radius r_P r_I / (r_P + r_I), r_P for a wall.
+inline Vec3D rollingTorque(const ContactParameters& p, double R, const Vec3D& n, const Vec3D& wrel, double fn,
+                           double meff, double dt, Vec3D& xi, DissipationTally& d) {
+    const Vec3D vr = R * Vec3D::cross(wrel, n);
+    const double oldSq = xi.getLengthSquared();
+    xi -= Vec3D::dot(xi, n) * n;
+    xi += vr * dt;
+    const double g = p.gammarConstant + p.gammarPerMass * meff;
+    Vec3D f = -p.kr * xi - g * vr;
+    const double cap = p.mur * std::abs(fn);
+    const double fSq = f.getLengthSquared();
+    const bool slips = fSq > cap * cap;
+    if (slips) {
+        f *= cap / std::sqrt(fSq);
+        if (p.kr > 0) xi = -(f + g * vr) / p.kr;
+    }
+    const double e = -Vec3D::dot(f, vr) * dt - 0.5 * p.kr * (xi.getLengthSquared() - oldSq);
+    (slips ? d.sliding : d.tangential) += e;
+    return R * Vec3D::cross(n, f);
+}
+
 /// One particle pair (i, j) from the list: the force if they touch, else the end of its tangential history.
 template <bool Record>
 inline void pairContact(const Kernel& k, std::uint32_t i, std::uint32_t j, Vec3D& xi, FixedVec& fi, FixedVec& ti,
@@ -391,6 +415,9 @@ void DPMBase::checkSettings() const {
 void DPMBase::prepareContactTable() {
     table_ = speciesHandler.makeContactTable();
     nSpecies_ = speciesHandler.getNumberOfObjects();
+    rollingEnabled_ = false;
+    for (const auto& p : table_) rollingEnabled_ = rollingEnabled_ || p.mur > 0;
+    neighbours_.rolling = rollingEnabled_;
     if (!quantaFromRestart_) {
         // Fixed-point quanta: 2^-52 of the force scale k r_max (the force at an overlap of one radius), i.e. a range
         // of 2^11 k r_max; particle torques likewise with one more factor r_max, wall torques with the domain size.
@@ -650,6 +677,7 @@ void DPMBase::computeAllForces(bool record) {
             }
             wallAcc_[static_cast<std::size_t>(t) * nw + wi] = a;
         }
+        if (rollingEnabled_ && t == 0) addRollingResistance(k.tAcc, d);
         threadDiss_[t] = d;
         threadOverlap_[t] = {o.ratio, o.idP, o.idI, o.wall};
 #pragma omp barrier
@@ -792,6 +820,68 @@ std::string DPMBase::describe(const OverlapRecord& o) const {
 
 double DPMBase::getGravitationalEnergy() const { return -Vec3D::dot(gravity_, particleHandler.getMassTimesPosition()); }
 
+Vec3D DPMBase::pairRollingSpring(const PairRecord& r) const {
+    const auto& L = neighbours_;
+    const auto& P = particleHandler;
+    if (!rollingEnabled_ || L.rollSpring.size() != L.partner.size() || r.idP >= P.slotOfId.size() ||
+        r.idI >= P.slotOfId.size())
+        return r.rolling;
+    const std::uint32_t a = P.slotOfId[r.idP], b = P.slotOfId[r.idI];
+    auto find = [&](std::uint32_t i, std::uint32_t j) -> const Vec3D* {
+        if (i >= L.nSmall) return nullptr;
+        for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q)
+            if (L.partner[q] == j) return &L.rollSpring[q];
+        return nullptr;
+    };
+    if (const Vec3D* x = find(a, b)) return *x;
+    if (const Vec3D* x = find(b, a)) return *x;
+    return r.rolling;
+}
+
+void DPMBase::addRollingResistance(FixedVec* tAcc, DissipationTally& d) {
+    const auto& P = particleHandler;
+    auto& L = neighbours_;
+    for (std::uint32_t i = 0; i < L.nSmall; ++i)
+        for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q) {
+            const std::uint32_t j = L.partner[q];
+            const Vec3D dx = P.x[i] - P.x[j];
+            const double rs = P.r[i] + P.r[j];
+            const double d2 = dx.getLengthSquared();
+            if (d2 >= rs * rs) {
+                L.rollSpring[q] = Vec3D{};
+                continue;
+            }
+            const ContactParameters& p = table_[P.species[i] * nSpecies_ + P.species[j]];
+            if (!(p.mur > 0)) continue;
+            const double dist = std::sqrt(d2);
+            const Vec3D n = dx / dist;
+            const double meff = reducedMass(P.invM[i], P.invM[j]);
+            const double fn = p.k * (rs - dist) - (p.gammaConstant + p.gammaPerMass * meff) * Vec3D::dot(P.v[i] - P.v[j], n);
+            const Vec3D T = rollingTorque(p, P.r[i] * P.r[j] / rs, n, P.w[i] - P.w[j], fn, meff, dt_, L.rollSpring[q], d);
+            addFixed(tAcc[i], T, invqT_);
+            subFixed(tAcc[j], T, invqT_);
+        }
+    for (BaseWall* w : wallPtrs_) {
+        auto& l = w->list;
+        if (l.rollSpring.size() != l.slot.size()) continue;
+        const Plane pl = w->getPlane();
+        const Vec3D n = -pl.normal;
+        for (std::size_t q = 0; q < l.slot.size(); ++q) {
+            const std::uint32_t j = l.slot[q];
+            const double overlap = P.r[j] - Vec3D::dot(pl.point - P.x[j], pl.normal);
+            if (overlap <= 0) {
+                l.rollSpring[q] = Vec3D{};
+                continue;
+            }
+            const ContactParameters& p = table_[P.species[j] * nSpecies_ + w->getSpeciesIndex()];
+            if (!(p.mur > 0)) continue;
+            const double meff = 1.0 / P.invM[j];
+            const double fn = p.k * overlap - (p.gammaConstant + p.gammaPerMass * meff) * Vec3D::dot(P.v[j] - pl.velocity, n);
+            addFixed(tAcc[j], rollingTorque(p, P.r[j], n, P.w[j], fn, meff, dt_, l.rollSpring[q], d), invqT_);
+        }
+    }
+}
+
 // ------------------------------------------------------------------------------------------------------------------
 // contact snapshots
 
@@ -799,7 +889,7 @@ void DPMBase::evaluatePairRecords() const {
     // the state's contact forces without advancing any spring (same law, UpdateSpring = false)
     const auto& P = particleHandler;
     records_.clear();
-    auto one = [&](std::uint32_t i, std::uint32_t j, const Vec3D& spring) {
+    auto one = [&](std::uint32_t i, std::uint32_t j, const Vec3D& spring, const Vec3D& rolling) {
         const Vec3D dx = P.x[i] - P.x[j];
         const double rs = P.r[i] + P.r[j];
         const double d2 = dx.getLengthSquared();
@@ -813,13 +903,14 @@ void DPMBase::evaluatePairRecords() const {
         const ContactForce c = linearSpringDashpot<false>(table_[P.species[i] * nSpecies_ + P.species[j]], overlap, n,
                                                           vrel, P.v[i] - P.v[j], 1.0 / dist,
                                                           reducedMass(P.invM[i], P.invM[j]), dt_, xi);
-        records_.push_back({P.id[i], P.id[j], c.fn, c.ft, spring});
+        records_.push_back({P.id[i], P.id[j], c.fn, c.ft, spring, rolling});
     };
     const auto& L = neighbours_;
     if (L.rowStart.size() == L.nSmall + 1u)
         for (std::uint32_t i = 0; i < L.nSmall; ++i)
-            for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q) one(i, L.partner[q], L.spring[q]);
-    for (const auto& b : L.bigPairs) one(b.i, b.j, b.spring);
+            for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q)
+                one(i, L.partner[q], L.spring[q], L.rollSpring.empty() ? Vec3D{} : L.rollSpring[q]);
+    for (const auto& b : L.bigPairs) one(b.i, b.j, b.spring, Vec3D{});
     recordsStep_ = stateStep_;
 }
 
@@ -842,6 +933,7 @@ Interaction DPMBase::makePairInteraction(const PairRecord& r) const {
     c.fn_ = r.fn;
     c.ft_ = r.ft;
     c.spring_ = r.spring;
+    c.rollingSpring_ = pairRollingSpring(r);
     return c;
 }
 
@@ -861,6 +953,7 @@ Interaction DPMBase::makeWallInteraction(const BaseWall& w, std::size_t k) const
     c.fn_ = w.list.fn[k];
     c.ft_ = w.list.ft[k];
     c.spring_ = w.list.spring[k];
+    c.rollingSpring_ = w.list.rollSpring.empty() ? Vec3D{} : w.list.rollSpring[k];
     return c;
 }
 
@@ -884,12 +977,15 @@ double DPMBase::getElasticEnergy() const {
     for (const PairRecord& r : getPairRecords()) {
         const Interaction c = makePairInteraction(r);
         const auto* I = static_cast<const SphericalParticle*>(c.getI());
-        e += contactElasticEnergy(params(c.getP()->getSpeciesIndex(), I->getSpeciesIndex()), c.getOverlap(), r.spring);
+        const ContactParameters p = params(c.getP()->getSpeciesIndex(), I->getSpeciesIndex());
+        e += contactElasticEnergy(p, c.getOverlap(), r.spring) + 0.5 * p.kr * c.getRollingSpring().getLengthSquared();
     }
     for (const BaseWall* w : wallHandler)
-        for (const Interaction& c : w->getInteractions())
-            e += contactElasticEnergy(params(c.getP()->getSpeciesIndex(), w->getSpeciesIndex()), c.getOverlap(),
-                                      c.getTangentialOverlap());
+        for (const Interaction& c : w->getInteractions()) {
+            const ContactParameters p = params(c.getP()->getSpeciesIndex(), w->getSpeciesIndex());
+            e += contactElasticEnergy(p, c.getOverlap(), c.getTangentialOverlap()) +
+                 0.5 * p.kr * c.getRollingSpring().getLengthSquared();
+        }
     return e;
 }
 
@@ -1050,14 +1146,16 @@ std::string DPMBase::makeRestartText() const {
     s += fmt::format("Interactions {}\n", recs.size() + nWall);
     for (const PairRecord& r : recs)
         s += fmt::format("LinearViscoelasticSlidingFrictionInteraction particleIds {} {} slidingSpring {} normalForce {} "
-                         "tangentialForce {}\n",
-                         r.idP, r.idI, exact(r.spring), exact(r.fn), exact(r.ft));
+                         "tangentialForce {}{}\n",
+                         r.idP, r.idI, exact(r.spring), exact(r.fn), exact(r.ft),
+                         rollingEnabled_ ? " rollingSpring " + exact(pairRollingSpring(r)) : std::string());
     for (const BaseWall* w : wallHandler)
         for (const Interaction& c : w->getInteractions())
             s += fmt::format("LinearViscoelasticSlidingFrictionInteraction particleWallIds {} {} slidingSpring {} "
-                             "normalForce {} tangentialForce {}\n",
+                             "normalForce {} tangentialForce {}{}\n",
                              c.getP()->getId(), w->getIndex(), exact(c.getTangentialOverlap()), exact(c.getNormalForce()),
-                             exact(c.getTangentialForce()));
+                             exact(c.getTangentialForce()),
+                             rollingEnabled_ ? " rollingSpring " + exact(c.getRollingSpring()) : std::string());
     s += "UserData " + writeUserRestartData() + '\n';
     s += fmt::format("end {:016x}\n", fnv1a(s));
     return s;
@@ -1175,17 +1273,19 @@ void DPMBase::parseRestart(std::istream& is, const std::string& path) {
         const Vec3D spring = l.getVec3D("slidingSpring");
         const double fn = l.getDouble("normalForce");
         const Vec3D ft = l.getVec3D("tangentialForce");
+        const Vec3D rolling = l.has("rollingSpring") ? l.getVec3D("rollingSpring") : Vec3D{};
         if (l.has("particleIds")) {
             const auto a = parseInt(l.after("particleIds", 0), "particleIds");
             const auto b = parseInt(l.after("particleIds", 1), "particleIds");
             if (a < 0 || b < 0 || a >= np || b >= np) fail("restart file '{}': interaction with unknown particle", path);
-            neighbours_.addPendingPair(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), spring);
-            records_.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), fn, ft, spring});
+            neighbours_.addPendingPair(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), spring, rolling);
+            records_.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), fn, ft, spring, rolling});
         } else {
             const auto a = parseInt(l.after("particleWallIds", 0), "particleWallIds");
             const auto w = parseInt(l.after("particleWallIds", 1), "particleWallIds");
             if (a < 0 || w < 0 || a >= np || w >= nw) fail("restart file '{}': wall interaction out of range", path);
-            neighbours_.addPendingWall(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(w), spring, fn, ft);
+            neighbours_.addPendingWall(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(w), spring, fn, ft,
+                                       rolling);
         }
     }
     if (!std::getline(is, line) || line.rfind("UserData", 0) != 0) fail("restart file '{}': missing UserData", path);

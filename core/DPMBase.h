@@ -76,6 +76,7 @@ struct PairRecord {
     std::uint32_t idP, idI;
     double fn;
     Vec3D ft, spring;
+    Vec3D rolling{}; ///< rolling spring (zero without rolling friction)
 };
 
 class DPMBase {
@@ -220,6 +221,13 @@ private:
     friend class BaseWall;
     void computeAllForces(bool record);
     void prepareContactTable();
+    /// Rolling resistance of every grain pair and wall contact (only when a pair type has rolling friction):
+    /// torques into the thread-0 accumulators, energies into `d`.
+    void addRollingResistance(FixedVec* tAcc, DissipationTally& d);
+    bool rollingEnabled_ = false;
+    /// The rolling spring of a recorded pair, from the neighbour list (the record's own copy if the list does not
+    /// hold the pair, e.g. just after reading a restart file).
+    Vec3D pairRollingSpring(const PairRecord& r) const;
     void integrateBeforeForceComputation();
     void integrateAfterForceComputation();
     void writeDataFrame();

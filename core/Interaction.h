@@ -32,12 +32,14 @@ public:
     /// The tangential spring xi [m], kept across steps until the pair separates.
     const Vec3D& getTangentialOverlap() const { return spring_; }
     double getDistance() const { return distance_; }
+    /// The rolling spring [m] (zero unless the pair type has rolling friction).
+    const Vec3D& getRollingSpring() const { return rollingSpring_; }
 
     SphericalParticle* P_ = nullptr;
     BaseInteractable* I_ = nullptr;
     int wall_ = -1;
     double overlap_ = 0, fn_ = 0, distance_ = 0;
-    Vec3D normal_, contactPoint_, ft_, spring_;
+    Vec3D normal_, contactPoint_, ft_, spring_, rollingSpring_;
 };
 
 } // namespace dpm

@@ -28,14 +28,16 @@ void NeighbourList::saveHistory(const ParticleHandler& p, const std::vector<Base
     savedPairs_.clear();
     for (std::uint32_t i = 0; i + 1 < rowStart.size(); ++i)
         for (std::uint32_t k = rowStart[i]; k < rowStart[i + 1]; ++k)
-            if (spring[k] != Vec3D{}) savedPairs_.push_back({p.id[i], p.id[partner[k]], spring[k], 0, {}});
+            if (spring[k] != Vec3D{} || (rolling && rollSpring[k] != Vec3D{}))
+                savedPairs_.push_back({p.id[i], p.id[partner[k]], spring[k], 0, {}, rolling ? rollSpring[k] : Vec3D{}});
     saveBigHistory(p);
     savedWall_.clear();
     for (std::uint32_t w = 0; w < walls.size(); ++w) {
         const auto& l = walls[w]->list;
         for (std::size_t k = 0; k < l.slot.size(); ++k)
             if (l.spring[k] != Vec3D{} || l.fn[k] != 0)
-                savedWall_.push_back({p.id[l.slot[k]], w, l.spring[k], l.fn[k], l.ft[k]});
+                savedWall_.push_back({p.id[l.slot[k]], w, l.spring[k], l.fn[k], l.ft[k],
+                                      l.rollSpring.empty() ? Vec3D{} : l.rollSpring[k]});
     }
     savedPairs_.insert(savedPairs_.end(), pending_.begin(), pending_.end());
     savedWall_.insert(savedWall_.end(), pendingWall_.begin(), pendingWall_.end());
@@ -46,7 +48,7 @@ void NeighbourList::saveHistory(const ParticleHandler& p, const std::vector<Base
 void NeighbourList::saveBigHistory(const ParticleHandler& p) {
     savedBig_.clear();
     for (const auto& b : bigPairs)
-        if (b.spring != Vec3D{}) savedBig_.push_back({p.id[b.i], p.id[b.j], b.spring, 0, {}});
+        if (b.spring != Vec3D{}) savedBig_.push_back({p.id[b.i], p.id[b.j], b.spring, 0, {}, {}});
 }
 
 void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& walls) {
@@ -190,6 +192,8 @@ void NeighbourList::buildGrainPairs(ParticleHandler& p) {
     }
     rowStart[nSmall] = static_cast<std::uint32_t>(partner.size());
     spring.assign(partner.size(), Vec3D{});
+    if (rolling) rollSpring.assign(partner.size(), Vec3D{});
+    else rollSpring.clear();
 }
 
 void NeighbourList::buildBigPairs(const ParticleHandler& p) {
@@ -240,6 +244,8 @@ void NeighbourList::buildWallLists(const ParticleHandler& p, const std::vector<B
             if (k >= nSmall || dist < p.r[k] + skin_) l.slot.push_back(static_cast<std::uint32_t>(k));
         }
         l.spring.assign(l.slot.size(), Vec3D{});
+        if (rolling) l.rollSpring.assign(l.slot.size(), Vec3D{});
+        else l.rollSpring.clear();
         l.fn.assign(l.slot.size(), 0.0);
         l.ft.assign(l.slot.size(), Vec3D{});
         l.builtAt = w->getPosition();
@@ -253,6 +259,9 @@ void NeighbourList::restorePairHistory(const ParticleHandler& p) {
             if (partner[k] == b) return &spring[k];
         return nullptr;
     };
+    auto setRolling = [&](const Vec3D* q, const Vec3D& r) { // the rolling spring beside a grain pair's spring
+        if (rolling && q >= spring.data() && q < spring.data() + spring.size()) rollSpring[q - spring.data()] = r;
+    };
     auto inBig = [&](std::uint32_t a, std::uint32_t b) -> Vec3D* {
         for (auto& bp : bigPairs)
             if (bp.i == a && bp.j == b) return &bp.spring;
@@ -260,8 +269,8 @@ void NeighbourList::restorePairHistory(const ParticleHandler& p) {
     };
     auto restore = [&](const Saved& s) {
         const std::uint32_t a = p.slotOfId[s.idA], b = p.slotOfId[s.idB];
-        if (Vec3D* q = inRow(a, b)) *q = s.spring;
-        else if (Vec3D* q2 = inRow(b, a)) *q2 = -s.spring;
+        if (Vec3D* q = inRow(a, b)) *q = s.spring, setRolling(q, s.rolling);
+        else if (Vec3D* q2 = inRow(b, a)) *q2 = -s.spring, setRolling(q2, s.rolling);
         else if (Vec3D* q3 = inBig(a, b)) *q3 = s.spring;
         else if (Vec3D* q4 = inBig(b, a)) *q4 = -s.spring;
         // else: the pair is no longer within reach (cannot happen for a pair in contact)
@@ -279,6 +288,7 @@ void NeighbourList::restoreWallHistory(const ParticleHandler& p, const std::vect
         if (it != l.slot.end()) {
             const auto k = it - l.slot.begin();
             l.spring[k] = s.spring;
+            if (!l.rollSpring.empty()) l.rollSpring[k] = s.rolling;
             l.fn[k] = s.fn;
             l.ft[k] = s.ft;
         }
@@ -286,7 +296,8 @@ void NeighbourList::restoreWallHistory(const ParticleHandler& p, const std::vect
 }
 
 bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& walls, double maxSmallDispSq) {
-    if (p.needsRebuild || rowStart.size() != nSmall + 1u || isBig_.size() != p.getNumberOfObjects()) {
+    if (p.needsRebuild || rowStart.size() != nSmall + 1u || isBig_.size() != p.getNumberOfObjects() ||
+        rollSpring.size() != (rolling ? partner.size() : 0)) {
         build(p, walls);
         return true;
     }

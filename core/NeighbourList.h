@@ -36,7 +36,11 @@ public:
     // ---- grain half list (CSR over storage slots 0..nSmall-1) ----
     std::vector<std::uint32_t> rowStart, partner;
     std::vector<Vec3D> spring;
+    std::vector<Vec3D> rollSpring; ///< rolling springs beside `spring` (empty unless `rolling`)
     std::uint32_t nSmall = 0;
+    /// Keep rolling springs for grain pairs and wall contacts (set by the engine when a species has rolling friction;
+    /// the projectile's pairs have none).
+    bool rolling = false;
     // ---- large-particle pairs ----
     struct BigPair {
         std::uint32_t i, j; ///< storage slots, i is the large particle
@@ -47,11 +51,12 @@ public:
 
     /// Contact history to carry into the next build (from a restart file): a pair's spring (oriented as the force on
     /// idA), or a wall contact's spring and recorded force.
-    void addPendingPair(std::uint32_t idA, std::uint32_t idB, const Vec3D& spring) {
-        pending_.push_back({idA, idB, spring, 0, {}});
+    void addPendingPair(std::uint32_t idA, std::uint32_t idB, const Vec3D& spring, const Vec3D& rolling = {}) {
+        pending_.push_back({idA, idB, spring, 0, {}, rolling});
     }
-    void addPendingWall(std::uint32_t id, std::uint32_t wall, const Vec3D& spring, double fn, const Vec3D& ft) {
-        pendingWall_.push_back({id, wall, spring, fn, ft});
+    void addPendingWall(std::uint32_t id, std::uint32_t wall, const Vec3D& spring, double fn, const Vec3D& ft,
+                        const Vec3D& rolling = {}) {
+        pendingWall_.push_back({id, wall, spring, fn, ft, rolling});
     }
     std::uint64_t getNumberOfBuilds() const { return builds_; }
     std::uint64_t getNumberOfLargeParticleBuilds() const { return bigBuilds_; }
@@ -64,6 +69,7 @@ private:
         Vec3D spring;           ///< oriented as the force on idA
         double fn;              ///< wall contacts: recorded normal force
         Vec3D ft;               ///< wall contacts: recorded tangential force
+        Vec3D rolling;          ///< rolling spring (symmetric in the pair's order)
     };
     void saveHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
     void restorePairHistory(const ParticleHandler& p);

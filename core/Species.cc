@@ -47,6 +47,22 @@ void LinearViscoelasticSlidingFrictionParameters::setSlidingFrictionCoefficient(
     requireNonNegative(mu, "sliding friction coefficient", "");
     mu_ = mu;
 }
+void LinearViscoelasticSlidingFrictionParameters::setRollingStiffness(double kr) {
+    requireNonNegative(kr, "rolling stiffness", "N/m");
+    kr_ = kr;
+}
+void LinearViscoelasticSlidingFrictionParameters::setRollingDissipation(double g) {
+    requireNonNegative(g, "rolling dissipation", "kg/s");
+    gammar_ = g;
+}
+void LinearViscoelasticSlidingFrictionParameters::setRollingDissipationRate(double b) {
+    requireNonNegative(b, "rolling dissipation rate", "1/s");
+    betar_ = b;
+}
+void LinearViscoelasticSlidingFrictionParameters::setRollingFrictionCoefficient(double mur) {
+    requireNonNegative(mur, "rolling friction coefficient", "");
+    mur_ = mur;
+}
 
 void LinearViscoelasticSlidingFrictionParameters::setCollisionTimeAndRestitutionCoefficient(double tc, double e,
                                                                                             double mass) {
@@ -82,12 +98,16 @@ ContactParameters LinearViscoelasticSlidingFrictionParameters::getContactParamet
     p.k = k_;
     p.kt = kt_;
     p.mu = mu_;
+    p.kr = kr_;
+    p.mur = mur_;
     if (mode_ == DampingMode::CONSTANT) {
         p.gammaConstant = gamma_;
         p.gammatConstant = gammat_;
+        p.gammarConstant = gammar_;
     } else {
         p.gammaPerMass = beta_;
         p.gammatPerMass = betat_;
+        p.gammarPerMass = betar_;
     }
     return p;
 }
@@ -110,13 +130,21 @@ void LinearViscoelasticSlidingFrictionParameters::mixFrom(const LinearViscoelast
     gammat_ = harmonic(a.gammat_, b.gammat_);
     betat_ = harmonic(a.betat_, b.betat_);
     mu_ = harmonic(a.mu_, b.mu_);
+    kr_ = harmonic(a.kr_, b.kr_);
+    gammar_ = harmonic(a.gammar_, b.gammar_);
+    betar_ = harmonic(a.betar_, b.betar_);
+    mur_ = harmonic(a.mur_, b.mur_);
 }
 
 std::string LinearViscoelasticSlidingFrictionParameters::writeParameters() const {
     return fmt::format("stiffness {} dissipation {} dissipationRate {} slidingStiffness {} slidingDissipation {} "
                        "slidingDissipationRate {} slidingFrictionCoefficient {} dampingMode {}",
                        exact(k_), exact(gamma_), exact(beta_), exact(kt_), exact(gammat_), exact(betat_), exact(mu_),
-                       modeName(mode_));
+                       modeName(mode_)) +
+           (mur_ > 0 || kr_ > 0 ? fmt::format(" rollingStiffness {} rollingDissipation {} rollingDissipationRate {} "
+                                              "rollingFrictionCoefficient {}",
+                                              exact(kr_), exact(gammar_), exact(betar_), exact(mur_))
+                                : std::string());
 }
 
 void LinearViscoelasticSlidingFrictionParameters::readParameter(const std::string& key, const std::string& v) {
@@ -127,6 +155,10 @@ void LinearViscoelasticSlidingFrictionParameters::readParameter(const std::strin
     else if (key == "slidingDissipation") gammat_ = parseDouble(v, key);
     else if (key == "slidingDissipationRate") betat_ = parseDouble(v, key);
     else if (key == "slidingFrictionCoefficient") mu_ = parseDouble(v, key);
+    else if (key == "rollingStiffness") kr_ = parseDouble(v, key);
+    else if (key == "rollingDissipation") gammar_ = parseDouble(v, key);
+    else if (key == "rollingDissipationRate") betar_ = parseDouble(v, key);
+    else if (key == "rollingFrictionCoefficient") mur_ = parseDouble(v, key);
     else if (key == "dampingMode") {
         if (v == "CONSTANT") mode_ = DampingMode::CONSTANT;
         else if (v == "REDUCED_MASS") mode_ = DampingMode::REDUCED_MASS;

@@ -31,6 +31,10 @@ struct ContactParameters {
     double gammatConstant = 0; ///< tangential dissipation, constant part [kg/s]
     double gammatPerMass = 0;  ///< tangential dissipation per unit reduced mass [1/s]
     double mu = 0;             ///< sliding friction coefficient
+    double kr = 0;             ///< rolling stiffness [N/m]
+    double gammarConstant = 0; ///< rolling dissipation, constant part [kg/s]
+    double gammarPerMass = 0;  ///< rolling dissipation per unit reduced mass [1/s]
+    double mur = 0;            ///< rolling friction coefficient (0: no rolling resistance)
 };
 
 class SpeciesHandler;
@@ -65,6 +69,17 @@ public:
     void setSlidingFrictionCoefficient(double mu);
     double getSlidingFrictionCoefficient() const { return mu_; }
 
+    /// Rolling resistance (MercuryDPM's FrictionSpecies; off unless the coefficient is > 0): a spring-dashpot on the
+    /// rolling displacement R_eff (w_P - w_I) x n, capped at mu_r |f_n|, acting as the torque R_eff n x f_r.
+    void setRollingStiffness(double kr);
+    double getRollingStiffness() const { return kr_; }
+    void setRollingDissipation(double gammar);
+    double getRollingDissipation() const { return gammar_; }
+    void setRollingDissipationRate(double betar);
+    double getRollingDissipationRate() const { return betar_; }
+    void setRollingFrictionCoefficient(double mur);
+    double getRollingFrictionCoefficient() const { return mur_; }
+
     void setDampingMode(DampingMode m) { mode_ = m; }
     DampingMode getDampingMode() const { return mode_; }
 
@@ -79,6 +94,7 @@ protected:
     void readParameter(const std::string& key, const std::string& value);
 
     double k_ = 0, gamma_ = 0, beta_ = 0, kt_ = 0, gammat_ = 0, betat_ = 0, mu_ = 0;
+    double kr_ = 0, gammar_ = 0, betar_ = 0, mur_ = 0;
     DampingMode mode_ = DampingMode::CONSTANT;
 };
 

@@ -29,6 +29,7 @@ struct SceneParameters {
     double friction = 0.25;       ///< mu (grain-grain, grain-wall, grain-projectile)
     double wallFriction = -1;     ///< grain-wall mu when >= 0 and != friction (a calibration variant; not the paper's)
     double tangentialRatio = 2.0 / 7.0; ///< k_t/k_n and gamma_t/gamma_n (SCENE.md; not in the paper)
+    double rollingFriction = 0;   ///< mu_r (0: none, the paper's; the group's drivers use mu/10), k_r = 2/5 k_n, gamma_r = 2/5 gamma_n
     bool reducedMassDamping = false;    ///< false: constant gamma = -m(2.5 mm) ln(e)/t_c (MercuryDPM); true: Eq. 4 per pair
     double timeStepFactor = 0.02; ///< dt = factor x t_c (Sec. II C)
     double gravity = 9.8;         ///< [m/s^2] (Sec. II B)
@@ -71,6 +72,12 @@ inline LinearViscoelasticSlidingFrictionSpecies makeSpecies(const SceneParameter
     sp.setSlidingStiffness(s.tangentialRatio * s.stiffness);
     sp.setSlidingDissipation(s.tangentialRatio * s.constantDissipation());
     sp.setSlidingDissipationRate(s.tangentialRatio * s.dissipationRate());
+    if (s.rollingFriction > 0) { // MercuryDPM's usual rolling spring: 2/5 of the normal one
+        sp.setRollingFrictionCoefficient(s.rollingFriction);
+        sp.setRollingStiffness(0.4 * s.stiffness);
+        sp.setRollingDissipation(0.4 * s.constantDissipation());
+        sp.setRollingDissipationRate(0.4 * s.dissipationRate());
+    }
     return sp;
 }
 

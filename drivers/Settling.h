@@ -75,6 +75,9 @@ inline void addContactOptions(driver::po::options_description& opts, SceneParame
         "grain-wall friction coefficient (-1: the same as --friction, the paper's)")(
         "tangential-ratio", po::value(&p.tangentialRatio)->default_value(p.tangentialRatio),
         "k_t / k_n and gamma_t / gamma_n")(
+        "rolling-friction", po::value(&p.rollingFriction)->default_value(0),
+        "rolling friction mu_r (0: none, the paper's; MercuryDPM users often take mu/10), k_r = 2/5 k_n, gamma_r = 2/5 "
+        "gamma_n")(
         "damping", po::value(&damping)->default_value("constant"),
         "'constant' gamma = -m(2.5 mm) ln(e)/t_c (MercuryDPM), or 'reduced-mass' (Eq. 4 per pair)");
 }
@@ -90,6 +93,7 @@ inline void applyContactOptions(SceneParameters& p, const std::string& damping) 
     driver::requireInRange("friction", p.friction, 0, 10, "");
     if (p.wallFriction != -1) driver::requireInRange("wall-friction", p.wallFriction, 0, 10, "");
     driver::requireInRange("tangential-ratio", p.tangentialRatio, 0, 10, "");
+    driver::requireInRange("rolling-friction", p.rollingFriction, 0, 10, "");
 }
 
 /// The grains' species (index 0) and, when the walls' friction differs, a wall species (index 1, mixed with the

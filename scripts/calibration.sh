@@ -7,7 +7,8 @@
 #   protocol  steps after the fill that make the grains slide down the walls: base lowering, taps, and the walls'
 #             friction raised (on the seed-1 bed; the combination that comes closest also on seeds 2-5)
 #   model     the paper's unstated contact details, each a full fill (seed 1): reduced-mass damping, radii uniform
-#             in r^2, k_t = k_n, settling at e = 0.5, grain-wall friction 0.5 during the fill
+#             in r^2, k_t = k_n, settling at e = 0.5, grain-wall friction 0.5 during the fill, rolling friction
+#             mu_r = mu/10 (the paper's group's habit) kept through the impact
 # Usage: scripts/calibration.sh OUT [section ...]; then python3 scripts/calibration.py OUT (table, docs/calibration.png).
 # BIN (default build) names the directory of the programs. Cost: a fill is about 15 min on one core, a prepare 2-5
 # min, an impact 15 s (all impacts stop 3 ms after the peak, which does not change it; docs/speed-accuracy.md).
@@ -15,6 +16,7 @@ set -eu
 cd "$(dirname "$0")/.."
 out=${1:?usage: scripts/calibration.sh OUT [literal|protocol|model ...]}; shift
 sections=${*:-literal protocol model}
+case " $sections " in *" model "*) sections="$sections rolling" ;; esac
 bin=${BIN:-build}
 mkdir -p "$out/beds" "$out/impacts"
 points=("0 0" "0.005 0" "0 0.005") # impact points (x, y offsets from the centre) [m]
@@ -74,7 +76,9 @@ for section in $sections; do
     fill_bed settle-e0.5-fill --seed 1 --restitution 0.5
     prep_bed settle-e0.5 settle-e0.5-fill; hit settle-e0.5 # the literal law (e = 0.9) back, settled again
     fill_bed wall0.5-fill --seed 1 --wall-friction 0.5; hit wall0.5-fill ;;
-  *) echo "unknown section '$section' (literal, protocol, model)"; exit 2 ;;
+  rolling)
+    fill_bed rolling-mu0.025 --seed 1 --rolling-friction 0.025; hit rolling-mu0.025 ;;
+  *) echo "unknown section '$section' (literal, protocol, model, rolling)"; exit 2 ;;
   esac
 done
 echo "calibration: sections '$sections' done in $out"

@@ -57,3 +57,11 @@ set_tests_properties(regenerate_data PROPERTIES LABELS long TIMEOUT 14400)
 # Opt-in: the ParaView output opens and renders in a real client.
 add_test(NAME paraview_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview_test.sh $<TARGET_FILE:impact> ${T}/paraview)
 set_tests_properties(paraview_render PROPERTIES LABELS paraview)
+
+# prepare's base lowering moves weight onto the side walls and leaves the bed in static equilibrium.
+add_test(NAME prepare_protocol COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/prepare_protocol.sh $<TARGET_FILE:fill>
+         $<TARGET_FILE:prepare> ${T}/prepare_protocol)
+cli_error(prepare_drop "--base-drop 0.05 m is out of range; allowed: \\[0, 0.01\\] m"
+          $<TARGET_FILE:prepare> --base-drop 0.05 --out ${T}/prepare_drop)
+cli_error(prepare_not_restart "is not a restart file of fill"
+          $<TARGET_FILE:prepare> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out ${T}/prepare_not_restart)

@@ -157,3 +157,55 @@ TEST_CASE("rotating the whole configuration rotates the result and changes nothi
         CHECK((R(a[i]) - b[i]).getLength() < 1e-9 * scale);
     }
 }
+
+namespace {
+/// A sphere set rolling (v = w r) on a horizontal plane; returns its speed after `duration` and the energy balance
+/// error relative to its initial kinetic energy. Rolling friction mu_r with k_r = 2/5 k, gamma_r = 2/5 gamma.
+struct RollResult {
+    double speed, energyError;
+};
+RollResult roll(double mur, double v0, double duration) {
+    const double r = 2.5e-3, m = sphereMass(r), g = 9.8;
+    auto sp = makeSpecies(1e-4, 0.5, 2 * m, 0.25);
+    sp.setRollingFrictionCoefficient(mur);
+    sp.setRollingStiffness(0.4 * sp.getStiffness());
+    sp.setRollingDissipation(0.4 * sp.getDissipation());
+    Sim s;
+    SphericalParticle* p = nullptr;
+    double e0 = 0;
+    s.setup = [&](Sim& sim) {
+        auto* q = sim.speciesHandler.copyAndAddObject(sp);
+        sim.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, 0), q));
+        SphericalParticle t;
+        t.setSpecies(q);
+        t.setRadius(r);
+        t.setPosition(Vec3D(0, 0, r - m * g / sp.getStiffness()));
+        t.setVelocity(Vec3D(v0, 0, 0));
+        t.setAngularVelocity(Vec3D(0, v0 / r, 0)); // rolling in +x on the plane z = 0
+        p = sim.particleHandler.copyAndAddObject(t);
+    };
+    s.beforeStep = [&](Sim& sim) {
+        if (e0 == 0) e0 = sim.getEnergyBalance();
+    };
+    s.setGravity(Vec3D(0, 0, -g));
+    s.setTimeStep(1e-6);
+    s.setTimeMax(duration);
+    s.solve();
+    return {p->getVelocity().X, (s.getEnergyBalance() - e0) / (0.7 * m * v0 * v0)};
+}
+} // namespace
+
+TEST_CASE("rolling friction decelerates a rolling sphere at mu_r g / (1 + 2/5); without it the sphere rolls on") {
+    const double g = 9.8, v0 = 0.1, T = 0.05;
+    // without rolling friction: pure rolling is a steady state (speed kept to 1e-6 relative)
+    const RollResult free = roll(0, v0, T);
+    CHECK(free.speed == doctest::Approx(v0).epsilon(1e-6));
+    // with mu_r = 0.1: the resisting torque mu_r r m g slows the rolling sphere at a = mu_r g / (1 + I/(m r^2)).
+    // Tolerance 2 % of the velocity change: the rolling spring takes a few contact times to load (1e-4 s of 0.05 s).
+    const double mur = 0.1;
+    const RollResult braked = roll(mur, v0, T);
+    const double expected = v0 - mur * g / 1.4 * T;
+    CHECK(v0 - braked.speed == doctest::Approx(v0 - expected).epsilon(0.02));
+    // the torque's work is booked as dissipation: the energy balance closes to 1e-3 of the kinetic energy
+    CHECK(std::abs(braked.energyError) < 1e-3);
+}

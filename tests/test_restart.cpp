@@ -15,8 +15,12 @@ namespace fs = std::filesystem;
 
 namespace {
 /// Frictional grains poured into a box: many sliding and sticking contacts, tangential springs, wall contacts.
-void pour(Sim& q) {
-    auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(1e-4, 0.7, sphereMass(2e-3), 0.4));
+void pourWith(Sim& q, double rollingFriction) {
+    auto species = makeSpecies(1e-4, 0.7, sphereMass(2e-3), 0.4);
+    species.setRollingFrictionCoefficient(rollingFriction);
+    species.setRollingStiffness(0.4 * species.getStiffness());
+    species.setRollingDissipation(0.4 * species.getDissipation());
+    auto* sp = q.speciesHandler.copyAndAddObject(species);
     q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, 0), sp));
     q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(-1, 0, 0), Vec3D(0, 0, 0), sp));
     q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(1, 0, 0), Vec3D(0.025, 0, 0), sp));
@@ -30,6 +34,8 @@ void pour(Sim& q) {
                           q.random.getRandomNumber(-0.3, 0.3)));
     }
 }
+
+void pour(Sim& q) { pourWith(q, 0); }
 
 struct State {
     std::vector<Vec3D> v;
@@ -46,7 +52,7 @@ State stateOf(const DPMBase& s) {
     }
     for (auto* w : s.wallHandler) st.v.push_back(w->getForce());
     // contacts in a canonical order (the list order depends on the list's history, the physics not)
-    std::vector<std::tuple<int, unsigned, unsigned, Vec3D>> springs;
+    std::vector<std::tuple<int, unsigned, unsigned, Vec3D, Vec3D>> springs;
     for (const auto& c : s.interactionHandler.getInteractions()) {
         unsigned a = c.getP()->getId(), b = c.getI()->getId();
         Vec3D xi = c.getTangentialOverlap();
@@ -54,13 +60,13 @@ State stateOf(const DPMBase& s) {
             std::swap(a, b);
             xi = -xi;
         }
-        springs.emplace_back(c.getWallIndex(), a, b, xi);
+        springs.emplace_back(c.getWallIndex(), a, b, xi, c.getRollingSpring()); // rolling: symmetric in (a, b)
     }
     std::sort(springs.begin(), springs.end(), [](const auto& x, const auto& y) {
         return std::make_tuple(std::get<0>(x), std::get<1>(x), std::get<2>(x)) <
                std::make_tuple(std::get<0>(y), std::get<1>(y), std::get<2>(y));
     });
-    for (const auto& t : springs) st.v.push_back(std::get<3>(t));
+    for (const auto& t : springs) st.v.push_back(std::get<3>(t)), st.v.push_back(std::get<4>(t));
     return st;
 }
 void configure(Sim& s, double tMax) {
@@ -68,19 +74,19 @@ void configure(Sim& s, double tMax) {
     s.setTimeStep(2e-6);
     s.setTimeMax(tMax);
 }
-} // namespace
 
-TEST_CASE("restart round trip: 2N steps equal N steps, restart, N steps, bit for bit") {
+/// 2N steps straight against N steps, restart, N steps: the same bits.
+void roundTrip(const std::function<void(Sim&)>& setup, const std::string& name) {
     const unsigned N = 25000; // 50 ms: the grains have landed in a heap, sliding and sticking
-    const std::string dir = Sim::tempDir() + "/restart-roundtrip";
+    const std::string dir = Sim::tempDir() + "/" + name;
     fs::create_directories(dir);
     Sim full;
-    full.setup = pour;
+    full.setup = setup;
     configure(full, 2 * N * 2e-6);
     full.solve();
 
     Sim first;
-    first.setup = pour;
+    first.setup = setup;
     first.setName(dir + "/first");
     first.restartFile.setFileType(FileType::ONE_FILE);
     first.restartFile.setSaveCount(1000000); // only the final write
@@ -98,6 +104,13 @@ TEST_CASE("restart round trip: 2N steps equal N steps, restart, N steps, bit for
     CHECK(second.getTime() == full.getTime());
     CHECK(stateOf(second) == stateOf(full));
     CHECK(second.random.getState() == full.random.getState());
+}
+} // namespace
+
+TEST_CASE("restart round trip: 2N steps equal N steps, restart, N steps, bit for bit") { roundTrip(pour, "restart-roundtrip"); }
+
+TEST_CASE("restart round trip with rolling friction: the rolling springs are carried bit for bit") {
+    roundTrip([](Sim& q) { pourWith(q, 0.1); }, "restart-rolling");
 }
 
 TEST_CASE("turning outputs on changes no trajectory") {

@@ -75,6 +75,7 @@ public:
     struct ContactList {
         std::vector<std::uint32_t> slot;   ///< candidate particles (storage index)
         std::vector<Vec3D> spring;         ///< tangential spring per candidate
+        std::vector<Vec3D> rollSpring;     ///< rolling spring per candidate (empty without rolling friction)
         std::vector<double> fn;            ///< recorded signed normal force (0 when not in contact)
         std::vector<Vec3D> ft;             ///< recorded tangential force
         Vec3D builtAt;                     ///< wall position when the list was built

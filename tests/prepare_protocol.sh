@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# prepare's base lowering mobilises the walls' friction (Janssen's assumption): on a small settled bed, lowering the
+# base by 1 mm with grain-wall friction 1 moves weight from the base to the side walls, the base ends exactly 1 mm
+# lower, and the bed is in static equilibrium (base force + what the side walls carry = the weight).
+# Usage: prepare_protocol.sh FILL_PROGRAM PREPARE_PROGRAM WORKDIR
+set -u
+fill=$1 prepare=$2 work=$3
+rm -rf "$work"; mkdir -p "$work"
+"$fill" --N 2000 --seed 3 --restitution 0.5 --settle-tolerance 1e-6 --out "$work/fill" > "$work/fill.log" 2>&1 || { echo "FAIL: fill exited $?"; tail -3 "$work/fill.log"; exit 1; }
+"$prepare" --from "$work/fill/fill.restart" --wall-friction 1 --base-drop 1e-3 --drop-speed 0.02 --settle-tolerance 1e-6 --out "$work/prep" > "$work/prep.log" 2>&1 ||
+  { echo "FAIL: prepare exited $?"; tail -3 "$work/prep.log"; exit 1; }
+num() { sed -n "s/.*\"$2\": \([-0-9.eE+]*\).*/\1/p" "$1"; }
+W=$(num "$work/fill/fill.json" weight_N)
+F0=$(num "$work/fill/fill.json" F_base_N) S0=$(num "$work/fill/fill.json" side_walls_Fz_N)
+F1=$(num "$work/prep/prepare.json" F_base_N) S1=$(num "$work/prep/prepare.json" side_walls_Fz_N)
+Z=$(num "$work/prep/prepare.json" base_z_m)
+echo "weight $W N; fill: base $F0 N, side walls $S0 N; after the drop: base $F1 N, side walls $S1 N, base at z = $Z m"
+status=0
+# settled to E_kin < 1e-6 M g d: the residual imbalance is far below 1 % of the weight (tolerance: 1 %)
+for pair in "$F0 $S0" "$F1 $S1"; do
+  awk -v w="$W" -v p="$pair" 'BEGIN{split(p,a," "); d=a[1]+a[2]-w; exit !(d*d < (0.01*w)^2)}' ||
+    { echo "FAIL: base + side walls ($pair) differ from the weight $W N by more than 1 %"; status=1; }
+done
+# the drop must move at least 0.5 % of the weight onto the walls: this bed is only 1.7 cm deep, its side walls' normal
+# loads are 0.25 N (16 % of the weight), so even full mobilisation (mu = 1) moves little; measured about 0.9 %.
+# Without the drop nothing moves (the fill's walls carry 0.4 %).
+awk -v a="$S1" -v b="$S0" -v w="$W" 'BEGIN{exit !(a - b > 0.005*w)}' ||
+  { echo "FAIL: the side walls carry $S1 N after the drop, not 0.5 % of the weight more than $S0 N"; status=1; }
+awk -v z="$Z" 'BEGIN{exit !((z + 1e-3)^2 < 1e-18)}' || { echo "FAIL: base at $Z m, not -1e-3 m"; status=1; }
+[ $status = 0 ] && echo "ok: the base drop moved $(awk -v a="$S1" -v b="$S0" -v w="$W" 'BEGIN{printf "%.1f", 100*(a-b)/w}') % of the weight onto the side walls"
+exit $status
