@@ -47,7 +47,9 @@ target_compile_options(dpm PRIVATE -fno-math-errno -fno-trapping-math)
 # ---- analysis: readers and reducers of the output files ----
 add_library(dpm_analysis
   analysis/BedStatistics.cc
+  analysis/Fits.cc
   analysis/Readers.cc
+  analysis/Reduce.cc
 )
 target_include_directories(dpm_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dpm_analysis PUBLIC dpm Eigen3::Eigen)

@@ -215,7 +215,7 @@ int main(int argc, char** argv) {
         std::string integrator;
         bool unchecked = false;
         double overlapLimit = 0.5;
-        unsigned vtkEvery = 0;
+        unsigned vtkEvery = 0, dataEvery = 0;
         int threads = 1;
         po::options_description opts("impact: a steel projectile hits the bed; force at the base (Sec. II A, Fig. 6)");
         opts.add_options()(
@@ -247,6 +247,8 @@ int main(int argc, char** argv) {
             "after-peak", po::value(&p.afterPeak)->default_value(p.afterPeak), "run time after the peak of F_base [s]")(
             "fstat-every", po::value(&p.fstatEvery)->default_value(p.fstatEvery), "steps between .fstat frames")(
             "vtk-every", po::value(&vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
+            "data-every", po::value(&dataEvery)->default_value(0),
+            "impact.data (MercuryDPM's xballs format: positions, velocities, radii) every n steps (0: none)")(
             "threads", po::value(&threads)->default_value(1), "threads of the force loop (same result for any number)");
         po::variables_map vm;
         if (!driver::parseOptions(argc, argv, opts, vm)) return 0;
@@ -271,7 +273,8 @@ int main(int argc, char** argv) {
         driver::makeOutputDirectory(out);
         if (restart) sim.readRestartFile(p.from);
         sim.setName(out + "/impact");
-        sim.dataFile.setFileType(FileType::NO_FILE);
+        sim.dataFile.setFileType(dataEvery > 0 ? FileType::ONE_FILE : FileType::NO_FILE);
+        if (dataEvery > 0) sim.dataFile.setSaveCount(dataEvery);
         sim.fStatFile.setFileType(FileType::ONE_FILE);
         sim.fStatFile.setSaveCount(p.fstatEvery);
         sim.setFstatWallContactsOnly(true);

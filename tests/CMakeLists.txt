@@ -5,6 +5,7 @@ find_package(doctest REQUIRED)
 add_executable(unit_tests main.cpp test_collisions.cpp test_friction.cpp test_many.cpp test_restart.cpp
                test_movable_wall.cpp test_readers.cpp test_stability.cpp)
 target_link_libraries(unit_tests PRIVATE dpm dpm_analysis doctest::doctest)
+target_sources(unit_tests PRIVATE test_fits.cpp)
 add_test(NAME unit COMMAND unit_tests)
 
 # Bad input to the programs: one-line error naming the value and the limit, non-zero exit, nothing left behind.
@@ -65,3 +66,6 @@ cli_error(prepare_drop "--base-drop 0.05 m is out of range; allowed: \\[0, 0.01\
           $<TARGET_FILE:prepare> --base-drop 0.05 --out ${T}/prepare_drop)
 cli_error(prepare_not_restart "is not a restart file of fill"
           $<TARGET_FILE:prepare> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out ${T}/prepare_not_restart)
+
+# The sweep runner end to end on a reduced sweep (two wall masses, one velocity): results table, resume, analysis.
+add_test(NAME sweep_reduced COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_reduced.sh ${PROJECT_BINARY_DIR} ${T}/sweep_reduced)

@@ -1,0 +1,298 @@
+#!/usr/bin/env python3
+"""Sweeps of the paper reproduction (issue 6): independent runs of the drivers, resumable, a results table.
+
+  drivers/sweep.py SWEEP [SWEEP ...] --out DIR [--jobs 2] [--bin build] [--bed data/fill.restart]
+  drivers/sweep.py table1 --out sweep --dry-run               # list the runs
+  drivers/sweep.py table1 fig9 --out sweep --slurm submit.sh  # a Slurm job-array script instead of running here
+
+Sweeps (paper Sec. III-IV):
+  table1   release once per Table I wall mass (data/table1-masses.csv, 27 masses) from the fill, then the impact for
+           each v0 = 10/sqrt(8), 10/sqrt(4), 10/sqrt(2), 10 m/s from that released bed (108 impacts; Figs. 7, 8, 10, 13)
+  fig9     M_w = 3.4914 kg, impact speeds from 0.25 to 15 m/s (12 impacts; Fig. 9); speeds below the free fall from
+           h0 = 0.2 m start the projectile lower (h0 = bed height + v^2 / 2g with v0 = 0)
+  fig11    the same speeds with grains ten times stiffer (k = 1.2e6 N/m, t_c and the time step from the new stiffness):
+           its own fill and release first (Fig. 11)
+  fig12    projectile radius 5, 10, 20, 40 mm at the four v0 (16 impacts; Fig. 12)
+  reduced  a few masses at one velocity (3.4914 and 1.0474 kg, v0 = 10 m/s): the pipeline end to end, for the tests
+Every run is a separate process of build/fill, build/release or build/impact with its output in its own directory;
+a run whose result file exists is skipped, so a killed sweep continues where it stopped. DIR/results.csv holds one
+row per impact (all parameters and outputs), rewritten (atomically) after every run. Progress: one line per finished
+run and, every 30 s, the latest progress line of each running one.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+V0S = [10 / math.sqrt(8), 10 / math.sqrt(4), 10 / math.sqrt(2), 10.0]
+REFERENCE_MASS = 3.4914
+SPEEDS = [0.25, 0.5, 1, 1.5, 2, 3, 4, 5, 7, 10, 12.5, 15]  # impact speeds of Figs. 9 and 11 [m/s]
+BED_TOP = 0.0954  # height of the projectile's centre at first contact on the shipped bed [m] (summary.json z_place - gap)
+H0, G = 0.2, 9.8
+STIFF_K = 1.2e6
+STIFF_TC = 55e-6 * math.sqrt(1.2e5 / STIFF_K)
+COLUMNS = ["sweep", "run", "status", "wall_mass_kg", "v0_mps", "h0_m", "projectile_radius_m", "stiffness_Npm",
+           "v_impact_mps", "W_star_N", "F_max_N", "t_peak_s", "dx_max_m", "max_overlap_ratio", "energy_error", "wall_s",
+           "dir"]
+
+
+class Task:
+    """One process: kind fill, release or impact; `result` is the file whose existence means done."""
+
+    def __init__(self, name, kind, outdir, args, deps=(), meta=None):
+        self.name, self.kind, self.outdir, self.args, self.deps = name, kind, outdir, args, list(deps)
+        self.meta = meta or {}
+        self.result = os.path.join(outdir, {"fill": "fill.json", "release": "release.json", "impact": "summary.json"}[kind])
+        self.proc, self.start, self.status = None, 0.0, None
+
+    def done(self):
+        if not os.path.exists(self.result):
+            return False
+        if self.kind == "impact":
+            return True
+        j = json.load(open(self.result))
+        return bool(j.get("settled", j.get("at_rest", False)))
+
+    def command(self, binary):
+        return [os.path.join(binary, self.kind)] + self.args + ["--out", self.outdir]
+
+
+def speed_setup(v):
+    """v0 and h0 that give impact speed v on the shipped bed (free fall from h0)."""
+    fall = 2 * G * (H0 - BED_TOP)
+    if v * v >= fall:
+        return math.sqrt(v * v - fall), H0
+    return 0.0, BED_TOP + v * v / (2 * G)
+
+
+def table1_masses():
+    rows = [r for r in open(os.path.join(REPO, "data", "table1-masses.csv")) if r.strip() and not r.startswith("#")]
+    return [float(r.split(",")[0]) for r in rows[1:]]
+
+
+def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None):
+    tasks, by_name = [], {}
+
+    def add(t):
+        if t.name not in by_name:
+            by_name[t.name] = t
+            tasks.append(t)
+        return by_name[t.name]
+
+    def release(mass, source=bed, tag=""):
+        return add(Task(f"release{tag}-{mass:g}", "release", os.path.join(out, "releases", f"{tag or 'bed'}-{mass:g}"),
+                        ["--from", source, "--wall-mass", f"{mass:g}"]))
+
+    def impact(sweep, name, rel, v0, h0=H0, rp=0.005, k=None):
+        args = ["--from", os.path.join(rel.outdir, "release.restart"), "--v0", f"{v0:.10g}", "--h0", f"{h0:.10g}",
+                "--projectile-radius", f"{rp:g}", "--after-peak", f"{after_peak:g}"]
+        if k:
+            args += ["--stiffness", f"{k:g}"]
+        meta = dict(sweep=sweep, run=name, wall_mass_kg=rel.args[3], v0_mps=v0, h0_m=h0, projectile_radius_m=rp,
+                    stiffness_Npm=k or 1.2e5)
+        return add(Task(f"{sweep}/{name}", "impact", os.path.join(out, sweep, name), args, [rel.name], meta))
+
+    for sweep in sweeps:
+        if sweep in ("table1", "reduced"):
+            ms = masses or (table1_masses() if sweep == "table1" else [REFERENCE_MASS, 1.0474])
+            vs = v0s or (V0S if sweep == "table1" else [10.0])
+            for m in ms:
+                rel = release(m)
+                for v0 in vs:
+                    impact(sweep, f"M{m:g}-v{v0:.4g}", rel, v0)
+        elif sweep == "fig9":
+            rel = release(REFERENCE_MASS)
+            for v in SPEEDS:
+                v0, h0 = speed_setup(v)
+                impact(sweep, f"v{v:g}", rel, v0, h0)
+        elif sweep == "fig11":
+            fill = add(Task("fill-stiff", "fill", os.path.join(out, "fills", "stiff"),
+                            ["--seed", "1", "--stiffness", f"{STIFF_K:g}", "--collision-time", f"{STIFF_TC:.10g}"]))
+            rel = release(REFERENCE_MASS, os.path.join(fill.outdir, "fill.restart"), "stiff")
+            rel.deps.append(fill.name)
+            for v in SPEEDS:
+                v0, h0 = speed_setup(v)
+                impact(sweep, f"v{v:g}", rel, v0, h0, k=STIFF_K)
+        elif sweep == "fig12":
+            rel = release(REFERENCE_MASS)
+            for rp in (0.005, 0.01, 0.02, 0.04):
+                for v0 in V0S:
+                    impact(sweep, f"r{rp * 1e3:g}mm-v{v0:.4g}", rel, v0, rp=rp)
+        else:
+            sys.exit(f"error: unknown sweep '{sweep}' (table1, fig9, fig11, fig12, reduced)")
+    return tasks
+
+
+def write_results(out, tasks):
+    rows = []
+    for t in tasks:
+        if t.kind != "impact":
+            continue
+        row = {c: "" for c in COLUMNS}
+        row.update({k: v for k, v in t.meta.items() if k in row})
+        row["dir"] = os.path.relpath(t.outdir, out)
+        if t.done():
+            s = json.load(open(t.result))
+            row["status"] = "done"
+            for c in ("v_impact_mps", "W_star_N", "F_max_N", "t_peak_s", "dx_max_m", "max_overlap_ratio", "energy_error",
+                      "wall_s"):
+                row[c] = s.get(c, "")
+            row["wall_mass_kg"] = s.get("wall_mass_kg", row["wall_mass_kg"])
+        elif t.status == "failed":
+            row["status"] = "failed"
+        else:
+            continue
+        rows.append(row)
+    tmp = os.path.join(out, "results.csv.tmp")
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, COLUMNS)
+        w.writeheader()
+        w.writerows(rows)
+    os.replace(tmp, os.path.join(out, "results.csv"))
+    return rows
+
+
+def last_progress(path):
+    try:
+        with open(path, "rb") as f:
+            f.seek(max(0, os.path.getsize(path) - 400))
+            lines = [l for l in f.read().decode(errors="replace").splitlines() if l.startswith("t = ")]
+        return lines[-1] if lines else ""
+    except OSError:
+        return ""
+
+
+def run(tasks, out, binary, jobs):
+    pending = [t for t in tasks if not t.done()]
+    total, skipped = len(tasks), len(tasks) - len(pending)
+    print(f"sweep: {total} runs, {skipped} already done, {len(pending)} to run with {jobs} at once", flush=True)
+    by_name = {t.name: t for t in tasks}
+    running, finished, failed, t0, last_status = [], 0, 0, time.time(), time.time()
+    durations = []
+    while pending or running:
+        for t in list(pending):
+            if len(running) >= jobs:
+                break
+            deps = [by_name[d] for d in t.deps]
+            if any(d.status == "failed" for d in deps):
+                t.status = "failed"
+                pending.remove(t)
+                failed += 1
+                print(f"  skip {t.name}: a run it needs failed", flush=True)
+                continue
+            if all(d.done() for d in deps):
+                os.makedirs(os.path.dirname(t.outdir) or ".", exist_ok=True)
+                log = open(t.outdir + ".log", "w")
+                t.proc = subprocess.Popen(t.command(binary), stdout=log, stderr=subprocess.STDOUT)
+                t.start = time.time()
+                running.append(t)
+                pending.remove(t)
+        time.sleep(0.5)
+        for t in list(running):
+            if t.proc.poll() is None:
+                continue
+            running.remove(t)
+            dt = time.time() - t.start
+            ok = t.proc.returncode == 0 and t.done()
+            t.status = "done" if ok else "failed"
+            finished += 1
+            failed += not ok
+            durations.append(dt)
+            detail = ""
+            if ok and t.kind == "impact":
+                s = json.load(open(t.result))
+                detail = f": F_max = {s['F_max_N']:.2f} N, W* = {s['W_star_N']:.3f} N, v = {s['v_impact_mps']:.3f} m/s"
+            elif not ok:
+                tail = open(t.outdir + ".log").read().strip().splitlines()[-1:] or [""]
+                detail = f": FAILED (exit {t.proc.returncode}): {tail[0]}"
+            left = len(pending) + len(running)
+            eta = sum(durations) / len(durations) * left / max(1, jobs)
+            print(f"[{finished + skipped}/{total} done, {len(running)} running, {failed} failed, ETA {eta / 60:.0f} min] "
+                  f"{t.name} in {dt:.0f} s{detail}", flush=True)
+            write_results(out, tasks)
+        if running and time.time() - last_status > 30:
+            last_status = time.time()
+            for t in running:
+                print(f"    {t.name} ({time.time() - t.start:.0f} s): {last_progress(t.outdir + '.log')}", flush=True)
+    rows = write_results(out, tasks)
+    print(f"sweep: done in {time.time() - t0:.0f} s; {len(rows)} impacts in {os.path.join(out, 'results.csv')}; "
+          f"{failed} failed", flush=True)
+    return failed
+
+
+def write_slurm(path, tasks, argv):
+    """A submission script: one job array per stage (fills, releases, impacts), chained with afterok dependencies;
+    each array task runs one run of this sweep (--run-task INDEX)."""
+    stages = [(kind, [i for i, t in enumerate(tasks) if t.kind == kind]) for kind in ("fill", "release", "impact")]
+    me = os.path.abspath(__file__)
+    lines = ["#!/bin/bash", "# Slurm submission of: drivers/sweep.py " + " ".join(argv),
+             "# One job array per stage, each task one independent run; resubmitting skips finished runs.",
+             "set -e", f"cd {REPO}", "dep=''"]
+    for kind, idx in stages:
+        if not idx:
+            continue
+        lines += [f"# {kind}: {len(idx)} runs",
+                  f"jid=$(sbatch --parsable $dep --job-name=dpm-{kind} --array=0-{len(idx) - 1} --cpus-per-task=1 "
+                  f"--time={'06:00:00' if kind == 'fill' else '01:00:00'} --output=slurm-{kind}-%a.out "
+                  f"--wrap=\"python3 {me} {' '.join(argv)} --run-task {kind}:\\$SLURM_ARRAY_TASK_ID\")",
+                  'dep="--dependency=afterok:$jid"', f'echo "submitted {kind} array $jid"']
+    lines.append(f"# afterwards: python3 {me} {' '.join(argv)} --collect   (writes results.csv)")
+    with open(path + ".tmp", "w") as f:
+        f.write("\n".join(lines) + "\n")
+    os.chmod(path + ".tmp", 0o755)
+    os.replace(path + ".tmp", path)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("sweeps", nargs="+")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--bin", default=os.path.join(REPO, "build"))
+    ap.add_argument("--bed", default=os.path.join(REPO, "data", "fill.restart"), help="settled bed (a fill's restart)")
+    ap.add_argument("--after-peak", type=float, default=0.02, help="impact run time after the peak [s]")
+    ap.add_argument("--masses", help="comma-separated wall masses instead of the sweep's")
+    ap.add_argument("--v0", help="comma-separated v0 instead of the sweep's")
+    ap.add_argument("--dry-run", action="store_true")
+    ap.add_argument("--slurm", metavar="FILE")
+    ap.add_argument("--run-task", metavar="KIND:INDEX", help="run one task (what a Slurm array task does)")
+    ap.add_argument("--collect", action="store_true", help="only write results.csv from the runs on disk")
+    a = ap.parse_args()
+    if a.jobs < 1 or a.jobs > 256:
+        sys.exit(f"error: --jobs {a.jobs} is out of range; allowed: [1, 256]")
+    if not os.path.exists(a.bed):
+        sys.exit(f"error: --bed '{a.bed}' does not exist")
+    a.out, a.bed, a.bin = os.path.abspath(a.out), os.path.abspath(a.bed), os.path.abspath(a.bin)
+    floats = lambda s: [float(x) for x in s.split(",")] if s else None
+    tasks = build_tasks(a.sweeps, a.out, a.bed, a.after_peak, floats(a.masses), floats(a.v0))
+    argv = a.sweeps + ["--out", a.out, "--bed", a.bed, "--bin", a.bin, "--after-peak", f"{a.after_peak:g}"]
+    argv += (["--masses", a.masses] if a.masses else []) + (["--v0", a.v0] if a.v0 else [])
+    if a.dry_run:
+        for t in tasks:
+            print(("done  " if t.done() else "to do ") + " ".join(t.command(a.bin)))
+        return 0
+    os.makedirs(a.out, exist_ok=True)
+    if a.slurm:
+        write_slurm(a.slurm, tasks, argv)
+        print(f"wrote {a.slurm}: submit with 'bash {a.slurm}' on the cluster's login node")
+        return 0
+    if a.collect:
+        write_results(a.out, tasks)
+        return 0
+    if a.run_task:
+        kind, idx = a.run_task.split(":")
+        t = [t for t in tasks if t.kind == kind][int(idx)]
+        if t.done():
+            return 0
+        os.makedirs(os.path.dirname(t.outdir) or ".", exist_ok=True)
+        return subprocess.call(t.command(a.bin))
+    return 1 if run(tasks, a.out, a.bin, a.jobs) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
