@@ -179,6 +179,7 @@ public:
     double peakAfterContact() const { return peakTime_ - contactTime_; }
     double contactTime() const { return contactTime_; }
     double placeTime() const { return placeTime_ - start_; }
+    double startTime() const { return start_; }
     double dxMax() const { return dxMax_; }
     double vImpact() const { return vImpact_; }
     double vImpactAnalytic() const { return vImpactAnalytic_; }
@@ -318,6 +319,7 @@ int main(int argc, char** argv) {
             .add("weight_N", sim.weight())
             .add("t_contact_s", sim.contactTime())
             .add("t_place_s", sim.placeTime())
+            .add("t_start_s", sim.startTime()) // simulation clock at the start of the run (.data/.fstat times)
             .add("z_place_m", sim.zPlace())
             .add("v_place_mps", sim.vPlace())
             .add("v_impact_analytic_mps", sim.vImpactAnalytic())

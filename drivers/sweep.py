@@ -37,8 +37,8 @@ H0, G = 0.2, 9.8
 STIFF_K = 1.2e6
 STIFF_TC = 55e-6 * math.sqrt(1.2e5 / STIFF_K)
 COLUMNS = ["sweep", "run", "status", "wall_mass_kg", "v0_mps", "h0_m", "projectile_radius_m", "stiffness_Npm",
-           "v_impact_mps", "W_star_N", "F_max_N", "t_peak_s", "dx_max_m", "max_overlap_ratio", "energy_error", "wall_s",
-           "dir"]
+           "v_impact_mps", "W_star_N", "F_max_N", "t_peak_s", "t_contact_s", "dx_max_m", "dx_release_m",
+           "max_overlap_ratio", "energy_error", "time_step_s", "wall_s", "dir"]
 
 
 class Task:
@@ -139,9 +139,12 @@ def write_results(out, tasks):
         if t.done():
             s = json.load(open(t.result))
             row["status"] = "done"
-            for c in ("v_impact_mps", "W_star_N", "F_max_N", "t_peak_s", "dx_max_m", "max_overlap_ratio", "energy_error",
-                      "wall_s"):
+            for c in ("v_impact_mps", "W_star_N", "F_max_N", "t_peak_s", "t_contact_s", "dx_max_m", "max_overlap_ratio",
+                      "energy_error", "time_step_s", "wall_s"):
                 row[c] = s.get(c, "")
+            rel = os.path.join(os.path.dirname(t.args[1]), "release.json")
+            if os.path.exists(rel):  # the wall's displacement during the release (the paper's Eq. 10 width)
+                row["dx_release_m"] = json.load(open(rel)).get("dx_final_m", "")
             row["wall_mass_kg"] = s.get("wall_mass_kg", row["wall_mass_kg"])
         elif t.status == "failed":
             row["status"] = "failed"

@@ -69,3 +69,8 @@ cli_error(prepare_not_restart "is not a restart file of fill"
 
 # The sweep runner end to end on a reduced sweep (two wall masses, one velocity): results table, resume, analysis.
 add_test(NAME sweep_reduced COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_reduced.sh ${PROJECT_BINARY_DIR} ${T}/sweep_reduced)
+
+# The report generator (scripts/report.py) on a tiny synthetic sweep: figures, fitted alpha, trend checks.
+add_test(NAME report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh ${PROJECT_SOURCE_DIR}/scripts/report.py
+         $<TARGET_FILE:analyse> ${T}/report)
+set_tests_properties(report PROPERTIES TIMEOUT 120)

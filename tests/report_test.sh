@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# The report generator (scripts/report.py) end to end on a tiny synthetic sweep written by
+# tests/data/report/make_sweep.py (the sweep runner's results.csv schema, 53 rows, short impact.log files, a
+# 13-particle impact.data). Checks:
+#  - every figure is produced as a non-empty PNG;
+#  - report.md's Eq. 7 alpha of the fig9 sweep is within ALPHA_TOL of the alpha the data were generated with;
+#  - the monotonic-trend check says PASS on the monotonic data and FAIL (one violating pair at v0 = 10 m/s) when one
+#    point is perturbed; the alpha(r_p) check says PASS; the failed run is listed;
+#  - with an analyse that exits non-zero, the report is still written and names each fit as failed.
+# Usage: report_test.sh REPORT_PY ANALYSE_BIN WORKDIR
+#
+# ALPHA_TOL: the synthetic fig9 data have alpha = 1.45 over ten speeds 1.4-15.3 m/s with 0.15 N of Gaussian noise
+# (fixed seed); the fit gives 1.455 +- 0.006. 0.02 is about three of the fit's own standard uncertainties: loose
+# enough for a change of the fitter's start or weighting, while the paper's 1.36 (what a report would show if it
+# printed the paper's value or fitted the wrong column) is 0.09 away, 15 uncertainties.
+set -eu
+report=$1 analyse=$2 work=$3
+here=$(cd "$(dirname "$0")" && pwd)
+gen=$here/data/report/make_sweep.py
+ALPHA_GEN=1.45 ALPHA_TOL=0.02
+FIGS="fig04_snapshots fig06_reference_force fig07_force_vs_time fig08_fmax_vs_mass fig09_fmax_vs_v fig10_collapse
+      fig11_stiff fig12_projectile_size fig13_master_curve fig_dx_vs_mass"
+fail() { echo "FAIL: $*"; exit 1; }
+ok() { echo "ok: $*"; }
+run_report() {  # SWEEP OUT [ANALYSE]
+    python3 "$report" "$1" --out "$2" --analyse "${3:-$analyse}" > "$2.log" 2>&1 ||
+        { cat "$2.log"; fail "report.py exited with status $? on $1"; }
+}
+rm -rf "$work"
+mkdir -p "$work"
+
+# 1. the monotonic synthetic sweep
+python3 "$gen" "$work/sweep" > /dev/null
+run_report "$work/sweep" "$work/report"
+md=$work/report/report.md
+test -s "$md" || fail "no report.md"
+python3 -c "import json,sys; json.load(open(sys.argv[1]))" "$work/report/summary.json" || fail "summary.json unreadable"
+for f in $FIGS; do
+    png=$work/report/$f.png
+    test -s "$png" || fail "$f.png missing or empty"
+    [ "$(head -c 8 "$png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || fail "$f.png is not a PNG"
+done
+ok "10 PNGs"
+! grep -q "Not produced" "$md" || fail "a figure was not produced: $(grep -m1 'Not produced' "$md")"
+alpha=$(sed -n 's/^| Eq\. 7 soft: α | \([0-9.]*\) ± .*/\1/p' "$md")
+[ -n "$alpha" ] || fail "no 'Eq. 7 soft: α' row in report.md"
+python3 -c "import sys; a,g,t=map(float,sys.argv[1:]); sys.exit(abs(a-g)>t)" "$alpha" $ALPHA_GEN $ALPHA_TOL ||
+    fail "fitted alpha $alpha is not within $ALPHA_TOL of $ALPHA_GEN"
+ok "alpha = $alpha (generated with $ALPHA_GEN, tolerance $ALPHA_TOL)"
+grep -q "^### PASS: F_max falls monotonically as M_w falls, for every v0" "$md" || fail "monotonic check is not PASS"
+grep -q "^- v0 = 10 m/s: PASS, 0 of 5 adjacent pairs violate it" "$md" || fail "monotonic detail at v0 = 10 m/s"
+ok "monotonic check PASS on monotonic data"
+grep -q "^### PASS: alpha does not depend on r_p" "$md" || fail "alpha(r_p) check is not PASS"
+ok "alpha(r_p) check PASS"
+grep -q 'fig9 `v20.0000` (status failed' "$md" || fail "the failed run is not listed"
+ok "failed run listed"
+
+# 2. one point perturbed: F_max(0.5819 kg) > F_max(1.3966 kg) at v0 = 10 m/s
+python3 "$gen" "$work/sweep-perturbed" --perturb > /dev/null
+run_report "$work/sweep-perturbed" "$work/report-perturbed"
+md=$work/report-perturbed/report.md
+grep -q "^### FAIL: F_max falls monotonically as M_w falls, for every v0" "$md" || fail "perturbed: check is not FAIL"
+grep -q "^- v0 = 10 m/s: FAIL, 1 of 5 adjacent pairs violate it; largest excess .* from 1.3966 kg .* to 0.5819 kg" \
+    "$md" || fail "perturbed: the violating pair is not reported"
+grep -q "^- v0 = 10/√4 m/s: PASS, 0 of 5" "$md" || fail "perturbed: v0 = 5 m/s should still PASS"
+ok "monotonic check FAIL with one perturbed point"
+
+# 3. every fit fails (analyse exits non-zero): still a report, each fit named as failed with the message
+run_report "$work/sweep" "$work/report-nofit" /bin/false
+md=$work/report-nofit/report.md
+test -s "$md" || fail "no report.md when the fits fail"
+grep -q "Eq. 7, k = 1.2e5 N/m (Fig. 9): \*\*failed\*\*: analyse exited with status 1" "$md" ||
+    fail "failed fit not reported"
+test -s "$work/report-nofit/fig08_fmax_vs_mass.png" || fail "data figures missing when the fits fail"
+ok "failed fits reported"
+echo "report_test: all checks passed"
