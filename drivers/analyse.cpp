@@ -22,6 +22,15 @@ namespace fs = std::filesystem;
 namespace po = driver::po;
 
 namespace {
+/// Eq. 16's beta, or NaN (reported as undefined) when the fitted alpha is outside (0, 2): the fit still stands.
+dpm::analysis::Beta betaOrUndefined(double alpha, double sigma) {
+    if (alpha > 0 && alpha < 2) return dpm::analysis::betaFromAlpha(alpha, sigma);
+    fmt::print("note: alpha = {} is outside (0, 2): Eq. 16 gives no beta\n", alpha);
+    return {std::nan(""), std::nan("")};
+}
+} // namespace
+
+namespace {
 
 const char* overview =
     "analyse: reductions, fits and predictions of the study (paper Secs. III-IV)\n"
@@ -263,7 +272,7 @@ int fitEq7Command(int argc, char** argv) {
     printParameter("a", f.value("a"), f.uncertainty("a"), "N/(m/s)^alpha", paper::a);
     printParameter("alpha", f.value("alpha"), f.uncertainty("alpha"), "", paper::alpha);
     printParameter("W*", wStar, fixed ? unknown : f.uncertainty("W*"), "N", paper::wStar);
-    const Beta b = betaFromAlpha(f.value("alpha"), f.uncertainty("alpha"));
+    const Beta b = betaOrUndefined(f.value("alpha"), f.uncertainty("alpha"));
     printParameter("beta", b.value, b.uncertainty, "(Eq. 16)", betaFromAlpha(paper::alpha).value);
     if (!out.empty()) {
         driver::Json j;
@@ -390,7 +399,7 @@ void writeMasterCurve(const std::string& path, const MasterCurveFit& r, const st
     j.add("dx0_m", c.displacement.dx0).add("zeta", c.displacement.zeta).add("displacement_fixed", !fitted);
     if (fitted) j.add("dx0_m_sigma", r.fit.uncertainty("dx0")).add("zeta_sigma", r.fit.uncertainty("zeta"));
     j.add("mu_eff", c.muEff()).add("K_tilde_ref", c.muK / c.muEff());
-    const Beta b = betaFromAlpha(c.alpha, r.fit.uncertainty("alpha"));
+    const Beta b = betaOrUndefined(c.alpha, r.fit.uncertainty("alpha"));
     j.add("beta", b.value).add("beta_sigma", b.uncertainty);
     addGeometry(j, c.geometry);
     addFitQuality(j, r.fit, source);
@@ -456,7 +465,7 @@ int fitMasterCommand(int argc, char** argv) {
     printParameter("muK", c.muK, r.fit.uncertainty("muK"), "", paper::muK);
     printParameter("dx0", c.displacement.dx0, fixDisplacement ? unknown : r.fit.uncertainty("dx0"), "m", paper::dx0);
     printParameter("zeta", c.displacement.zeta, fixDisplacement ? unknown : r.fit.uncertainty("zeta"), "", paper::zeta);
-    const Beta b = betaFromAlpha(c.alpha, r.fit.uncertainty("alpha"));
+    const Beta b = betaOrUndefined(c.alpha, r.fit.uncertainty("alpha"));
     printParameter("beta", b.value, b.uncertainty, "(Eq. 16)", betaFromAlpha(paper::alpha).value);
     fmt::print("  Eq. 13 at M_w = {} kg: K~ = {:.4g}, mu_eff = muK / K~ = {:.4g} (the paper quotes 1.29)\n",
                g.referenceMass, c.muK / c.muEff(), c.muEff());
