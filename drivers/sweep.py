@@ -104,7 +104,9 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None):
             for m in ms:
                 rel = release(m)
                 for v0 in vs:
-                    impact(sweep, f"M{m:g}-v{v0:.4g}", rel, v0)
+                    t = impact(sweep, f"M{m:g}-v{v0:.4g}", rel, v0)
+                    if sweep == "table1" and m == REFERENCE_MASS and v0 == 10.0:
+                        t.args += ["--data-every", "1500"]  # frames for the Fig. 4 snapshots (about 60 MB)
         elif sweep == "fig9":
             rel = release(REFERENCE_MASS)
             for v in SPEEDS:
