@@ -74,7 +74,7 @@ def nondefault(prog, opts):
     """The options of a fill/prepare run that differ from their defaults (what makes the variant)."""
     defaults = {"seed": "1", "base-drop": "0", "taps": "0", "wall-friction": "-1", "damping": "constant",
                 "radius-distribution": "uniform", "tangential-ratio": "0.2857142857142857", "restitution": "0.9",
-                "friction": "0.25", "column-fraction": "0.25", "time-step-factor": "0.02"}
+                "friction": "0.25", "column-fraction": "0.25", "time-step-factor": "0.02", "rolling-friction": "0"}
     keep = []
     for k, v in opts.items():
         if k in defaults and v != defaults[k]:
@@ -149,12 +149,12 @@ def main():
     # variants: the literal seeds form one ensemble row, every other bed its own row
     groups = {}
     for b in beds:
-        key = "literal (5 seeds)" if b.startswith("literal-s") else re.sub(r"-s[2-9]$", " (seeds 1-5)", b)
+        key = "literal" if b.startswith("literal-s") else re.sub(r"-s[2-9]$", " (seeds)", b)
         groups.setdefault(key, []).append(b)
     # a protocol run on seeds 2-5 joins its seed-1 run
     for key in list(groups):
-        if key.endswith(" (seeds 1-5)"):
-            base = key[: -len(" (seeds 1-5)")]
+        if key.endswith(" (seeds)"):
+            base = key[: -len(" (seeds)")]
             if base in groups:
                 groups[key] = groups.pop(base) + groups[key]
     rows = []
@@ -186,6 +186,10 @@ def main():
                 cmd = f"{prog} {nondefault(prog, opts)}".strip()
         if not peaks:
             continue
+        if len(side) > 1 and not key.endswith(")"):
+            key += f" ({len(side)} seeds)"
+        elif key.endswith(" (seeds)"):
+            key = key[: -len(" (seeds)")] + (f" ({len(side)} seeds)" if len(side) > 1 else "")
         rows.append(dict(variant=key, beds=len(side), impacts=nimp, W=mean_sd(w), side=mean_sd(side),
                          phib=mean_sd(phib), phic=mean_sd(phic), peak=mean_sd(peaks), pmin=min(peaks),
                          pmax=max(peaks), ratio=mean_sd(ratios), wall=wall, cmd=cmd))
@@ -210,7 +214,7 @@ def main():
                          r["cmd"]])
     # measurement conventions on the literal ensemble
     conv = {}
-    for b in groups.get("literal (5 seeds)", []):
+    for b in groups.get("literal", []):
         for d, s in impacts(out, b):
             t, f, fc = force_log(os.path.join(d, "impact.log"))
             dt = t[1] - t[0]

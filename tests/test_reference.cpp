@@ -52,13 +52,14 @@ TEST_CASE("reference impact: F_base^max, its time and W* are pinned; the log equ
     CHECK(std::abs(t - PINNED_T_PEAK) < 0.55e-6);
 
     // Against the paper (Fig. 6: W* about 5 N, Eq. 7 fit 5.19 N; peak about 60 N). The calibration study
-    // (docs/calibration.md, issue 5) found no unstated detail of the scene that halves both: the literal scene's
-    // beds carry 88-100 % of their weight on the base (the side walls' friction, 0.25 of their normal load, can carry at
-    // most about a quarter of it), and the peak is set by the contact stiffness and the bed, not by the measurement
-    // (sampled every step; a .fstat every 1000 steps would halve it, but not W*). So the comparison states the measured
-    // ratios of this bed and fails if they drift: W* / 5.19 N = 1.809, F_base^max / 60 N = 2.627. The tolerance (0.5 %)
-    // is far below the bed-to-bed spread of the peak (about 8 % over five fill seeds and three impact points), so a
-    // change in the model, not noise, is what would trip it; the exact pins above guard the code.
+    // (docs/calibration.md, issue 5) found no unstated detail of the scene that halves both: every bed tried carries
+    // 82-103 % of its weight on the base (even with grain-wall friction 1 and the base lowered by 1 mm to make the
+    // grains slide down the walls), and the peak is set by the contact stiffness and the bed; reading F_base every
+    // 2000 steps or averaging it over 2 ms would bring the peak near 60 N, but leaves W* alone. So the comparison
+    // states the measured ratios of this bed and fails if they drift: W* / 5.19 N = 1.809, F_base^max / 60 N = 2.627
+    // (the ensemble of five fill seeds x three impact points: W* 9.49 +- 0.08 N, peak 147.9 +- 16.6 N, ratios 1.83 and
+    // 2.47). The tolerance (0.5 %) is far below that spread (11 % on the peak), so a change in the model, not noise, is
+    // what would trip it; the exact pins above guard the code.
     CHECK(W / 5.19 == doctest::Approx(1.8089).epsilon(0.005));
     CHECK(F / 60.0 == doctest::Approx(2.6275).epsilon(0.005));
 
