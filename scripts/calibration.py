@@ -14,6 +14,7 @@ import math
 import os
 import re
 import statistics
+import subprocess
 import sys
 
 PAPER_WSTAR, PAPER_PEAK, PAPER_WEIGHT = 5.19, 60.0, 9.87
@@ -139,6 +140,39 @@ def fit_eq7(points, wstar=None):
     return al, a, w, math.sqrt(r / max(1, len(points) - 3))
 
 
+def plot(out, rows, png=os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "docs",
+                                     "calibration.png")):
+    """docs/calibration.png: peak against W* for every variant (error bars: sd over points and seeds), the paper's
+    point, and the line of the literal ensemble's peak / W* (a pure force-scale change would move along it)."""
+    dat = os.path.join(out, "calibration-plot.dat")
+    with open(dat, "w") as fh:
+        for i, r in enumerate(rows):
+            fh.write(f"{r['W'][0]} {r['peak'][0]} {r['peak'][1]} \"{r['variant']}\"\n")
+    lit = next((r for r in rows if r["variant"].startswith("literal")), None)
+    slope = lit["peak"][0] / lit["W"][0] if lit else 15.6
+    script = f"""set terminal pngcairo size 900,600 font ',10'
+set output '{png}.tmp'
+set title 'Calibration: reference impact (M_w = 3.49 kg, v0 = 10 m/s) on beds of every variant'
+set xlabel 'W* at rest [N]'
+set ylabel 'F_{{base}}^{{max}} [N] (mean +- sd over impact points and seeds)'
+set xrange [4:10.5]
+set yrange [0:200]
+set key top left
+set grid
+plot {slope} * x with lines dt 2 lc rgb 'gray' title sprintf('peak / W* of the literal ensemble (%.1f)', {slope}), \\
+     '{dat}' using 1:2:3 with yerrorbars pt 7 lc rgb '#1f77b4' title 'variants (docs/calibration.md)', \\
+     '' using 1:2:4 with labels offset 0.8,0.6 left font ',8' notitle, \\
+     '-' using 1:2 with points pt 3 ps 2.5 lc rgb '#d62728' title 'the paper (W* 5.19 N, peak about 60 N)'
+5.19 60
+e
+"""
+    try:
+        subprocess.run(["gnuplot"], input=script, text=True, check=True, capture_output=True)
+        os.replace(png + ".tmp", png)
+    except (OSError, subprocess.CalledProcessError) as e:
+        print(f"(no plot: gnuplot failed: {e})", file=sys.stderr)
+
+
 def main():
     args = sys.argv[1:]
     if not args:
@@ -212,6 +246,7 @@ def main():
             wr.writerow([r["variant"], r["beds"], r["impacts"], r["W"][0], r["W"][1], r["side"][0], r["phib"][0],
                          r["phic"][0], r["peak"][0], r["peak"][1], r["pmin"], r["pmax"], r["ratio"][0], r["wall"],
                          r["cmd"]])
+    plot(out, rows)
     # measurement conventions on the literal ensemble
     conv = {}
     for b in groups.get("literal", []):
