@@ -811,7 +811,8 @@ class Report:
             fig.note = "no t_contact_s before the first frame: first, middle and last frames shown"
         panels, vmax, ztop, xlo, xhi = [], 1e-6, 0.0, None, None
         for label, i in choice:
-            t, off, n, bounds = frames[i]
+            _, off, n, bounds = frames[i]
+            t = times[i]  # on the run's clock
             grains, proj = read_xballs_frame(path, off, n)
             grains.sort(key=lambda g: -g[1])  # far (large y) first, the near ones drawn over them
             speeds = sorted(g[4] for g in grains)
