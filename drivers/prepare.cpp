@@ -11,7 +11,8 @@
 ///     --tap-frequency followed by a pause of --tap-pause;
 ///  4. the bed settles again (the fill's criterion) and prepare.restart, prepare.json (packing, base force, the side
 ///     walls' share) are written. All five walls stay fixed; release frees the movable one afterwards.
-/// A checkpoint is written every --checkpoint-every seconds; --resume continues an interrupted run.
+/// A checkpoint is written every --checkpoint-every seconds; --resume continues an interrupted run with the protocol
+/// and settling options it was started with (they are in the checkpoint; those given with --resume are ignored).
 ///   prepare --from data/fill.restart --base-drop 2e-4 --out prepared-drop
 #include "BedLoading.h"
 #include "Settling.h"
@@ -110,7 +111,12 @@ public:
 
 protected:
     std::string writeUserRestartData() const override {
-        return fmt::format("phase prepare stage {} stageStart {} {}", int(stage_), exact(stageStart_), settling.write());
+        // the protocol's parameters too: --resume takes them from here, not from the command line
+        return fmt::format("phase prepare stage {} stageStart {} {} baseDrop {} dropSpeed {} taps {} tapAmplitude {} "
+                           "tapFrequency {} tapPause {} settleTolerance {} checkEvery {}",
+                           int(stage_), exact(stageStart_), settling.write(), exact(p.baseDrop), exact(p.dropSpeed),
+                           p.taps, exact(p.tapAmplitude), exact(p.tapFrequency), exact(p.tapPause),
+                           exact(settling.tolerance), settling.checkEvery);
     }
     void readUserRestartData(const std::string& line) override {
         KeyValueLine l(tokenize(line), "prepare restart data");
@@ -119,6 +125,14 @@ protected:
         stage_ = static_cast<Stage>(l.getInt("stage"));
         stageStart_ = l.getDouble("stageStart");
         settling.read(l);
+        p.baseDrop = l.getDouble("baseDrop");
+        p.dropSpeed = l.getDouble("dropSpeed");
+        p.taps = static_cast<unsigned>(l.getInt("taps"));
+        p.tapAmplitude = l.getDouble("tapAmplitude");
+        p.tapFrequency = l.getDouble("tapFrequency");
+        p.tapPause = l.getDouble("tapPause");
+        settling.tolerance = l.getDouble("settleTolerance");
+        settling.checkEvery = static_cast<unsigned>(l.getInt("checkEvery"));
     }
 
 private:

@@ -204,7 +204,7 @@ def main():
                 continue
             ws, src = bed_wall_s(out, b)
             if src:
-                ws += bed_wall_s(out, src)[0] if not key.startswith("settle") else 0
+                ws += bed_wall_s(out, src)[0]
             wall += ws
             side.append(j["side_walls_Fz_N"] / j["weight_N"])
             phib.append(j["phi_bulk"])
@@ -218,6 +218,9 @@ def main():
             if not cmd:
                 prog, opts = command(out, b)
                 cmd = f"{prog} {nondefault(prog, opts)}".strip()
+                if src and not src.startswith("literal-s"):  # a prepare after a non-literal fill: show both
+                    fprog, fopts = command(out, src)
+                    cmd = f"{fprog} {nondefault(fprog, fopts)}`, then `{cmd}"
         if not peaks:
             continue
         if len(side) > 1 and not key.endswith(")"):
