@@ -1,14 +1,28 @@
 #!/usr/bin/env bash
 # prepare's base lowering mobilises the walls' friction (Janssen's assumption): on a small settled bed, lowering the
 # base by 1 mm with grain-wall friction 1 moves weight from the base to the side walls, the base ends exactly 1 mm
-# lower, and the bed is in static equilibrium (base force + what the side walls carry = the weight).
+# lower, and the bed is in static equilibrium (base force + what the side walls carry = the weight). A second prepare,
+# killed (SIGKILL) while the base is being lowered and continued with --resume, ends with the same particle and wall
+# states bit for bit (the protocol's options come from the checkpoint).
 # Usage: prepare_protocol.sh FILL_PROGRAM PREPARE_PROGRAM WORKDIR
 set -u
 fill=$1 prepare=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
 "$fill" --N 2000 --seed 3 --restitution 0.5 --settle-tolerance 1e-6 --out "$work/fill" > "$work/fill.log" 2>&1 || { echo "FAIL: fill exited $?"; tail -3 "$work/fill.log"; exit 1; }
-"$prepare" --from "$work/fill/fill.restart" --wall-friction 1 --base-drop 1e-3 --drop-speed 0.02 --settle-tolerance 1e-6 --out "$work/prep" > "$work/prep.log" 2>&1 ||
-  { echo "FAIL: prepare exited $?"; tail -3 "$work/prep.log"; exit 1; }
+pargs="--from $work/fill/fill.restart --wall-friction 1 --base-drop 1e-3 --drop-speed 0.02 --settle-tolerance 1e-6"
+pargs="$pargs --checkpoint-every 0.01"
+"$prepare" $pargs --out "$work/prep" > "$work/prep.log" 2>&1 || { echo "FAIL: prepare exited $?"; tail -3 "$work/prep.log"; exit 1; }
+# the same, killed 20 ms into the 50 ms of lowering (after its second checkpoint), then resumed
+t0=$(awk '/^timeStep/ {print $4}' "$work/fill/fill.restart")
+"$prepare" $pargs --out "$work/killed" > "$work/killed.log" 2>&1 &
+pid=$!
+for i in $(seq 1 6000); do
+  if [ -f "$work/killed/prepare.restart" ] && awk -v t0="$t0" '/^timeStep/ {exit !($4 >= t0 + 0.02)}' "$work/killed/prepare.restart" 2>/dev/null; then break; fi
+  sleep 0.05
+done
+kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+killedAt=$(awk '/^timeStep/ {print $4}' "$work/killed/prepare.restart")
+"$prepare" --out "$work/killed" --resume > "$work/resumed.log" 2>&1 || { echo "FAIL: resume exited $?"; tail -3 "$work/resumed.log"; exit 1; }
 num() { sed -n "s/.*\"$2\": \([-0-9.eE+]*\).*/\1/p" "$1"; }
 W=$(num "$work/fill/fill.json" weight_N)
 F0=$(num "$work/fill/fill.json" F_base_N) S0=$(num "$work/fill/fill.json" side_walls_Fz_N)
@@ -27,5 +41,11 @@ done
 awk -v a="$S1" -v b="$S0" -v w="$W" 'BEGIN{exit !(a - b > 0.005*w)}' ||
   { echo "FAIL: the side walls carry $S1 N after the drop, not 0.5 % of the weight more than $S0 N"; status=1; }
 awk -v z="$Z" 'BEGIN{exit !((z + 1e-3)^2 < 1e-18)}' || { echo "FAIL: base at $Z m, not -1e-3 m"; status=1; }
+state() { grep -E '^(BaseParticle|MovableWall|InfiniteWall|timeStep)' "$1" | sort; }
+if ! diff -q <(state "$work/prep/prepare.restart") <(state "$work/killed/prepare.restart") > /dev/null; then
+  echo "FAIL: killed at t = $killedAt s and resumed, the final state differs from the uninterrupted run"; status=1
+else
+  echo "ok: killed at t = $killedAt s during the lowering, resumed: the same final state bit for bit"
+fi
 [ $status = 0 ] && echo "ok: the base drop moved $(awk -v a="$S1" -v b="$S0" -v w="$W" 'BEGIN{printf "%.1f", 100*(a-b)/w}') % of the weight onto the side walls"
 exit $status
