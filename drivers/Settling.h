@@ -51,6 +51,16 @@ public:
         settled_ = l.getInt("settled") != 0;
         quietChecks_ = static_cast<unsigned>(l.getInt("quietChecks"));
     }
+    /// --settle-tolerance and --check-every, bound to this check.
+    void addOptions(driver::po::options_description& opts) {
+        namespace po = driver::po;
+        opts.add_options()("settle-tolerance", po::value(&tolerance)->default_value(tolerance),
+                           "settled when the translational E_kin < tolerance x M g d at 3 checks in a row")(
+            "check-every", po::value(&checkEvery)->default_value(checkEvery), "steps between settling checks");
+    }
+    void checkOptions() const {
+        if (checkEvery == 0) fail("--check-every must be >= 1");
+    }
     std::string progress(const DPMBase& sim) const {
         return fmt::format("    E_kin / settling threshold = {:.3g}{} (rotational {:.3g} J)\n",
                            sim.getKineticEnergy() / threshold(sim), moving_ ? "" : " (falling)",

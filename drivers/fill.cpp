@@ -142,16 +142,13 @@ int main(int argc, char** argv) {
             "time-step-factor", po::value(&p.timeStepFactor)->default_value(p.timeStepFactor), "dt = factor x t_c")(
             "column-fraction", po::value(&p.columnFraction)->default_value(p.columnFraction),
             "solid fraction of the random starting column")(
-            "settle-tolerance", po::value(&fill.settling.tolerance)->default_value(fill.settling.tolerance),
-            "settled when the translational E_kin < tolerance x M g d at 3 checks in a row")(
-            "check-every", po::value(&fill.settling.checkEvery)->default_value(fill.settling.checkEvery),
-            "steps between settling checks")(
             "t-max", po::value(&tMax)->default_value(tMax), "give up after this simulated time [s]")(
             "checkpoint-every", po::value(&checkpointEvery)->default_value(checkpointEvery),
             "simulated time between checkpoints [s]")(
             "resume", "continue an interrupted fill from <out>/fill.restart")(
             "vtk-every", po::value(&vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
             "threads", po::value(&threads)->default_value(1), "threads of the force loop (same result for any number)");
+        fill.settling.addOptions(opts);
         scene::addContactOptions(opts, p, damping);
         po::variables_map vm;
         if (!driver::parseOptions(argc, argv, opts, vm)) return 0;
@@ -166,7 +163,7 @@ int main(int argc, char** argv) {
         driver::requireInRange("time-step-factor", p.timeStepFactor, 1e-4, 1, "");
         driver::requirePositive("t-max", tMax, "s");
         driver::requirePositive("checkpoint-every", checkpointEvery, "s");
-        if (fill.settling.checkEvery == 0) fail("--check-every must be >= 1");
+        fill.settling.checkOptions();
         driver::makeOutputDirectory(out);
 
         const bool resume = vm.count("resume") > 0;

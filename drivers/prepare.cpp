@@ -164,15 +164,13 @@ int main(int argc, char** argv) {
             "tap-frequency", po::value(&p.tapFrequency)->default_value(p.tapFrequency), "frequency of a tap [Hz]")(
             "tap-pause", po::value(&p.tapPause)->default_value(p.tapPause), "rest after each tap [s]")(
             "time-step-factor", po::value(&p.timeStepFactor)->default_value(p.timeStepFactor), "dt = factor x t_c")(
-            "settle-tolerance", po::value(&prep.settling.tolerance)->default_value(prep.settling.tolerance),
-            "settled when the translational E_kin < tolerance x M g d at 3 checks in a row")(
-            "check-every", po::value(&prep.settling.checkEvery)->default_value(prep.settling.checkEvery),
-            "steps between settling checks")("t-max", po::value(&tMax)->default_value(tMax),
+            "t-max", po::value(&tMax)->default_value(tMax),
                                              "give up after this much simulated time [s]")(
             "checkpoint-every", po::value(&checkpointEvery)->default_value(checkpointEvery),
             "simulated time between checkpoints [s]")("resume", "continue an interrupted run from <out>/prepare.restart")(
             "vtk-every", po::value(&vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
             "threads", po::value(&threads)->default_value(1), "threads of the force loop (same result for any number)");
+        prep.settling.addOptions(opts);
         scene::addContactOptions(opts, p, damping);
         po::variables_map vm;
         if (!driver::parseOptions(argc, argv, opts, vm)) return 0;
@@ -185,7 +183,7 @@ int main(int argc, char** argv) {
         driver::requireInRange("time-step-factor", p.timeStepFactor, 1e-4, 1, "");
         driver::requirePositive("t-max", tMax, "s");
         driver::requirePositive("checkpoint-every", checkpointEvery, "s");
-        if (prep.settling.checkEvery == 0) fail("--check-every must be >= 1");
+        prep.settling.checkOptions();
         prep.resumed = vm.count("resume") > 0;
         if (!prep.resumed && !scene::isRestartFile(from)) fail("--from '{}' is not a restart file of fill", from);
         driver::makeOutputDirectory(out);
