@@ -456,6 +456,7 @@ void DPMBase::initialiseSolve() {
                 f->resume(f->getCheckpointBytes());
                 if (f->getCounter() > 0 && f->getLastSavedTimeStep() == step_) f->markWritten(step_);
             }
+            for (File* f : getUserStreams()) f->resume(f->getCheckpointBytes());
             eneHeaderWritten_ = eneFile.getCounter() > 0;
             restartFile.markWritten(step_);
         } else {
@@ -491,6 +492,7 @@ void DPMBase::solve() {
 
 void DPMBase::abortOutputs() {
     for (File* f : {&dataFile, &fStatFile, &eneFile}) f->abort();
+    for (File* f : getUserStreams()) f->abort();
 }
 
 bool DPMBase::outputsDueAt(std::uint64_t step) const {
@@ -1163,6 +1165,7 @@ std::string DPMBase::makeRestartText() const {
 
 void DPMBase::writeRestartFile() {
     for (File* f : streams(*this)) f->flushForCheckpoint();
+    for (File* f : getUserStreams()) f->flushForCheckpoint();
     const std::string text = makeRestartText();
     const std::string path = restartFile.finalName();
     writeFileAtomically(path, text);

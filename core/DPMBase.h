@@ -201,6 +201,10 @@ protected:
     /// Driver state for the restart file: one line of "key value" pairs written after the standard sections.
     virtual std::string writeUserRestartData() const { return {}; }
     virtual void readUserRestartData(const std::string& /*line*/) {}
+    /// The driver's own ONE_FILE streams (e.g. a wall log), checkpointed like .ene: flushed before every restart file
+    /// and continued by a resume from the size the checkpoint recorded. The driver keeps each stream's
+    /// getCheckpointBytes() in its user restart data and gives it back with setCheckpointBytes on reading.
+    virtual std::vector<File*> getUserStreams() { return {}; }
     /// The .ene columns after the standard ones; override both to add quantities.
     virtual void writeEneHeader(std::string& out) const;
     virtual void writeEneTimeStep(std::string& out) const;

@@ -7,6 +7,8 @@
 /// mu* = eta M_w; the run ends once the wall is at rest (not sliding) and the grains' translational kinetic energy is below
 /// --settle-tolerance x M g d, checked every --check-every steps and no earlier than --min-time after the release.
 /// Writes release.restart (the bed the impacts start from), release-wall.log (t, x_wall, v_wall, push) and release.json.
+/// release.restart is also a checkpoint, written every --checkpoint-every seconds of simulated time (release.json is
+/// written only at rest); --resume continues a killed release from it with the same result as an uninterrupted run.
 ///   release --from data/fill.restart --wall-mass 0.3491 --out released-0.3491
 #include "BedLoading.h"
 #include "DriverCommon.h"
@@ -24,9 +26,14 @@ public:
     double settleTolerance = 1e-7, minTime = 0.02;
     unsigned checkEvery = 500, logEvery = 100;
     File wallLog;
+    bool resumed = false;
 
     void setupInitialConditions() override { scene::buildFromBedFile(*this, p, from); releaseWall(); }
-    void actionsOnRestart() override { releaseWall(); }
+    void actionsOnRestart() override {
+        if (!resumed) return releaseWall();
+        wall_ = scene::movableWall(*this); // an interrupted release: the wall is free, its state is in the file
+        if (!wall_->isReleased()) fail("--resume: the wall in the checkpoint is not released");
+    }
 
     /// The wall is freed with its mass and base friction (Sec. II A).
     void releaseWall() {
@@ -68,8 +75,19 @@ public:
 
 protected:
     std::string writeUserRestartData() const override {
-        return fmt::format("phase release releaseTime {} releasePosition {}", exact(releaseTime_), exact(x0_));
+        return fmt::format("phase release releaseTime {} releasePosition {} maxDisplacement {} wallLogBytes {}",
+                           exact(releaseTime_), exact(x0_), exact(maxDx_), wallLog.getCheckpointBytes());
     }
+    void readUserRestartData(const std::string& line) override {
+        if (!resumed) return; // a fill's data: this release starts afresh
+        KeyValueLine l(tokenize(line), "release restart data");
+        if (!l.has("phase") || l.after("phase") != "release") fail("--resume: the restart file is not release's");
+        releaseTime_ = l.getDouble("releaseTime");
+        x0_ = l.getDouble("releasePosition");
+        maxDx_ = l.getDouble("maxDisplacement");
+        wallLog.setCheckpointBytes(static_cast<std::uint64_t>(l.getInt("wallLogBytes")));
+    }
+    std::vector<File*> getUserStreams() override { return {&wallLog}; }
 
 private:
     MovableWall* wall_ = nullptr;
@@ -82,7 +100,7 @@ int main(int argc, char** argv) {
         namespace po = driver::po;
         Release r;
         std::string out;
-        double tMax = 2;
+        double tMax = 2, checkpointEvery = 0.02;
         unsigned vtkEvery = 0;
         int threads = 1;
         po::options_description opts("release: free the movable wall of a settled bed and let it come to rest (Sec. II B)");
@@ -97,6 +115,9 @@ int main(int argc, char** argv) {
             "check-every", po::value(&r.checkEvery)->default_value(r.checkEvery), "steps between rest checks")(
             "log-every", po::value(&r.logEvery)->default_value(r.logEvery), "steps between wall-log lines")(
             "t-max", po::value(&tMax)->default_value(tMax), "give up after this simulated time [s]")(
+            "checkpoint-every", po::value(&checkpointEvery)->default_value(checkpointEvery),
+            "simulated time between checkpoints (release.restart) [s]")(
+            "resume", "continue an interrupted release from <out>/release.restart (--from is not read)")(
             "vtk-every", po::value(&vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
             "threads", po::value(&threads)->default_value(1), "threads of the force loop (same result for any number)");
         po::variables_map vm;
@@ -104,28 +125,37 @@ int main(int argc, char** argv) {
         driver::requireInRange("wall-mass", r.p.wallMass, 1e-3, 1e3, "kg");
         driver::requireInRange("eta", r.p.eta, 0, 1e3, "1/kg");
         driver::requirePositive("t-max", tMax, "s");
+        driver::requirePositive("checkpoint-every", checkpointEvery, "s");
         if (r.checkEvery == 0 || r.logEvery == 0) fail("--check-every and --log-every must be >= 1");
-        const bool restart = scene::isRestartFile(r.from);
+        r.resumed = vm.count("resume") > 0;
         driver::makeOutputDirectory(out);
-        if (restart) r.readRestartFile(r.from);
+        r.wallLog.setBaseName(out + "/release-wall.log");
+        r.wallLog.setFileType(FileType::ONE_FILE);
+        if (r.resumed) {
+            r.readRestartFile(out + "/release.restart");
+            r.setResume(true);
+        } else if (scene::isRestartFile(r.from)) {
+            r.readRestartFile(r.from);
+        }
         r.setName(out + "/release");
         r.dataFile.setFileType(FileType::NO_FILE);
         r.fStatFile.setFileType(FileType::NO_FILE);
         r.eneFile.setFileType(FileType::ONE_FILE);
         r.eneFile.setSaveCount(r.checkEvery);
         r.restartFile.setFileType(FileType::ONE_FILE);
-        r.restartFile.setSaveCount(1u << 30); // the final state only
-        r.setTimeMax(r.getTime() + tMax);
+        r.restartFile.setSaveCount(
+            static_cast<unsigned>(std::max(1.0, std::round(checkpointEvery / (r.getTimeStep() > 0 ? r.getTimeStep()
+                                                                                                   : r.p.timeStep())))));
+        if (!r.resumed) r.setTimeMax(r.getTime() + tMax);
         r.setVtkEvery(vtkEvery);
         r.setNumberOfOMPThreads(threads);
         r.setProgressInterval(1.0);
-        r.wallLog.setBaseName(out + "/release-wall.log");
-        r.wallLog.setFileType(FileType::ONE_FILE);
         const auto t0 = std::chrono::steady_clock::now();
+        const auto step0 = r.getNumberOfTimeSteps();
         r.solve();
         r.wallLog.commit();
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double steps = (r.getTime() - r.releaseTime()) / r.getTimeStep();
+        const double steps = static_cast<double>(r.getNumberOfTimeSteps() - step0);
         fmt::print("release: M_w = {} kg, {} after {:.4f} s; wall displacement {:.6g} m (max {:.6g} m); wall-clock "
                    "{:.1f} s\n",
                    r.p.wallMass, r.isAtRest() ? "at rest" : "NOT at rest", r.getTime() - r.releaseTime(),

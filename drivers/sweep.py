@@ -59,7 +59,10 @@ class Task:
         return bool(j.get("settled", j.get("at_rest", False)))
 
     def command(self, binary):
-        return [os.path.join(binary, self.kind)] + self.args + ["--out", self.outdir]
+        cmd = [os.path.join(binary, self.kind)] + self.args + ["--out", self.outdir]
+        if self.kind == "fill" and os.path.exists(os.path.join(self.outdir, "fill.restart")):
+            cmd.append("--resume")  # a killed fill continues from its last checkpoint
+        return cmd
 
 
 def speed_setup(v):

@@ -41,6 +41,8 @@ def bed_wall_s(out, bed):
         j = load(os.path.join(d, "prepare.json"))
         total += j["wall_s"]
         src = os.path.basename(os.path.dirname(j["input_from"]))
+        if not os.path.isdir(os.path.join(out, "beds", src)):
+            src = "literal-s1"  # the shipped data/fill.restart is the seed-1 literal fill
         return total, src
     if os.path.exists(os.path.join(d, "fill.json")):
         total += load(os.path.join(d, "fill.json"))["wall_s"]

@@ -59,9 +59,18 @@ set_tests_properties(regenerate_data PROPERTIES LABELS long TIMEOUT 14400)
 add_test(NAME paraview_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview_test.sh $<TARGET_FILE:impact> ${T}/paraview)
 set_tests_properties(paraview_render PROPERTIES LABELS paraview)
 
+# A small settled bed (2000 grains, about 1.7 cm deep) shared by the prepare and release tests below.
+add_test(NAME small_bed COMMAND $<TARGET_FILE:fill> --N 2000 --seed 3 --restitution 0.5 --settle-tolerance 1e-6
+         --out ${T}/small_bed)
+set_tests_properties(small_bed PROPERTIES FIXTURES_SETUP small_bed)
+
 # prepare's base lowering moves weight onto the side walls and leaves the bed in static equilibrium.
-add_test(NAME prepare_protocol COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/prepare_protocol.sh $<TARGET_FILE:fill>
+add_test(NAME prepare_protocol COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/prepare_protocol.sh ${T}/small_bed
          $<TARGET_FILE:prepare> ${T}/prepare_protocol)
+# A release killed while the wall slides and resumed ends as the uninterrupted run, wall log included.
+add_test(NAME release_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/release_resume.sh ${T}/small_bed
+         $<TARGET_FILE:release> ${T}/release_resume)
+set_tests_properties(prepare_protocol release_resume PROPERTIES FIXTURES_REQUIRED small_bed)
 cli_error(prepare_drop "--base-drop 0.05 m is out of range; allowed: \\[0, 0.01\\] m"
           $<TARGET_FILE:prepare> --base-drop 0.05 --out ${T}/prepare_drop)
 cli_error(prepare_not_restart "is not a restart file of fill"

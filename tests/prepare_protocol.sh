@@ -4,11 +4,14 @@
 # lower, and the bed is in static equilibrium (base force + what the side walls carry = the weight). A second prepare,
 # killed (SIGKILL) while the base is being lowered and continued with --resume, ends with the same particle and wall
 # states bit for bit (the protocol's options come from the checkpoint).
-# Usage: prepare_protocol.sh FILL_PROGRAM PREPARE_PROGRAM WORKDIR
+# Usage: prepare_protocol.sh FILL_DIR PREPARE_PROGRAM WORKDIR
+#   FILL_DIR holds fill.restart and fill.json of `fill --N 2000 --seed 3 --restitution 0.5 --settle-tolerance 1e-6`
+#   (the small_bed test)
 set -u
-fill=$1 prepare=$2 work=$3
+filldir=$1 prepare=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
-"$fill" --N 2000 --seed 3 --restitution 0.5 --settle-tolerance 1e-6 --out "$work/fill" > "$work/fill.log" 2>&1 || { echo "FAIL: fill exited $?"; tail -3 "$work/fill.log"; exit 1; }
+[ -f "$filldir/fill.json" ] || { echo "FAIL: no settled bed in $filldir (run the small_bed test first)"; exit 1; }
+ln -s "$(cd "$filldir" && pwd)" "$work/fill"
 pargs="--from $work/fill/fill.restart --wall-friction 1 --base-drop 1e-3 --drop-speed 0.02 --settle-tolerance 1e-6"
 pargs="$pargs --checkpoint-every 0.01"
 "$prepare" $pargs --out "$work/prep" > "$work/prep.log" 2>&1 || { echo "FAIL: prepare exited $?"; tail -3 "$work/prep.log"; exit 1; }

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# release --resume: a release killed (SIGKILL) while the light wall slides, then continued with --resume, ends with the
+# same particle and wall states bit for bit as an uninterrupted run, and writes the same wall log (the log lines after
+# the last checkpoint are dropped and rewritten). Both runs stop at --t-max 0.03 s, before the wall comes to rest, so
+# they must also exit with status 3 and the "not at rest" error.
+# Usage: release_resume.sh FILL_DIR RELEASE_PROGRAM WORKDIR   (FILL_DIR: the small_bed test's output)
+set -u
+filldir=$1 release=$2 work=$3
+rm -rf "$work"; mkdir -p "$work"
+[ -f "$filldir/fill.restart" ] || { echo "FAIL: no settled bed in $filldir (run the small_bed test first)"; exit 1; }
+# M_w = 0.1 kg: the 2000-grain bed pushes with 0.07 N against a friction threshold of 0.021 N, so the wall slides
+args="--from $filldir/fill.restart --wall-mass 0.1 --t-max 0.03 --checkpoint-every 0.01"
+"$release" $args --out "$work/full" > "$work/full.log" 2>&1
+rc=$?
+status=0
+[ $rc = 3 ] || { echo "FAIL: the uninterrupted release exited $rc, expected 3 (not at rest within --t-max)"; tail -3 "$work/full.log"; exit 1; }
+grep -q "not at rest within --t-max 0.03 s" "$work/full.log" || { echo "FAIL: no 'not at rest' error"; status=1; }
+t0=$(awk '/^timeStep/ {print $4}' "$filldir/fill.restart")
+"$release" $args --out "$work/killed" > "$work/killed.log" 2>&1 &
+pid=$!
+for i in $(seq 1 6000); do
+  if [ -f "$work/killed/release.restart" ] && awk -v t0="$t0" '/^timeStep/ {exit !($4 >= t0 + 0.02)}' "$work/killed/release.restart" 2>/dev/null; then break; fi
+  sleep 0.05
+done
+kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+killedAt=$(awk '/^timeStep/ {print $4}' "$work/killed/release.restart")
+[ -f "$work/killed/release.json" ] && { echo "FAIL: the killed release wrote release.json"; status=1; }
+"$release" --out "$work/killed" --resume > "$work/resumed.log" 2>&1
+rc=$?
+[ $rc = 3 ] || { echo "FAIL: the resumed release exited $rc, expected 3"; tail -3 "$work/resumed.log"; exit 1; }
+state() { grep -E '^(BaseParticle|MovableWall|InfiniteWall|timeStep)' "$1" | sort; }
+if ! diff -q <(state "$work/full/release.restart") <(state "$work/killed/release.restart") > /dev/null; then
+  echo "FAIL: killed at t = $killedAt s and resumed, the final state differs from the uninterrupted run"; status=1
+fi
+if ! cmp -s "$work/full/release-wall.log" "$work/killed/release-wall.log"; then
+  echo "FAIL: the resumed wall log differs from the uninterrupted one"; status=1
+fi
+dx=$(tail -1 "$work/full/release-wall.log" | awk '{print $2}')
+awk -v d="$dx" 'BEGIN{exit !(d > 0)}' || { echo "FAIL: the wall did not move ($dx m): the test would not exercise a sliding wall"; status=1; }
+[ $status = 0 ] && echo "ok: killed at t = $killedAt s while the wall slid ($dx m by the end), resumed: same state and wall log"
+exit $status
