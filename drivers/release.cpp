@@ -117,7 +117,8 @@ int main(int argc, char** argv) {
             "t-max", po::value(&tMax)->default_value(tMax), "give up after this simulated time [s]")(
             "checkpoint-every", po::value(&checkpointEvery)->default_value(checkpointEvery),
             "simulated time between checkpoints (release.restart) [s]")(
-            "resume", "continue an interrupted release from <out>/release.restart (--from is not read)")(
+            "resume", "continue an interrupted release from <out>/release.restart (--from is not read; a --t-max given "
+                      "again replaces the checkpoint's)")(
             "vtk-every", po::value(&vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
             "threads", po::value(&threads)->default_value(1), "threads of the force loop (same result for any number)");
         po::variables_map vm;
@@ -146,7 +147,9 @@ int main(int argc, char** argv) {
         r.restartFile.setSaveCount(
             static_cast<unsigned>(std::max(1.0, std::round(checkpointEvery / (r.getTimeStep() > 0 ? r.getTimeStep()
                                                                                                    : r.p.timeStep())))));
-        if (!r.resumed) r.setTimeMax(r.getTime() + tMax);
+        // --t-max counts from the release; a resume keeps the checkpoint's limit unless --t-max is given again
+        if (!r.resumed) r.setTimeMax(r.getTime() + tMax); // the release starts now
+        else if (!vm["t-max"].defaulted()) r.setTimeMax(r.releaseTime() + tMax);
         r.setVtkEvery(vtkEvery);
         r.setNumberOfOMPThreads(threads);
         r.setProgressInterval(1.0);

@@ -60,8 +60,8 @@ class Task:
 
     def command(self, binary):
         cmd = [os.path.join(binary, self.kind)] + self.args + ["--out", self.outdir]
-        if self.kind == "fill" and os.path.exists(os.path.join(self.outdir, "fill.restart")):
-            cmd.append("--resume")  # a killed fill continues from its last checkpoint
+        if self.kind in ("fill", "release") and os.path.exists(os.path.join(self.outdir, self.kind + ".restart")):
+            cmd.append("--resume")  # a killed fill or release continues from its last checkpoint
         return cmd
 
 
@@ -89,7 +89,7 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None):
 
     def release(mass, source=bed, tag=""):
         return add(Task(f"release{tag}-{mass:g}", "release", os.path.join(out, "releases", f"{tag or 'bed'}-{mass:g}"),
-                        ["--from", source, "--wall-mass", f"{mass:g}"]))
+                        ["--from", source, "--wall-mass", f"{mass:g}", "--t-max", "10"]))
 
     def impact(sweep, name, rel, v0, h0=H0, rp=0.005, k=None):
         args = ["--from", os.path.join(rel.outdir, "release.restart"), "--v0", f"{v0:.10g}", "--h0", f"{h0:.10g}",

@@ -31,6 +31,8 @@ cli_error(fill_radius "--r-min -0.001 m is out of range; it must be > 0"
           $<TARGET_FILE:fill> --r-min -0.001 --out ${T}/fill_radius)
 cli_error(release_mass "--wall-mass 0 kg is out of range; allowed: \\[0.001, 1000\\] kg"
           $<TARGET_FILE:release> --wall-mass 0 --out ${T}/release_mass)
+cli_error(release_resume_missing "cannot open restart file '.*release_resume_missing/release.restart'"
+          $<TARGET_FILE:release> --resume --out ${T}/release_resume_missing)
 cli_error(bench_threads "number of threads 0 is out of range; allowed: \\[1, 256\\]"
           $<TARGET_FILE:bench> --threads 0 --bed ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
 
