@@ -24,6 +24,33 @@ std::vector<double> numbers(const std::vector<std::string>& t, const std::string
     for (std::size_t i = from; i < t.size(); ++i) v.push_back(parseDouble(t[i], where));
     return v;
 }
+std::string trimmed(std::string s, bool unquote) {
+    const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+    while (!s.empty() && blank(s.back())) s.pop_back();
+    std::size_t i = 0;
+    while (i < s.size() && blank(s[i])) ++i;
+    s = s.substr(i);
+    if (unquote && s.size() >= 2 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front())
+        s = s.substr(1, s.size() - 2);
+    return s;
+}
+/// Fields of one line: split on ',' or ';' if the line has one, else on blanks.
+std::vector<std::string> fields(const std::string& line) {
+    const char sep = line.find(',') != std::string::npos ? ',' : line.find(';') != std::string::npos ? ';' : 0;
+    std::vector<std::string> out;
+    if (!sep) {
+        for (auto& t : tokenize(line)) out.push_back(trimmed(t, true));
+        return out;
+    }
+    std::size_t b = 0;
+    for (;;) {
+        const std::size_t e = line.find(sep, b);
+        out.push_back(trimmed(line.substr(b, e == std::string::npos ? std::string::npos : e - b), true));
+        if (e == std::string::npos) break;
+        b = e + 1;
+    }
+    return out;
+}
 } // namespace
 
 std::vector<DataFrame> readDataFile(const std::string& path) {
@@ -131,7 +158,7 @@ std::vector<double> Table::get(const std::string& name) const {
     return v;
 }
 
-Table readTable(const std::string& path) {
+Table readTable(const std::string& path, TableSyntax syntax) {
     auto in = open(path, "table");
     Table t;
     t.source = path;
@@ -139,15 +166,19 @@ Table readTable(const std::string& path) {
     std::size_t lineNo = 0;
     while (std::getline(in, line)) {
         ++lineNo;
-        auto tok = tokenize(line);
-        if (tok.empty() || tok[0][0] == '#') continue;
+        const auto f = syntax == TableSyntax::Blanks ? tokenize(line) : fields(trimmed(line, false));
+        if (f.empty() || f[0].empty() || f[0][0] == '#') continue;
         if (t.columns.empty()) {
-            t.columns = tok;
+            t.columns = f;
             continue;
         }
-        if (tok.size() != t.columns.size())
-            fail("{} line {}: {} values for {} columns", path, lineNo, tok.size(), t.columns.size());
-        t.rows.push_back(numbers(tok, fmt::format("{} line {}", path, lineNo)));
+        if (f.size() != t.columns.size())
+            fail("{} line {}: {} values for {} columns", path, lineNo, f.size(), t.columns.size());
+        std::vector<double> row;
+        row.reserve(f.size());
+        for (std::size_t c = 0; c < f.size(); ++c)
+            row.push_back(parseDouble(f[c], fmt::format("column '{}' of {} line {}", t.columns[c], path, lineNo)));
+        t.rows.push_back(std::move(row));
     }
     if (t.columns.empty()) fail("{}: no header line", path);
     return t;

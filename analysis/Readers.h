@@ -56,8 +56,11 @@ struct Table {
 };
 /// Reads a .ene file (ours or MercuryDPM's; old headers "time ene_gra ene_kin ..." are mapped to the current names).
 Table readEneFile(const std::string& path);
+/// How readTable splits a line: on blanks (our logs, .ene), or on commas or semicolons when the line has one, else on
+/// blanks, with quotes around names removed (CSV from a spreadsheet or a sweep).
+enum class TableSyntax { Blanks, CsvOrBlanks };
 /// Reads any table whose first non-comment line names the columns ('#' comments allowed before it).
-Table readTable(const std::string& path);
+Table readTable(const std::string& path, TableSyntax syntax = TableSyntax::Blanks);
 
 /// Particles, walls and time of a .restart file, ours or MercuryDPM's.
 struct RestartSummary {

@@ -19,33 +19,6 @@ bool hasColumn(const Table& t, const std::string& name) {
 std::vector<double> columnOrEmpty(const Table& t, const std::string& name) {
     return hasColumn(t, name) ? t.get(name) : std::vector<double>{};
 }
-std::string trimmed(std::string s, bool unquote) {
-    const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
-    while (!s.empty() && blank(s.back())) s.pop_back();
-    std::size_t i = 0;
-    while (i < s.size() && blank(s[i])) ++i;
-    s = s.substr(i);
-    if (unquote && s.size() >= 2 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front())
-        s = s.substr(1, s.size() - 2);
-    return s;
-}
-/// Fields of one line: split on ',' or ';' if the line has one, else on blanks.
-std::vector<std::string> fields(const std::string& line) {
-    const char sep = line.find(',') != std::string::npos ? ',' : line.find(';') != std::string::npos ? ';' : 0;
-    std::vector<std::string> out;
-    if (!sep) {
-        for (auto& t : tokenize(line)) out.push_back(trimmed(t, true));
-        return out;
-    }
-    std::size_t b = 0;
-    for (;;) {
-        const std::size_t e = line.find(sep, b);
-        out.push_back(trimmed(line.substr(b, e == std::string::npos ? std::string::npos : e - b), true));
-        if (e == std::string::npos) break;
-        b = e + 1;
-    }
-    return out;
-}
 } // namespace
 
 ImpactSeries readImpactLog(const std::string& path) { return impactSeries(readTable(path)); }
@@ -176,29 +149,7 @@ ReleaseLog releaseLog(const Table& t) {
 }
 
 Table readCsv(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) fail("cannot open table '{}': {}", path, std::strerror(errno));
-    Table t;
-    t.source = path;
-    std::string line;
-    std::size_t lineNo = 0;
-    while (std::getline(in, line)) {
-        ++lineNo;
-        const std::string l = trimmed(line, false);
-        if (l.empty() || l[0] == '#') continue;
-        auto f = fields(l);
-        if (t.columns.empty()) {
-            t.columns = f;
-            continue;
-        }
-        if (f.size() != t.columns.size())
-            fail("{} line {}: {} values for {} columns", path, lineNo, f.size(), t.columns.size());
-        std::vector<double> row;
-        for (std::size_t c = 0; c < f.size(); ++c)
-            row.push_back(parseDouble(f[c], fmt::format("column '{}' of {} line {}", t.columns[c], path, lineNo)));
-        t.rows.push_back(std::move(row));
-    }
-    if (t.columns.empty()) fail("{}: no header line", path);
+    Table t = readTable(path, TableSyntax::CsvOrBlanks);
     if (t.rows.empty()) fail("{}: no rows after the header", path);
     return t;
 }
