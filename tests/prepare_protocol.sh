@@ -8,6 +8,7 @@
 #   FILL_DIR holds fill.restart and fill.json of `fill --N 2000 --seed 3 --restitution 0.5 --settle-tolerance 1e-6`
 #   (the small_bed test)
 set -u
+. "$(dirname "$0")/kill_after_checkpoint.sh"
 filldir=$1 prepare=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
 [ -f "$filldir/fill.json" ] || { echo "FAIL: no settled bed in $filldir (run the small_bed test first)"; exit 1; }
@@ -17,14 +18,8 @@ pargs="$pargs --checkpoint-every 0.01"
 "$prepare" $pargs --out "$work/prep" > "$work/prep.log" 2>&1 || { echo "FAIL: prepare exited $?"; tail -3 "$work/prep.log"; exit 1; }
 # the same, killed 20 ms into the 50 ms of lowering (after its second checkpoint), then resumed
 t0=$(awk '/^timeStep/ {print $4}' "$work/fill/fill.restart")
-"$prepare" $pargs --out "$work/killed" > "$work/killed.log" 2>&1 &
-pid=$!
-for i in $(seq 1 6000); do
-  if [ -f "$work/killed/prepare.restart" ] && awk -v t0="$t0" '/^timeStep/ {exit !($4 >= t0 + 0.02)}' "$work/killed/prepare.restart" 2>/dev/null; then break; fi
-  sleep 0.05
-done
-kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
-killedAt=$(awk '/^timeStep/ {print $4}' "$work/killed/prepare.restart")
+killedAt=$(kill_after_checkpoint "$work/killed/prepare.restart" "$(awk -v t="$t0" 'BEGIN{print t + 0.02}')" "$work/killed.log" \
+  "$prepare" $pargs --out "$work/killed")
 "$prepare" --out "$work/killed" --resume > "$work/resumed.log" 2>&1 || { echo "FAIL: resume exited $?"; tail -3 "$work/resumed.log"; exit 1; }
 num() { sed -n "s/.*\"$2\": \([-0-9.eE+]*\).*/\1/p" "$1"; }
 W=$(num "$work/fill/fill.json" weight_N)

@@ -5,6 +5,7 @@
 # they must also exit with status 3 and the "not at rest" error.
 # Usage: release_resume.sh FILL_DIR RELEASE_PROGRAM WORKDIR   (FILL_DIR: the small_bed test's output)
 set -u
+. "$(dirname "$0")/kill_after_checkpoint.sh"
 filldir=$1 release=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
 [ -f "$filldir/fill.restart" ] || { echo "FAIL: no settled bed in $filldir (run the small_bed test first)"; exit 1; }
@@ -16,14 +17,8 @@ status=0
 [ $rc = 3 ] || { echo "FAIL: the uninterrupted release exited $rc, expected 3 (not at rest within --t-max)"; tail -3 "$work/full.log"; exit 1; }
 grep -q "not at rest within --t-max 0.03 s" "$work/full.log" || { echo "FAIL: no 'not at rest' error"; status=1; }
 t0=$(awk '/^timeStep/ {print $4}' "$filldir/fill.restart")
-"$release" $args --out "$work/killed" > "$work/killed.log" 2>&1 &
-pid=$!
-for i in $(seq 1 6000); do
-  if [ -f "$work/killed/release.restart" ] && awk -v t0="$t0" '/^timeStep/ {exit !($4 >= t0 + 0.02)}' "$work/killed/release.restart" 2>/dev/null; then break; fi
-  sleep 0.05
-done
-kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
-killedAt=$(awk '/^timeStep/ {print $4}' "$work/killed/release.restart")
+killedAt=$(kill_after_checkpoint "$work/killed/release.restart" "$(awk -v t="$t0" 'BEGIN{print t + 0.02}')" "$work/killed.log" \
+  "$release" $args --out "$work/killed")
 [ -f "$work/killed/release.json" ] && { echo "FAIL: the killed release wrote release.json"; status=1; }
 "$release" --out "$work/killed" --resume > "$work/resumed.log" 2>&1
 rc=$?
