@@ -9,7 +9,8 @@
 #   model     the paper's unstated contact details, each a full fill (seed 1): reduced-mass damping, radii uniform
 #             in r^2, k_t = k_n, settling at e = 0.5, grain-wall friction 0.5 during the fill, rolling friction
 #             mu_r = mu/10 (the paper's group's habit) kept through the impact
-#   model-seeds  the same variants on seeds 2-5 (five beds per peak; about 20 fills, 6-8 hours of one core)
+#   model-seeds  the same variants on seeds 2-5 (five beds per peak; 24 fills, 6-8 hours of one core); two processes
+#             can share them: VARIANTS='rolling radii wall-fill' and VARIANTS='damping kt settle'
 # Usage: scripts/calibration.sh OUT [section ...]; then python3 scripts/calibration.py OUT (table, docs/calibration.png).
 # BIN (default build) names the directory of the programs. Cost: a fill is about 15 min on one core, a prepare 2-5
 # min, an impact 15 s (all impacts stop 3 ms after the peak, which does not change it; docs/speed-accuracy.md).
@@ -79,15 +80,21 @@ for section in $sections; do
     fill_bed wall0.5-fill --seed 1 --wall-friction 0.5; hit wall0.5-fill ;;
   rolling)
     fill_bed rolling-mu0.025 --seed 1 --rolling-friction 0.025; hit rolling-mu0.025 ;;
-  model-seeds)
-    for s in 2 3 4 5; do
-      fill_bed "rolling-mu0.025-s$s" --seed "$s" --rolling-friction 0.025; hit "rolling-mu0.025-s$s"
-      fill_bed "radii-r2-s$s" --seed "$s" --radius-distribution r2; hit "radii-r2-s$s"
-      fill_bed "wall0.5-fill-s$s" --seed "$s" --wall-friction 0.5; hit "wall0.5-fill-s$s"
-      fill_bed "damping-reduced-mass-s$s" --seed "$s" --damping reduced-mass; hit "damping-reduced-mass-s$s"
-      fill_bed "kt-equal-kn-s$s" --seed "$s" --tangential-ratio 1; hit "kt-equal-kn-s$s"
-      fill_bed "settle-e0.5-fill-s$s" --seed "$s" --restitution 0.5
-      prep_bed "settle-e0.5-s$s" "settle-e0.5-fill-s$s"; hit "settle-e0.5-s$s"
+  model-seeds) # variant by variant, so that a variant is finished before the next starts; VARIANTS (default all
+                # six: rolling radii wall-fill damping kt settle) picks some, so two processes can split the list
+    for v in ${VARIANTS:-rolling radii wall-fill damping kt settle}; do
+      for s in 2 3 4 5; do
+        case $v in
+        rolling) fill_bed "rolling-mu0.025-s$s" --seed "$s" --rolling-friction 0.025; hit "rolling-mu0.025-s$s" ;;
+        radii) fill_bed "radii-r2-s$s" --seed "$s" --radius-distribution r2; hit "radii-r2-s$s" ;;
+        wall-fill) fill_bed "wall0.5-fill-s$s" --seed "$s" --wall-friction 0.5; hit "wall0.5-fill-s$s" ;;
+        damping) fill_bed "damping-reduced-mass-s$s" --seed "$s" --damping reduced-mass; hit "damping-reduced-mass-s$s" ;;
+        kt) fill_bed "kt-equal-kn-s$s" --seed "$s" --tangential-ratio 1; hit "kt-equal-kn-s$s" ;;
+        settle) fill_bed "settle-e0.5-fill-s$s" --seed "$s" --restitution 0.5
+          prep_bed "settle-e0.5-s$s" "settle-e0.5-fill-s$s"; hit "settle-e0.5-s$s" ;;
+        *) echo "unknown model variant '$v' (rolling radii wall-fill damping kt settle)"; exit 2 ;;
+        esac
+      done
     done ;;
   *) echo "unknown section '$section' (literal, protocol, model, rolling, model-seeds)"; exit 2 ;;
   esac
