@@ -29,6 +29,10 @@ add_library(dpm
   core/DPMBase.cc
   core/File.cc
   core/NeighbourList.cc
+  core/PairBatch.cc
+  core/simd/PairLawSse2.cc
+  core/simd/PairLawAvx2.cc
+  core/simd/PairLawAvx512.cc
   core/Particle.cc
   core/ParticleHandler.cc
   core/RNG.cc
@@ -43,6 +47,11 @@ target_link_libraries(dpm PUBLIC fmt::fmt OpenMP::OpenMP_CXX)
 # Lets the compiler vectorise the contact-law loop (sqrt without errno, selects computed on both sides); neither flag
 # changes a computed value: IEEE operations stay IEEE operations, in the same order.
 target_compile_options(dpm PRIVATE -fno-math-errno -fno-trapping-math)
+# The batch contact law once per instruction set, chosen at run time (core/PairBatch.h): the default build still runs
+# on any x86-64. No fused multiply-adds (-mavx512f implies -mfma): they would change the bits.
+set_source_files_properties(core/simd/PairLawAvx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+set_source_files_properties(core/simd/PairLawAvx512.cc PROPERTIES COMPILE_OPTIONS
+  "-mavx512f;-mavx512dq;-mavx512vl;-mprefer-vector-width=512;-ffp-contract=off")
 
 # ---- analysis: readers and reducers of the output files ----
 add_library(dpm_analysis

@@ -2,6 +2,7 @@
 #include "DPMBase.h"
 
 #include "ContactLaw.h"
+#include "PairBatch.h"
 #include "Error.h"
 #include "TextIO.h"
 #include "VtkWriter.h"
@@ -134,32 +135,25 @@ inline void pairContact(const Kernel& k, std::uint32_t i, std::uint32_t j, Vec3D
     pairForce<Record>(k, i, j, dx, dist, 1.0 / dist, xi, fi, ti, d, o, rec);
 }
 
-/// The grain rows [begin, end) of the half list, batch by batch of touching pairs, in three passes: (1) distances,
-/// and the touching pairs' data gathered into small arrays; (2) the contact law on those arrays, branch-free, a loop
-/// the compiler vectorises; (3) springs, fixed-point forces and torques and records written back, in list order.
+/// The grain rows [begin, end) of the half list, batch by batch of touching pairs (PairBatch.h): (1) distances, the
+/// touching pairs kept, their data gathered; (2) the contact law on the batch, a branch-free loop compiled per
+/// instruction set; (3) springs, fixed-point forces and torques and records written back, in list order.
 /// Pass 2 performs exactly the operations of pairForce and linearSpringDashpot, lane by lane: the same bits.
 template <bool Record>
 void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std::uint32_t end, Vec3D* springs,
                DissipationTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
-    constexpr int B = 64;
-    // gathered per touching pair
-    alignas(64) double dxs[B], dys[B], dzs[B], dist[B], invd[B], ri[B], rj[B], invM[B];
-    alignas(64) double vix[B], viy[B], viz[B], wix[B], wiy[B], wiz[B];
-    alignas(64) double vjx[B], vjy[B], vjz[B], wjx[B], wjy[B], wjz[B], xx[B], xy[B], xz[B];
-    alignas(64) double pk[B], pg0[B], pg1[B], pkt[B], pgt0[B], pgt1[B], pmu[B];
-    // results
-    alignas(64) double Fx[B], Fy[B], Fz[B], ftx[B], fty[B], ftz[B], fnv[B], tix[B], tiy[B], tiz[B], tjx[B], tjy[B],
-        tjz[B], eN[B], eT[B], eS[B], ovr[B];
+    constexpr int B = PairBatch::B;
+    PairBatch b;
     std::uint32_t is[B], js[B], qs[B];
-    const double dt = k.dt;
+    const PairLawConstants K{k.dt, k.invqF, k.invqT};
+    const PairLawFunction law = pairLaw();
     std::uint32_t i = begin, q = begin < end ? L.rowStart[begin] : 0;
     while (i < end) {
-        // (1) distances; gather the touching pairs
+        // (1a) distances; the touching pairs kept without a branch (whether a listed pair touches is unpredictable)
         int nt = 0;
         for (; i < end && nt < B; ++i, q = i < end ? L.rowStart[i] : q) {
             const Vec3D xi = k.x[i];
             const double r = k.r[i];
-            const ContactParameters* row = k.table + k.sp[i] * k.nsp;
             const std::uint32_t qEnd = L.rowStart[i + 1];
             for (; q < qEnd && nt < B; ++q) {
                 const std::uint32_t j = L.partner[q];
@@ -173,99 +167,50 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
                 const Vec3D dx = xi - k.x[j];
                 const double rs = r + k.r[j];
                 const double d2 = dx.getLengthSquared();
-                if (d2 >= rs * rs) {
-                    springs[q] = Vec3D{}; // separated: the tangential history ends
-                    continue;
-                }
-                const double ds = std::sqrt(d2);
-                const ContactParameters& p = row[k.sp[j]];
+                const bool touching = d2 < rs * rs;
                 is[nt] = i, js[nt] = j, qs[nt] = q;
-                dxs[nt] = dx.X, dys[nt] = dx.Y, dzs[nt] = dx.Z, dist[nt] = ds, invd[nt] = 1.0 / ds;
-                ri[nt] = r, rj[nt] = k.r[j], invM[nt] = k.invM[i] + k.invM[j];
-                vix[nt] = k.v[i].X, viy[nt] = k.v[i].Y, viz[nt] = k.v[i].Z;
-                wix[nt] = k.w[i].X, wiy[nt] = k.w[i].Y, wiz[nt] = k.w[i].Z;
-                vjx[nt] = k.v[j].X, vjy[nt] = k.v[j].Y, vjz[nt] = k.v[j].Z;
-                wjx[nt] = k.w[j].X, wjy[nt] = k.w[j].Y, wjz[nt] = k.w[j].Z;
-                xx[nt] = springs[q].X, xy[nt] = springs[q].Y, xz[nt] = springs[q].Z;
-                pk[nt] = p.k, pg0[nt] = p.gammaConstant, pg1[nt] = p.gammaPerMass, pkt[nt] = p.kt;
-                pgt0[nt] = p.gammatConstant, pgt1[nt] = p.gammatPerMass, pmu[nt] = p.mu;
-                ++nt;
+                b.dx[nt] = dx.X, b.dy[nt] = dx.Y, b.dz[nt] = dx.Z, b.d2[nt] = d2;
+                // the spring moves into the batch and its slot is cleared: pass 3 writes the touching pairs' back,
+                // the separated pairs' history ends
+                const Vec3D sp = springs[q];
+                b.sx[nt] = sp.X, b.sy[nt] = sp.Y, b.sz[nt] = sp.Z;
+                springs[q] = Vec3D{};
+                nt += touching;
             }
             if (q < qEnd) break; // the batch is full inside row i: continue this row next batch
         }
-        // (2) the contact law, lane by lane (the operations of pairForce/linearSpringDashpot)
+        // (1b) gather the touching pairs' data
         for (int c = 0; c < nt; ++c) {
-            const double rs = ri[c] + rj[c];
-            const double nx = dxs[c] * invd[c], ny = dys[c] * invd[c], nz = dzs[c] * invd[c];
-            const double overlap = rs - dist[c];
-            ovr[c] = overlap / std::min(ri[c], rj[c]);
-            const double ai = -(ri[c] - 0.5 * overlap), aj = rj[c] - 0.5 * overlap;
-            const double aix = nx * ai, aiy = ny * ai, aiz = nz * ai;
-            const double ajx = nx * aj, ajy = ny * aj, ajz = nz * aj;
-            // u = v + w x arm, for both
-            const double uix = vix[c] + (wiy[c] * aiz - wiz[c] * aiy), uiy = viy[c] + (wiz[c] * aix - wix[c] * aiz),
-                         uiz = viz[c] + (wix[c] * aiy - wiy[c] * aix);
-            const double ujx = vjx[c] + (wjy[c] * ajz - wjz[c] * ajy), ujy = vjy[c] + (wjz[c] * ajx - wjx[c] * ajz),
-                         ujz = vjz[c] + (wjx[c] * ajy - wjy[c] * ajx);
-            const double vrx = uix - ujx, vry = uiy - ujy, vrz = uiz - ujz;
-            const double vcx = vix[c] - vjx[c], vcy = viy[c] - vjy[c], vcz = viz[c] - vjz[c];
-            const bool perMass = (pg1[c] != 0) | (pgt1[c] != 0);
-            const double meffAll = 1.0 / invM[c];
-            const double meff = perMass ? meffAll : 0.0;
-            // normal part
-            const double vn = vrx * nx + vry * ny + vrz * nz;
-            const double gn = pg0[c] + pg1[c] * meff;
-            const double fn = pk[c] * overlap - gn * vn;
-            eN[c] = gn * vn * vn * dt;
-            // tangential spring
-            const double vtx = vrx - nx * vn, vty = vry - ny * vn, vtz = vrz - nz * vn;
-            double sx = xx[c], sy = xy[c], sz = xz[c];
-            const double oldSq = sx * sx + sy * sy + sz * sz;
-            const double rot = (sx * vcx + sy * vcy + sz * vcz) * invd[c];
-            sx += (vtx - nx * rot) * dt;
-            sy += (vty - ny * rot) * dt;
-            sz += (vtz - nz * rot) * dt;
-            const double gt = pgt0[c] + pgt1[c] * meff;
-            const double mkt = -pkt[c];
-            double fx = sx * mkt - vtx * gt, fy = sy * mkt - vty * gt, fz = sz * mkt - vtz * gt;
-            // Coulomb cap and spring reset
-            const double ftSq = fx * fx + fy * fy + fz * fz;
-            const double cap = pmu[c] * std::abs(fn);
-            const bool sliding = ftSq > cap * cap;
-            const double scale = cap / std::sqrt(ftSq);
-            fx = sliding ? fx * scale : fx;
-            fy = sliding ? fy * scale : fy;
-            fz = sliding ? fz * scale : fz;
-            const bool reset = sliding & (pkt[c] > 0);
-            const double rx = -(fx + vtx * gt) / pkt[c], ry = -(fy + vty * gt) / pkt[c], rz = -(fz + vtz * gt) / pkt[c];
-            sx = reset ? rx : sx;
-            sy = reset ? ry : sy;
-            sz = reset ? rz : sz;
-            const double e = -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * pkt[c] * ((sx * sx + sy * sy + sz * sz) - oldSq);
-            eT[c] = sliding ? 0.0 : e;
-            eS[c] = sliding ? e : 0.0;
-            xx[c] = sx, xy[c] = sy, xz[c] = sz;
-            fnv[c] = fn, ftx[c] = fx, fty[c] = fy, ftz[c] = fz;
-            Fx[c] = nx * fn + fx, Fy[c] = ny * fn + fy, Fz[c] = nz * fn + fz;
-            // torques: arm_i x f_t and arm_j x (-f_t)
-            tix[c] = aiy * fz - aiz * fy, tiy[c] = aiz * fx - aix * fz, tiz[c] = aix * fy - aiy * fx;
-            tjx[c] = ajy * -fz - ajz * -fy, tjy[c] = ajz * -fx - ajx * -fz, tjz[c] = ajx * -fy - ajy * -fx;
+            const std::uint32_t a = is[c], j = js[c];
+            const ContactParameters& p = k.table[k.sp[a] * k.nsp + k.sp[j]];
+            b.ri[c] = k.r[a], b.rj[c] = k.r[j], b.invM[c] = k.invM[a] + k.invM[j];
+            b.vix[c] = k.v[a].X, b.viy[c] = k.v[a].Y, b.viz[c] = k.v[a].Z;
+            b.wix[c] = k.w[a].X, b.wiy[c] = k.w[a].Y, b.wiz[c] = k.w[a].Z;
+            b.vjx[c] = k.v[j].X, b.vjy[c] = k.v[j].Y, b.vjz[c] = k.v[j].Z;
+            b.wjx[c] = k.w[j].X, b.wjy[c] = k.w[j].Y, b.wjz[c] = k.w[j].Z;
+            b.k[c] = p.k, b.g0[c] = p.gammaConstant, b.g1[c] = p.gammaPerMass, b.kt[c] = p.kt;
+            b.gt0[c] = p.gammatConstant, b.gt1[c] = p.gammatPerMass, b.mu[c] = p.mu;
         }
+        // (2) the contact law
+        law(b, nt, K);
         // (3) write back in list order
         for (int c = 0; c < nt; ++c) {
-            const std::uint32_t a = is[c], b = js[c];
-            springs[qs[c]] = Vec3D(xx[c], xy[c], xz[c]);
-            const Vec3D F(Fx[c], Fy[c], Fz[c]);
-            addFixed(k.fAcc[a], F, k.invqF);
-            subFixed(k.fAcc[b], F, k.invqF);
-            addFixed(k.tAcc[a], Vec3D(tix[c], tiy[c], tiz[c]), k.invqT);
-            addFixed(k.tAcc[b], Vec3D(tjx[c], tjy[c], tjz[c]), k.invqT);
-            d.normal += eN[c];
-            d.tangential += eT[c];
-            d.sliding += eS[c];
-            if (ovr[c] > o.ratio) o.see(ovr[c], k.id[a], k.id[b], -1);
+            const std::uint32_t a = is[c], j = js[c];
+            springs[qs[c]] = Vec3D(b.sx[c], b.sy[c], b.sz[c]);
+            FixedVec& fa = k.fAcc[a];
+            FixedVec& fj = k.fAcc[j];
+            FixedVec& ta = k.tAcc[a];
+            FixedVec& tj = k.tAcc[j];
+            fa[0] += b.Fx[c], fa[1] += b.Fy[c], fa[2] += b.Fz[c];
+            fj[0] -= b.Fx[c], fj[1] -= b.Fy[c], fj[2] -= b.Fz[c];
+            ta[0] += b.tix[c], ta[1] += b.tiy[c], ta[2] += b.tiz[c];
+            tj[0] += b.tjx[c], tj[1] += b.tjy[c], tj[2] += b.tjz[c];
+            d.normal += b.eN[c];
+            d.tangential += b.eT[c];
+            d.sliding += b.eS[c];
+            if (b.ovr[c] > o.ratio) o.see(b.ovr[c], k.id[a], k.id[j], -1);
             if constexpr (Record)
-                rec->push_back({k.id[a], k.id[b], fnv[c], Vec3D(ftx[c], fty[c], ftz[c]), springs[qs[c]]});
+                rec->push_back({k.id[a], k.id[j], b.fn[c], Vec3D(b.ftx[c], b.fty[c], b.ftz[c]), springs[qs[c]]});
         }
     }
 }

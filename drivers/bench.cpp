@@ -15,6 +15,7 @@
 #include "DriverCommon.h"
 #include "ImpactScene.h"
 #include "core/BedFile.h"
+#include "core/PairBatch.h"
 #include "dpm/Paths.h"
 
 #include <chrono>
@@ -177,7 +178,7 @@ int main(int argc, char** argv) {
                     std::memcpy(&bits, &c, sizeof bits);
                     h = (h ^ bits) * 1099511628211ULL;
                 }
-        fmt::print("state fingerprint {:016x}\n", h);
+        fmt::print("state fingerprint {:016x}; contact law compiled for {} (DPM_SIMD)\n", h, pairLawName());
         if (liggghts > 0) fmt::print("ratio to LIGGGHTS ({:.3e}): {:.2f}\n", liggghts, rate / liggghts);
         if (!csv.empty()) {
             const bool header = !std::filesystem::exists(csv);
@@ -185,12 +186,12 @@ int main(int argc, char** argv) {
             if (header)
                 out << "N,threads,tile_x,tile_y,projectile_m,steps,particle_steps_per_s,ratio_liggghts,forces_pct,"
                        "neighbours_pct,integration_pct,walls_pct,output_pct,contacts_per_particle,rebuilds,"
-                       "projectile_rebuilds,bytes_per_particle\n";
-            out << fmt::format("{},{},{},{},{},{},{:.4e},{},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.3f},{},{},{:.0f}\n", n,
+                       "projectile_rebuilds,bytes_per_particle,simd\n";
+            out << fmt::format("{},{},{},{},{},{},{:.4e},{},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.3f},{},{},{:.0f},{}\n", n,
                                threads, b.tileX, b.tileY, projectile, steps, rate,
                                liggghts > 0 ? fmt::format("{:.3f}", rate / liggghts) : "", share(T.forces),
                                share(T.neighbours), share(T.integration), share(T.walls), share(T.output), contacts / n,
-                               builds, bigBuilds, memory / n);
+                               builds, bigBuilds, memory / n, pairLawName());
         }
         fmt::print("bench: N={} steps={} threads={} -> {:.3e} particle-timesteps/s\n", n, steps, threads, rate);
         return 0;

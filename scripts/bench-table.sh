@@ -3,7 +3,7 @@
 # 10x and 100x wider holding mirrored copies of it), threads, and during an impact (5 mm and 40 mm projectiles), for
 # the default build and the opt-in -march=native benchmark build, beside LIGGGHTS measured in the same sitting.
 # Each configuration runs ROUNDS times (default 3); the CSV keeps every run, the Markdown table the medians.
-# Writes docs/bench.csv, docs/bench-table.md and docs/throughput.png (gnuplot). About 15 minutes on 2 cores.
+# Writes docs/bench.csv, docs/bench-table.md and docs/throughput.png (gnuplot). About 35 minutes on 2 cores.
 # Usage: scripts/bench-table.sh [ROUNDS]
 set -eu
 cd "$(dirname "$0")/.."
@@ -23,15 +23,19 @@ for r in $(seq "$rounds"); do
 done
 L1=$(printf '%s\n' "${lig1[@]}" | median) L2=$(printf '%s\n' "${lig2[@]}" | median)
 echo "LIGGGHTS medians: 1 process $L1, 2 processes $L2"
-run() { # build label threads liggghts-figure bench-args...
+run() { # build label threads liggghts-figure bench-args... (DPM_SIMD from the environment)
   local build=$1 label=$2 t=$3 lig=$4; shift 4
   for r in $(seq "$rounds"); do
     "$build/bench" --bed "$bed" --threads "$t" --liggghts "$lig" --csv "$csv.tmp" "$@" > /dev/null
     sed -i "\$s/\$/,$label/" "$csv.tmp"
   done
 }
-for b in build build-native; do
+# default: the contact law for the widest instruction set this processor has; sse2: the same build held to the
+# x86-64 baseline (DPM_SIMD=sse2), what a processor without AVX gets; native: -march=native
+for b in build build-sse2 build-native; do
   label=default; [ "$b" = build-native ] && label=native
+  export DPM_SIMD=auto
+  if [ "$b" = build-sse2 ]; then b=build label=sse2 DPM_SIMD=sse2; fi
   for t in 1 2; do
     lig=$L1; [ "$t" = 2 ] && lig=$L2
     run "$b" "$label" "$t" "$lig" --steps 5000
@@ -49,9 +53,9 @@ import csv, sys, statistics
 rows = list(csv.DictReader(open(sys.argv[1])))
 groups = {}
 for r in rows:
-    key = (r['build'], int(r['threads']), int(r['N']), float(r['projectile_m']))
+    key = (f"{r['build']} ({r['simd']})", int(r['threads']), int(r['N']), float(r['projectile_m']))
     groups.setdefault(key, []).append(r)
-print("| build | threads | grains | projectile | particle-timesteps/s | ratio to LIGGGHTS | vs 12 568 at rest | forces / neighbours / integration / walls % | contacts per particle | rebuilds per 1000 steps | bytes per grain |")
+print("| build (law) | threads | grains | projectile | particle-timesteps/s | ratio to LIGGGHTS | vs 12 568 at rest | forces / neighbours / integration / walls % | contacts per particle | rebuilds per 1000 steps | bytes per grain |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
 base = {}
 for key in sorted(groups):

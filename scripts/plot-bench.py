@@ -11,11 +11,12 @@ for r in rows:
         continue
     series.setdefault((r['build'], r['threads']), {}).setdefault(int(r['N']), []).append(float(r['particle_steps_per_s']))
 data, plots = [], []
+names = {"default": "default build", "sse2": "default build, DPM_SIMD=sse2", "native": "-march=native build"}
 for (build, threads), pts in sorted(series.items()):
     block = "\n".join(f"{n} {statistics.median(v)}" for n, v in sorted(pts.items()))
     data.append(f"$d{len(data)} << EOD\n{block}\nEOD")
-    style = "dt 1" if build == "default" else "dt 2"
-    plots.append(f"$d{len(plots)} w lp lw 2 {style} t '{build} build, {threads} thread{'s' if threads != '1' else ''}'")
+    style = {"default": "dt 1", "sse2": "dt 3"}.get(build, "dt 2")
+    plots.append(f"$d{len(plots)} w lp lw 2 {style} t '{names.get(build, build)}, {threads} thread{'s' if threads != '1' else ''}'")
 script = "\n".join(data) + f"""
 set terminal pngcairo size 900,560
 set output '{png}'

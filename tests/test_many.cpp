@@ -2,6 +2,8 @@
 // Many-grain checks: energy conservation without dissipation, the neighbour list against brute force (with a large
 // particle), and the determinism the fixed-point force sums give (neighbour-list history, ordering).
 #include "TestHelpers.h"
+#include "core/Error.h"
+#include "core/PairBatch.h"
 
 #include <doctest/doctest.h>
 #include <set>
@@ -172,4 +174,21 @@ TEST_CASE("trajectories are bit-identical whatever the number of threads") {
     const auto one = boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(1); }).first;
     CHECK(boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(2); }).first == one);
     CHECK(boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(3); }).first == one);
+}
+
+TEST_CASE("trajectories are bit-identical whatever the SIMD variant of the contact law") {
+    // The batch law is compiled for SSE2, AVX2 and AVX-512 (core/PairBatch.h) from one source, without fused
+    // multiply-adds: each lane performs the same IEEE operations, so every variant this processor runs agrees with
+    // the SSE2 baseline bit for bit (variants the processor lacks are skipped and reported).
+    const auto base = boxRun(17, 3e-3, [](Sim&) { setPairLaw("sse2"); }).first;
+    for (const char* v : {"avx2", "avx512"}) {
+        if (!pairLawSupported(v)) {
+            MESSAGE("this processor has no " << v << ": not compared");
+            continue;
+        }
+        CHECK_MESSAGE(boxRun(17, 3e-3, [&](Sim&) { setPairLaw(v); }).first == base, v);
+        CHECK(std::string(pairLawName()) == v); // the run did use the variant
+    }
+    setPairLaw("auto");
+    CHECK_THROWS_WITH_AS(setPairLaw("neon"), "unknown SIMD variant 'neon' (auto, avx512, avx2, sse2)", Error);
 }

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file PairBatch.h
+/// A batch of touching grain pairs, gathered into arrays (one per quantity) so that the contact law runs as a
+/// branch-free loop the compiler vectorises. The law is compiled once per instruction set (core/simd/: SSE2, the
+/// x86-64 baseline; AVX2; AVX-512) and chosen at run time from what the processor supports; every variant performs
+/// the same IEEE operations in the same order on each lane (no FMA contraction), so all give the same bits.
+/// This header holds data only: the per-ISA files must not share inline code with the rest of the program (the
+/// linker could keep an AVX-512 copy of it for everyone).
+#include <cstdint>
+
+namespace dpm {
+
+struct PairBatch {
+    static constexpr int B = 64;
+    // inputs, per pair (i, j): separation x_i - x_j and its square length, radii, inverse masses summed,
+    // velocities, spins, the spring, the pair's contact parameters
+    alignas(64) double dx[B], dy[B], dz[B], d2[B], ri[B], rj[B], invM[B];
+    alignas(64) double vix[B], viy[B], viz[B], wix[B], wiy[B], wiz[B];
+    alignas(64) double vjx[B], vjy[B], vjz[B], wjx[B], wjy[B], wjz[B];
+    alignas(64) double sx[B], sy[B], sz[B]; ///< the spring, advanced in place
+    alignas(64) double k[B], g0[B], g1[B], kt[B], gt0[B], gt1[B], mu[B];
+    // outputs: normal and tangential force on i, dissipated energies, overlap / smaller radius
+    alignas(64) double fn[B], ftx[B], fty[B], ftz[B], eN[B], eT[B], eS[B], ovr[B];
+    // the total force on i and the torques on i and on j, then the same in fixed point (minus the force on j)
+    alignas(64) double Fdx[B], Fdy[B], Fdz[B], tidx[B], tidy[B], tidz[B], tjdx[B], tjdy[B], tjdz[B];
+    alignas(64) std::int64_t Fx[B], Fy[B], Fz[B], tix[B], tiy[B], tiz[B], tjx[B], tjy[B], tjz[B];
+};
+
+/// The constants of a force pass.
+struct PairLawConstants {
+    double dt;    ///< time step [s]
+    double invqF; ///< 1 / force quantum [1/N]
+    double invqT; ///< 1 / torque quantum [1/(N m)]
+};
+
+/// The contact law on pairs [0, n) of a batch; one function per instruction set.
+using PairLawFunction = void (*)(PairBatch&, int n, const PairLawConstants&);
+void pairLawSse2(PairBatch&, int n, const PairLawConstants&);
+void pairLawAvx2(PairBatch&, int n, const PairLawConstants&);
+void pairLawAvx512(PairBatch&, int n, const PairLawConstants&);
+
+/// The variant in use: the widest the processor supports, or the one named by the environment variable DPM_SIMD
+/// (sse2, avx2, avx512; an unsupported name is an error) or by setPairLaw.
+PairLawFunction pairLaw();
+/// Selects a variant by name ("sse2", "avx2", "avx512", or "auto"); fails if the processor lacks it.
+void setPairLaw(const char* name);
+/// The name of the variant in use.
+const char* pairLawName();
+/// Whether the processor runs a variant.
+bool pairLawSupported(const char* name);
+
+} // namespace dpm

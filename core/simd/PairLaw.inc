@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: MIT
+// The contact law on a batch of pairs (PairBatch.h): included once per instruction set by core/simd/PairLaw*.cc,
+// with DPM_PAIR_LAW naming the function. It performs, lane by lane, exactly the operations of
+// linearSpringDashpot (ContactLaw.h) as the grain loop calls it, so every variant gives the same bits. Builtins only
+// (no shared inline code, see PairBatch.h).
+
+namespace dpm {
+
+namespace {
+/// Rounds to the nearest integer, halves away from zero: (-x) -> -(x) exactly.
+inline std::int64_t fixedOf(double y) { return static_cast<std::int64_t>(y + __builtin_copysign(0.5, y)); }
+} // namespace
+
+void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
+    const double dt = K.dt;
+    for (int c = 0; c < n; ++c) {
+        const double rs = b.ri[c] + b.rj[c];
+        const double ds = __builtin_sqrt(b.d2[c]);
+        const double invd = 1.0 / ds;
+        const double nx = b.dx[c] * invd, ny = b.dy[c] * invd, nz = b.dz[c] * invd;
+        const double overlap = rs - ds;
+        b.ovr[c] = overlap / (b.rj[c] < b.ri[c] ? b.rj[c] : b.ri[c]);
+        const double ai = -(b.ri[c] - 0.5 * overlap), aj = b.rj[c] - 0.5 * overlap;
+        const double aix = nx * ai, aiy = ny * ai, aiz = nz * ai;
+        const double ajx = nx * aj, ajy = ny * aj, ajz = nz * aj;
+        // u = v + w x arm, for both
+        const double uix = b.vix[c] + (b.wiy[c] * aiz - b.wiz[c] * aiy),
+                     uiy = b.viy[c] + (b.wiz[c] * aix - b.wix[c] * aiz),
+                     uiz = b.viz[c] + (b.wix[c] * aiy - b.wiy[c] * aix);
+        const double ujx = b.vjx[c] + (b.wjy[c] * ajz - b.wjz[c] * ajy),
+                     ujy = b.vjy[c] + (b.wjz[c] * ajx - b.wjx[c] * ajz),
+                     ujz = b.vjz[c] + (b.wjx[c] * ajy - b.wjy[c] * ajx);
+        const double vrx = uix - ujx, vry = uiy - ujy, vrz = uiz - ujz;
+        const double vcx = b.vix[c] - b.vjx[c], vcy = b.viy[c] - b.vjy[c], vcz = b.viz[c] - b.vjz[c];
+        // the reduced mass enters only the REDUCED_MASS damping (gamma_m = 0 else)
+        const bool perMass = (b.g1[c] != 0) | (b.gt1[c] != 0);
+        const double meffAll = 1.0 / b.invM[c];
+        const double meff = perMass ? meffAll : 0.0;
+        // normal part
+        const double vn = vrx * nx + vry * ny + vrz * nz;
+        const double gn = b.g0[c] + b.g1[c] * meff;
+        const double fn = b.k[c] * overlap - gn * vn;
+        b.eN[c] = gn * vn * vn * dt;
+        // tangential spring
+        const double vtx = vrx - nx * vn, vty = vry - ny * vn, vtz = vrz - nz * vn;
+        double sx = b.sx[c], sy = b.sy[c], sz = b.sz[c];
+        const double oldSq = sx * sx + sy * sy + sz * sz;
+        const double rot = (sx * vcx + sy * vcy + sz * vcz) * invd;
+        sx += (vtx - nx * rot) * dt;
+        sy += (vty - ny * rot) * dt;
+        sz += (vtz - nz * rot) * dt;
+        const double gt = b.gt0[c] + b.gt1[c] * meff;
+        const double mkt = -b.kt[c];
+        double fx = sx * mkt - vtx * gt, fy = sy * mkt - vty * gt, fz = sz * mkt - vtz * gt;
+        // Coulomb cap and spring reset
+        const double ftSq = fx * fx + fy * fy + fz * fz;
+        const double cap = b.mu[c] * __builtin_fabs(fn);
+        const bool sliding = ftSq > cap * cap;
+        const double scale = cap / __builtin_sqrt(ftSq);
+        fx = sliding ? fx * scale : fx;
+        fy = sliding ? fy * scale : fy;
+        fz = sliding ? fz * scale : fz;
+        const bool reset = sliding & (b.kt[c] > 0);
+        const double rx = -(fx + vtx * gt) / b.kt[c], ry = -(fy + vty * gt) / b.kt[c], rz = -(fz + vtz * gt) / b.kt[c];
+        sx = reset ? rx : sx;
+        sy = reset ? ry : sy;
+        sz = reset ? rz : sz;
+        const double e =
+            -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * b.kt[c] * ((sx * sx + sy * sy + sz * sz) - oldSq);
+        b.eT[c] = sliding ? 0.0 : e;
+        b.eS[c] = sliding ? e : 0.0;
+        b.sx[c] = sx, b.sy[c] = sy, b.sz[c] = sz;
+        b.fn[c] = fn, b.ftx[c] = fx, b.fty[c] = fy, b.ftz[c] = fz;
+        b.Fdx[c] = nx * fn + fx, b.Fdy[c] = ny * fn + fy, b.Fdz[c] = nz * fn + fz;
+        // torques: arm_i x f_t and arm_j x (-f_t)
+        b.tidx[c] = aiy * fz - aiz * fy, b.tidy[c] = aiz * fx - aix * fz, b.tidz[c] = aix * fy - aiy * fx;
+        b.tjdx[c] = ajy * -fz - ajz * -fy, b.tjdy[c] = ajz * -fx - ajx * -fz, b.tjdz[c] = ajx * -fy - ajy * -fx;
+    }
+    // fixed point, in a loop of its own: without a packed double-to-int64 conversion (SSE2, AVX2) it stays scalar
+    // and must not keep the law above from vectorising
+    const double qF = K.invqF, qT = K.invqT;
+    for (int c = 0; c < n; ++c) {
+        b.Fx[c] = fixedOf(b.Fdx[c] * qF), b.Fy[c] = fixedOf(b.Fdy[c] * qF), b.Fz[c] = fixedOf(b.Fdz[c] * qF);
+        b.tix[c] = fixedOf(b.tidx[c] * qT), b.tiy[c] = fixedOf(b.tidy[c] * qT), b.tiz[c] = fixedOf(b.tidz[c] * qT);
+        b.tjx[c] = fixedOf(b.tjdx[c] * qT), b.tjy[c] = fixedOf(b.tjdy[c] * qT), b.tjz[c] = fixedOf(b.tjdz[c] * qT);
+    }
+}
+
+} // namespace dpm

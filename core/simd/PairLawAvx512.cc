@@ -1,0 +1,5 @@
+// SPDX-License-Identifier: MIT
+// The batch contact law for AVX-512 (compile flags in CMakeLists.txt; see PairBatch.h).
+#include "../PairBatch.h"
+#define DPM_PAIR_LAW pairLawAvx512
+#include "PairLaw.inc"
