@@ -167,30 +167,55 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
 
 void NeighbourList::buildGrainPairs(ParticleHandler& p) {
     rowStart.assign(nSmall + 1, 0);
-    partner.clear();
+    if (partner.size() < 8 * static_cast<std::size_t>(nSmall) + 64) partner.resize(8 * static_cast<std::size_t>(nSmall) + 64);
     const auto& x = p.x;
     const auto& r = p.r;
     const auto& fixed = p.fixed;
+    // slot ranges of the own cell and of the forward cells, recomputed only when the cell changes (slots are sorted
+    // by cell)
+    std::uint32_t rangeBegin[14], rangeEnd[14];
+    int ranges = 0;
+    std::uint32_t lastCell = ~0u;
+    std::size_t m = 0;
     for (std::uint32_t i = 0; i < nSmall; ++i) {
-        rowStart[i] = static_cast<std::uint32_t>(partner.size());
+        rowStart[i] = static_cast<std::uint32_t>(m);
         const std::uint32_t c = cellOf_[i];
-        const int cx = static_cast<int>(c % n_[0]);
-        const int cy = static_cast<int>((c / n_[0]) % n_[1]);
-        const int cz = static_cast<int>(c / (static_cast<std::size_t>(n_[0]) * n_[1]));
-        auto test = [&](std::uint32_t j) {
-            const double reach = r[i] + r[j] + skin_;
-            if ((x[i] - x[j]).getLengthSquared() < reach * reach && !(fixed[i] && fixed[j])) partner.push_back(j);
-        };
-        for (std::uint32_t j = i + 1; j < cellStart_[rankOf_[c] + 1]; ++j) test(j); // own cell, later slots
-        for (const auto& o : forward) {
-            const int nx = cx + o.x, ny = cy + o.y, nz = cz + o.z;
-            if (nx < 0 || ny < 0 || nz < 0 || nx >= n_[0] || ny >= n_[1] || nz >= n_[2]) continue;
-            const std::size_t nc = nx + static_cast<std::size_t>(n_[0]) * (ny + static_cast<std::size_t>(n_[1]) * nz);
-            const std::uint32_t rc = rankOf_[nc];
-            for (std::uint32_t j = cellStart_[rc]; j < cellStart_[rc + 1]; ++j) test(j);
+        if (c != lastCell) {
+            lastCell = c;
+            const int cx = static_cast<int>(c % n_[0]);
+            const int cy = static_cast<int>((c / n_[0]) % n_[1]);
+            const int cz = static_cast<int>(c / (static_cast<std::size_t>(n_[0]) * n_[1]));
+            ranges = 1;
+            rangeEnd[0] = cellStart_[rankOf_[c] + 1]; // own cell: the later slots, begin set per particle
+            for (const auto& o : forward) {
+                const int nx = cx + o.x, ny = cy + o.y, nz = cz + o.z;
+                if (nx < 0 || ny < 0 || nz < 0 || nx >= n_[0] || ny >= n_[1] || nz >= n_[2]) continue;
+                const std::size_t nc = nx + static_cast<std::size_t>(n_[0]) * (ny + static_cast<std::size_t>(n_[1]) * nz);
+                const std::uint32_t rc = rankOf_[nc];
+                if (cellStart_[rc] == cellStart_[rc + 1]) continue;
+                rangeBegin[ranges] = cellStart_[rc], rangeEnd[ranges] = cellStart_[rc + 1];
+                ++ranges;
+            }
+        }
+        rangeBegin[0] = i + 1;
+        const Vec3D xi = x[i];
+        const double ri = r[i];
+        const bool fi = fixed[i];
+        for (int g = 0; g < ranges; ++g) {
+            const std::uint32_t jb = rangeBegin[g], je = rangeEnd[g];
+            if (m + (je - jb) > partner.size()) partner.resize(2 * (m + (je - jb)));
+            std::uint32_t* out = partner.data();
+            for (std::uint32_t j = jb; j < je; ++j) {
+                // without a branch: whether a candidate is kept is unpredictable
+                const double reach = ri + r[j] + skin_;
+                const bool keep = ((xi - x[j]).getLengthSquared() < reach * reach) & !(fi & (fixed[j] != 0));
+                out[m] = j;
+                m += keep;
+            }
         }
     }
-    rowStart[nSmall] = static_cast<std::uint32_t>(partner.size());
+    rowStart[nSmall] = static_cast<std::uint32_t>(m);
+    partner.resize(m);
     spring.assign(partner.size(), Vec3D{});
     if (rolling) rollSpring.assign(partner.size(), Vec3D{});
     else rollSpring.clear();
