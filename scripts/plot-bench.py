@@ -18,14 +18,14 @@ for (build, threads), pts in sorted(series.items()):
     style = {"default": "dt 1", "sse2": "dt 3"}.get(build, "dt 2")
     plots.append(f"$d{len(plots)} w lp lw 2 {style} t '{names.get(build, build)}, {threads} thread{'s' if threads != '1' else ''}'")
 script = "\n".join(data) + f"""
-set terminal pngcairo size 900,560
+set terminal pngcairo size 1000,640 noenhanced
 set output '{png}'
 set logscale x
 set xrange [8000:2000000]
 set yrange [0:*]
 set xlabel 'grains N'
 set ylabel 'particle-timesteps per second'
-set key outside right
+set key outside below maxrows 4
 set title 'Throughput against N (shared bed; 10x and 100x wider boxes of mirrored copies)'
 plot {", ".join(plots)}, {l1} w l lc rgb 'gray' lw 2 t 'LIGGGHTS, 1 process', {l2} w l lc rgb 'black' lw 2 t 'LIGGGHTS, 2 processes'
 """
