@@ -48,6 +48,7 @@ struct Kernel {
     const ContactParameters* table;
     unsigned nsp;
     double dt, invqF, invqT;
+    PairLawFunction law; ///< the batch contact law for this processor (chosen outside the threaded region)
 };
 
 /// The largest overlap of a force pass relative to the smaller radius of the pair, and who has it.
@@ -146,7 +147,7 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
     PairBatch b;
     std::uint32_t is[B], js[B], qs[B];
     const PairLawConstants K{k.dt, k.invqF, k.invqT};
-    const PairLawFunction law = pairLaw();
+    const PairLawFunction law = k.law;
     std::uint32_t i = begin, q = begin < end ? L.rowStart[begin] : 0;
     while (i < end) {
         // (1a) distances; the touching pairs kept without a branch (whether a listed pair touches is unpredictable)
@@ -333,6 +334,7 @@ double DPMBase::getSmallestCollisionTime() const {
 
 void DPMBase::checkSettings() const {
     if (!(dt_ > 0)) fail("the time step is not set (setTimeStep)");
+    pairLaw(); // an unknown or unsupported DPM_SIMD stops the run here, before any output
     if (speciesHandler.getNumberOfObjects() == 0) fail("there is no species (speciesHandler.copyAndAddObject)");
     const unsigned ns = speciesHandler.getNumberOfObjects();
     for (const BaseWall* w : wallHandler) {
@@ -552,13 +554,14 @@ void DPMBase::computeAllForces(bool record) {
     wallAcc_.assign(static_cast<std::size_t>(T) * nw, WallAccumulator{});
     if (record) records_.clear();
     auto& L = neighbours_;
+    const PairLawFunction law = pairLaw(); // may throw (DPM_SIMD): not inside the threaded region
     std::chrono::steady_clock::time_point t2, t3;
 #pragma omp parallel num_threads(T) if (T > 1)
     {
         const int t = threadIndex();
         Kernel k{P.x.data(), P.v.data(), P.w.data(), P.r.data(), P.invM.data(), P.species.data(), P.id.data(),
                  t == 0 ? P.fAcc.data() : threadF_[t].data(), t == 0 ? P.tAcc.data() : threadT_[t].data(),
-                 table_.data(), nSpecies_, dt_, invqF_, invqT_};
+                 table_.data(), nSpecies_, dt_, invqF_, invqT_, law};
         DissipationTally d; // thread-local: one shared cache line would bounce between the threads at every contact
         OverlapTally o;
         std::vector<PairRecord>* rec = record ? (t == 0 ? &records_ : &threadRecords_[t]) : nullptr;

@@ -33,6 +33,9 @@ cli_error(release_mass "--wall-mass 0 kg is out of range; allowed: \\[0.001, 100
           $<TARGET_FILE:release> --wall-mass 0 --out ${T}/release_mass)
 cli_error(release_resume_missing "cannot open restart file '.*release_resume_missing/release.restart'"
           $<TARGET_FILE:release> --resume --out ${T}/release_resume_missing)
+cli_error(impact_simd "unknown SIMD variant 'neon' \\(auto, avx512, avx2, sse2\\)"
+          ${CMAKE_COMMAND} -E env DPM_SIMD=neon $<TARGET_FILE:impact>
+          --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out ${T}/impact_simd)
 cli_error(bench_threads "number of threads 0 is out of range; allowed: \\[1, 256\\]"
           $<TARGET_FILE:bench> --threads 0 --bed ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
 
