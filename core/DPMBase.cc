@@ -147,7 +147,6 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
     PairBatch b;
     std::uint32_t is[B], js[B], qs[B];
     const PairLawConstants K{k.dt, k.invqF, k.invqT};
-    const PairLawFunction law = k.law;
     std::uint32_t i = begin, q = begin < end ? L.rowStart[begin] : 0;
     while (i < end) {
         // (1a) distances; the touching pairs kept without a branch (whether a listed pair touches is unpredictable)
@@ -193,7 +192,7 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
             b.gt0[c] = p.gammatConstant, b.gt1[c] = p.gammatPerMass, b.mu[c] = p.mu;
         }
         // (2) the contact law
-        law(b, nt, K);
+        k.law(b, nt, K);
         // (3) write back in list order
         for (int c = 0; c < nt; ++c) {
             const std::uint32_t a = is[c], j = js[c];

@@ -167,7 +167,6 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
 
 void NeighbourList::buildGrainPairs(ParticleHandler& p) {
     rowStart.assign(nSmall + 1, 0);
-    if (partner.size() < 8 * static_cast<std::size_t>(nSmall) + 64) partner.resize(8 * static_cast<std::size_t>(nSmall) + 64);
     const auto& x = p.x;
     const auto& r = p.r;
     const auto& fixed = p.fixed;
@@ -203,7 +202,7 @@ void NeighbourList::buildGrainPairs(ParticleHandler& p) {
         const bool fi = fixed[i];
         for (int g = 0; g < ranges; ++g) {
             const std::uint32_t jb = rangeBegin[g], je = rangeEnd[g];
-            if (m + (je - jb) > partner.size()) partner.resize(2 * (m + (je - jb)));
+            if (m + (je - jb) > partner.size()) partner.resize(2 * (m + (je - jb))); // room for every candidate
             std::uint32_t* out = partner.data();
             for (std::uint32_t j = jb; j < je; ++j) {
                 // without a branch: whether a candidate is kept is unpredictable

@@ -30,12 +30,11 @@ run() { # build label threads liggghts-figure bench-args... (DPM_SIMD from the e
     sed -i "\$s/\$/,$label/" "$csv.tmp"
   done
 }
-# default: the contact law for the widest instruction set this processor has; sse2: the same build held to the
-# x86-64 baseline (DPM_SIMD=sse2), what a processor without AVX gets; native: -march=native
-for b in build build-sse2 build-native; do
-  label=default; [ "$b" = build-native ] && label=native
-  export DPM_SIMD=auto
-  if [ "$b" = build-sse2 ]; then b=build label=sse2 DPM_SIMD=sse2; fi
+# label:build:law -- default: the contact law for the widest instruction set this processor has; sse2: the same
+# build held to the x86-64 baseline, what a processor without AVX gets; native: -march=native
+for cfg in default:build:auto sse2:build:sse2 native:build-native:auto; do
+  IFS=: read -r label b DPM_SIMD <<< "$cfg"
+  export DPM_SIMD
   for t in 1 2; do
     lig=$L1; [ "$t" = 2 ] && lig=$L2
     run "$b" "$label" "$t" "$lig" --steps 5000
