@@ -530,6 +530,7 @@ void DPMBase::computeAllForces(bool record) {
     if (nSpecies_ != speciesHandler.getNumberOfObjects()) prepareContactTable();
     auto t0 = clock::now();
     neighbours_.setTimeStep(dt_);
+    neighbours_.setThreads(std::max(1, threads_));
     if (neighbours_.update(P, wallPtrs_, maxDispSq_)) maxDispSq_ = 0;
     auto t1 = clock::now();
 
@@ -568,10 +569,15 @@ void DPMBase::computeAllForces(bool record) {
         // particle pairs: grains from the half list, then the large-particle pairs
         auto pairs = [&](auto recordTag) {
             constexpr bool R = decltype(recordTag)::value;
-            // each thread takes one contiguous block of grain rows
+            // each thread takes one contiguous block of grain rows holding about 1/T of the listed pairs
             const std::uint32_t rows = L.nSmall;
-            grainRows<R>(k, L, static_cast<std::uint32_t>(std::uint64_t(rows) * t / T),
-                         static_cast<std::uint32_t>(std::uint64_t(rows) * (t + 1) / T), L.spring.data(), d, o, rec);
+            auto split = [&](int u) {
+                if (u == T) return rows;
+                const std::uint64_t target = std::uint64_t(L.rowStart[rows]) * u / T;
+                return static_cast<std::uint32_t>(
+                    std::lower_bound(L.rowStart.begin(), L.rowStart.begin() + rows, target) - L.rowStart.begin());
+            };
+            grainRows<R>(k, L, split(t), split(t + 1), L.spring.data(), d, o, rec);
 #pragma omp for schedule(static) nowait
             for (std::size_t q = 0; q < L.bigPairs.size(); ++q) {
                 auto& b = L.bigPairs[q];

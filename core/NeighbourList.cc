@@ -7,6 +7,12 @@
 #include <cmath>
 #include <limits>
 
+#ifdef _OPENMP
+#include <omp.h>
+#else
+inline int omp_get_thread_num() { return 0; }
+#endif
+
 namespace dpm {
 
 namespace {
@@ -165,56 +171,99 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     p.needsRebuild = false;
 }
 
+namespace {
+/// Appends to `out` (from index 0 on) the half-list partners of the grain rows [begin, end) and sets rowStart[i] to
+/// each row's start in `out`; returns the number of partners. Without a branch per candidate: whether a candidate is
+/// kept is unpredictable.
+struct RowBuilder {
+    const std::vector<Vec3D>& x;
+    const std::vector<double>& r;
+    const std::vector<std::uint8_t>& fixed;
+    const std::vector<std::uint32_t>& cellOf;
+    const std::vector<std::uint32_t>& cellStart;
+    const std::vector<std::uint32_t>& rankOf;
+    const int* n;
+    double skin;
+
+    std::size_t operator()(std::uint32_t begin, std::uint32_t end, std::vector<std::uint32_t>& out,
+                           std::uint32_t* rowStart) const {
+        // slot ranges of the own cell and of the forward cells, recomputed only when the cell changes (slots are
+        // sorted by cell)
+        std::uint32_t rangeBegin[14], rangeEnd[14];
+        int ranges = 0;
+        std::uint32_t lastCell = ~0u;
+        std::size_t m = 0;
+        for (std::uint32_t i = begin; i < end; ++i) {
+            rowStart[i] = static_cast<std::uint32_t>(m);
+            const std::uint32_t c = cellOf[i];
+            if (c != lastCell) {
+                lastCell = c;
+                const int cx = static_cast<int>(c % n[0]);
+                const int cy = static_cast<int>((c / n[0]) % n[1]);
+                const int cz = static_cast<int>(c / (static_cast<std::size_t>(n[0]) * n[1]));
+                ranges = 1;
+                rangeEnd[0] = cellStart[rankOf[c] + 1]; // own cell: the later slots, begin set per particle
+                for (const auto& o : forward) {
+                    const int nx = cx + o.x, ny = cy + o.y, nz = cz + o.z;
+                    if (nx < 0 || ny < 0 || nz < 0 || nx >= n[0] || ny >= n[1] || nz >= n[2]) continue;
+                    const std::size_t nc = nx + static_cast<std::size_t>(n[0]) * (ny + static_cast<std::size_t>(n[1]) * nz);
+                    const std::uint32_t rc = rankOf[nc];
+                    if (cellStart[rc] == cellStart[rc + 1]) continue;
+                    rangeBegin[ranges] = cellStart[rc], rangeEnd[ranges] = cellStart[rc + 1];
+                    ++ranges;
+                }
+            }
+            rangeBegin[0] = i + 1;
+            const Vec3D xi = x[i];
+            const double ri = r[i];
+            const bool fi = fixed[i];
+            for (int g = 0; g < ranges; ++g) {
+                const std::uint32_t jb = rangeBegin[g], je = rangeEnd[g];
+                if (m + (je - jb) > out.size()) out.resize(2 * (m + (je - jb))); // room for every candidate
+                std::uint32_t* o = out.data();
+                for (std::uint32_t j = jb; j < je; ++j) {
+                    const double reach = ri + r[j] + skin;
+                    const bool keep = ((xi - x[j]).getLengthSquared() < reach * reach) & !(fi & (fixed[j] != 0));
+                    o[m] = j;
+                    m += keep;
+                }
+            }
+        }
+        return m;
+    }
+};
+} // namespace
+
 void NeighbourList::buildGrainPairs(ParticleHandler& p) {
     rowStart.assign(nSmall + 1, 0);
-    const auto& x = p.x;
-    const auto& r = p.r;
-    const auto& fixed = p.fixed;
-    // slot ranges of the own cell and of the forward cells, recomputed only when the cell changes (slots are sorted
-    // by cell)
-    std::uint32_t rangeBegin[14], rangeEnd[14];
-    int ranges = 0;
-    std::uint32_t lastCell = ~0u;
-    std::size_t m = 0;
-    for (std::uint32_t i = 0; i < nSmall; ++i) {
-        rowStart[i] = static_cast<std::uint32_t>(m);
-        const std::uint32_t c = cellOf_[i];
-        if (c != lastCell) {
-            lastCell = c;
-            const int cx = static_cast<int>(c % n_[0]);
-            const int cy = static_cast<int>((c / n_[0]) % n_[1]);
-            const int cz = static_cast<int>(c / (static_cast<std::size_t>(n_[0]) * n_[1]));
-            ranges = 1;
-            rangeEnd[0] = cellStart_[rankOf_[c] + 1]; // own cell: the later slots, begin set per particle
-            for (const auto& o : forward) {
-                const int nx = cx + o.x, ny = cy + o.y, nz = cz + o.z;
-                if (nx < 0 || ny < 0 || nz < 0 || nx >= n_[0] || ny >= n_[1] || nz >= n_[2]) continue;
-                const std::size_t nc = nx + static_cast<std::size_t>(n_[0]) * (ny + static_cast<std::size_t>(n_[1]) * nz);
-                const std::uint32_t rc = rankOf_[nc];
-                if (cellStart_[rc] == cellStart_[rc + 1]) continue;
-                rangeBegin[ranges] = cellStart_[rc], rangeEnd[ranges] = cellStart_[rc + 1];
-                ++ranges;
+    const RowBuilder rows{p.x, p.r, p.fixed, cellOf_, cellStart_, rankOf_, n_, skin_};
+    // Threads take contiguous blocks of rows (at least 64 each); thread 0 writes into `partner`, the others into
+    // their own buffers, appended in block order: the same list, in the same order, as one thread builds.
+    const int T = std::max(1, std::min<int>(threads_, static_cast<int>(nSmall / 64) + 1));
+    if (T == 1) {
+        partner.resize(rowStart[nSmall] = static_cast<std::uint32_t>(rows(0, nSmall, partner, rowStart.data())));
+    } else {
+        blockBuffers_.resize(T);
+        std::vector<std::size_t> size(T + 1, 0);
+#pragma omp parallel num_threads(T)
+        {
+            const int t = omp_get_thread_num();
+            const auto b = static_cast<std::uint32_t>(std::uint64_t(nSmall) * t / T);
+            const auto e = static_cast<std::uint32_t>(std::uint64_t(nSmall) * (t + 1) / T);
+            size[t + 1] = rows(b, e, t == 0 ? partner : blockBuffers_[t], rowStart.data());
+#pragma omp barrier
+#pragma omp single
+            {
+                for (int u = 0; u < T; ++u) size[u + 1] += size[u];
+                partner.resize(size[T]);
+            }
+            if (t > 0) {
+                std::copy_n(blockBuffers_[t].begin(), size[t + 1] - size[t], partner.begin() + size[t]);
+                for (std::uint32_t i = b; i < e; ++i) rowStart[i] += static_cast<std::uint32_t>(size[t]);
             }
         }
-        rangeBegin[0] = i + 1;
-        const Vec3D xi = x[i];
-        const double ri = r[i];
-        const bool fi = fixed[i];
-        for (int g = 0; g < ranges; ++g) {
-            const std::uint32_t jb = rangeBegin[g], je = rangeEnd[g];
-            if (m + (je - jb) > partner.size()) partner.resize(2 * (m + (je - jb))); // room for every candidate
-            std::uint32_t* out = partner.data();
-            for (std::uint32_t j = jb; j < je; ++j) {
-                // without a branch: whether a candidate is kept is unpredictable
-                const double reach = ri + r[j] + skin_;
-                const bool keep = ((xi - x[j]).getLengthSquared() < reach * reach) & !(fi & (fixed[j] != 0));
-                out[m] = j;
-                m += keep;
-            }
-        }
+        rowStart[nSmall] = static_cast<std::uint32_t>(size[T]);
     }
-    rowStart[nSmall] = static_cast<std::uint32_t>(m);
-    partner.resize(m);
     spring.assign(partner.size(), Vec3D{});
     if (rolling) rollSpring.assign(partner.size(), Vec3D{});
     else rollSpring.clear();
@@ -308,8 +357,8 @@ void NeighbourList::restoreWallHistory(const ParticleHandler& p, const std::vect
         if (s.idB >= walls.size()) continue;
         auto& l = walls[s.idB]->list;
         const std::uint32_t slot = p.slotOfId[s.idA];
-        auto it = std::find(l.slot.begin(), l.slot.end(), slot);
-        if (it != l.slot.end()) {
+        auto it = std::lower_bound(l.slot.begin(), l.slot.end(), slot); // slots are listed in ascending order
+        if (it != l.slot.end() && *it == slot) {
             const auto k = it - l.slot.begin();
             l.spring[k] = s.spring;
             if (!l.rollSpring.empty()) l.rollSpring[k] = s.rolling;

@@ -27,6 +27,8 @@ public:
     void setSkin(double s) { skin_ = s; }
     /// The time step, which sets the speed above which a grain counts as fast.
     void setTimeStep(double dt) { dt_ = dt; }
+    /// Threads of the rebuild (the grain-pair build); the list is the same for any number.
+    void setThreads(int t) { threads_ = t; }
     double getSkin() const { return skin_; }
     /// Full rebuild: re-orders the particles, rebuilds grain pairs, large-particle pairs and wall lists.
     void build(ParticleHandler& p, const std::vector<BaseWall*>& walls);
@@ -91,6 +93,8 @@ private:
     double smallDispAtBigBuild_ = 0;
     std::vector<Saved> savedPairs_, savedBig_, savedWall_, pending_, pendingWall_;
     std::uint64_t builds_ = 0, bigBuilds_ = 0;
+    int threads_ = 1;
+    std::vector<std::vector<std::uint32_t>> blockBuffers_; ///< partners of the row blocks of threads 1..T-1
 };
 
 } // namespace dpm

@@ -170,10 +170,33 @@ TEST_CASE("trajectories are bit-identical whatever the Verlet skin (list history
 }
 
 TEST_CASE("trajectories are bit-identical whatever the number of threads") {
-    // Thread t > 0 sums into its own fixed-point buffers; integer sums are exact, so 1, 2 and 3 threads agree.
-    const auto one = boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(1); }).first;
-    CHECK(boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(2); }).first == one);
-    CHECK(boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(3); }).first == one);
+    // Thread t > 0 sums into its own fixed-point buffers; integer sums are exact, so 1, 2 and 3 threads agree. The
+    // tiny skin rebuilds the list every few steps, so the threaded pair build (blocks of rows) is exercised too.
+    const auto [one, builds] = boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(1), s.setVerletSkin(2e-5); });
+    CHECK(builds > 20);
+    CHECK(boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(2), s.setVerletSkin(2e-5); }).first == one);
+    CHECK(boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(3), s.setVerletSkin(2e-5); }).first == one);
+}
+
+TEST_CASE("the threaded neighbour build lists the same pairs in the same order") {
+    Sim s;
+    s.setup = [&](Sim& q) { fillBox(q, makeSpecies(1e-4, 0.8, sphereMass(2e-3), 0.4), 300, 1e-3, 3e-3, 0.04, 0.5, 0.01, 5); };
+    s.setGravity(Vec3D(0, 0, -9.8));
+    s.setTimeStep(2e-6);
+    s.setTimeMax(2e-3);
+    s.solve();
+    std::vector<BaseWall*> walls(s.wallHandler.begin(), s.wallHandler.end());
+    NeighbourList one = s.getNeighbourList();
+    one.setThreads(1);
+    one.setSkin(4e-3); // a wide skin: many candidates per row, so every block of rows has pairs
+    one.build(s.particleHandler, walls); // particles now in this build's order
+    one.build(s.particleHandler, walls);
+    NeighbourList three = one;
+    three.setThreads(3);
+    three.build(s.particleHandler, walls);
+    REQUIRE(one.partner.size() > 1000); // 300 grains, about four partners each: a real list
+    CHECK(three.rowStart == one.rowStart);
+    CHECK(three.partner == one.partner);
 }
 
 TEST_CASE("trajectories are bit-identical whatever the SIMD variant of the contact law") {
