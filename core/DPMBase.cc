@@ -66,7 +66,7 @@ struct OverlapTally {
 /// so the result does not depend on which of the two the list stores first.
 template <bool Record>
 inline void pairForce(const Kernel& k, std::uint32_t i, std::uint32_t j, const Vec3D& dx, double dist, double invd,
-                      Vec3D& xi, FixedVec& fi, FixedVec& ti, DissipationTally& d, OverlapTally& o,
+                      Vec3D& xi, FixedVec& fi, FixedVec& ti, FixedTally& d, OverlapTally& o,
                       std::vector<PairRecord>* rec) {
     // geometry
     const double rs = k.r[i] + k.r[j];
@@ -90,9 +90,9 @@ inline void pairForce(const Kernel& k, std::uint32_t i, std::uint32_t j, const V
     subFixed(k.fAcc[j], F, k.invqF);
     addFixed(ti, Vec3D::cross(armI, c.ft), k.invqT);
     addFixed(k.tAcc[j], Vec3D::cross(armJ, -c.ft), k.invqT);
-    d.normal += c.dissipatedNormal;
-    d.tangential += c.dissipatedTangential;
-    d.sliding += c.dissipatedSliding;
+    d.normal += toFixed(c.dissipatedNormal * k.invqT);
+    d.tangential += toFixed(c.dissipatedTangential * k.invqT);
+    d.sliding += toFixed(c.dissipatedSliding * k.invqT);
     o.see(overlap / std::min(k.r[i], k.r[j]), k.id[i], k.id[j], -1);
     if constexpr (Record) rec->push_back({k.id[i], k.id[j], c.fn, c.ft, xi});
 }
@@ -102,7 +102,7 @@ inline void pairForce(const Kernel& k, std::uint32_t i, std::uint32_t j, const V
 /// is capped at mu_r |f_n| (spring reset when it slips); the torque R n x f_r acts on P, minus it on I, so the work
 /// done is f_r . v_r (dissipative). R is the effective radius r_P r_I / (r_P + r_I), r_P for a wall.
 inline Vec3D rollingTorque(const ContactParameters& p, double R, const Vec3D& n, const Vec3D& wrel, double fn,
-                           double meff, double dt, Vec3D& xi, DissipationTally& d) {
+                           double meff, double dt, Vec3D& xi, FixedTally& d, double invqE) {
     const Vec3D vr = R * Vec3D::cross(wrel, n);
     const double oldSq = xi.getLengthSquared();
     xi -= Vec3D::dot(xi, n) * n;
@@ -117,14 +117,14 @@ inline Vec3D rollingTorque(const ContactParameters& p, double R, const Vec3D& n,
         if (p.kr > 0) xi = -(f + g * vr) / p.kr;
     }
     const double e = -Vec3D::dot(f, vr) * dt - 0.5 * p.kr * (xi.getLengthSquared() - oldSq);
-    (slips ? d.sliding : d.tangential) += e;
+    (slips ? d.sliding : d.tangential) += toFixed(e * invqE);
     return R * Vec3D::cross(n, f);
 }
 
 /// One particle pair (i, j) from the list: the force if they touch, else the end of its tangential history.
 template <bool Record>
 inline void pairContact(const Kernel& k, std::uint32_t i, std::uint32_t j, Vec3D& xi, FixedVec& fi, FixedVec& ti,
-                        DissipationTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
+                        FixedTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
     const Vec3D dx = k.x[i] - k.x[j];
     const double rs = k.r[i] + k.r[j];
     const double d2 = dx.getLengthSquared();
@@ -142,7 +142,7 @@ inline void pairContact(const Kernel& k, std::uint32_t i, std::uint32_t j, Vec3D
 /// Pass 2 performs exactly the operations of pairForce and linearSpringDashpot, lane by lane: the same bits.
 template <bool Record>
 void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std::uint32_t end, Vec3D* springs,
-               DissipationTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
+               FixedTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
     constexpr int B = PairBatch::B;
     PairBatch b;
     std::uint32_t is[B], js[B], qs[B];
@@ -205,9 +205,9 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
             fj[0] -= b.Fx[c], fj[1] -= b.Fy[c], fj[2] -= b.Fz[c];
             ta[0] += b.tix[c], ta[1] += b.tiy[c], ta[2] += b.tiz[c];
             tj[0] += b.tjx[c], tj[1] += b.tjy[c], tj[2] += b.tjz[c];
-            d.normal += b.eN[c];
-            d.tangential += b.eT[c];
-            d.sliding += b.eS[c];
+            d.normal += b.EN[c];
+            d.tangential += b.ET[c];
+            d.sliding += b.ES[c];
             if (b.ovr[c] > o.ratio) o.see(b.ovr[c], k.id[a], k.id[j], -1);
             if constexpr (Record)
                 rec->push_back({k.id[a], k.id[j], b.fn[c], Vec3D(b.ftx[c], b.fty[c], b.ftz[c]), springs[qs[c]]});
@@ -549,7 +549,7 @@ void DPMBase::computeAllForces(bool record) {
         }
         threadRecords_.assign(T, {});
     }
-    threadDiss_.assign(T, DissipationTally{});
+    threadDiss_.assign(T, FixedTally{});
     threadOverlap_.assign(T, OverlapRecord{});
     wallAcc_.assign(static_cast<std::size_t>(T) * nw, WallAccumulator{});
     if (record) records_.clear();
@@ -562,7 +562,7 @@ void DPMBase::computeAllForces(bool record) {
         Kernel k{P.x.data(), P.v.data(), P.w.data(), P.r.data(), P.invM.data(), P.species.data(), P.id.data(),
                  t == 0 ? P.fAcc.data() : threadF_[t].data(), t == 0 ? P.tAcc.data() : threadT_[t].data(),
                  table_.data(), nSpecies_, dt_, invqF_, invqT_, law};
-        DissipationTally d; // thread-local: one shared cache line would bounce between the threads at every contact
+        FixedTally d; // thread-local: one shared cache line would bounce between the threads at every contact
         OverlapTally o;
         std::vector<PairRecord>* rec = record ? (t == 0 ? &records_ : &threadRecords_[t]) : nullptr;
         if (rec && t > 0) rec->clear();
@@ -626,9 +626,9 @@ void DPMBase::computeAllForces(bool record) {
                 l.fn[q] = c.fn;
                 l.ft[q] = c.ft;
                 o.see(overlap / P.r[j], P.id[j], static_cast<std::uint32_t>(wi), static_cast<int>(wi));
-                d.normal += c.dissipatedNormal;
-                d.tangential += c.dissipatedTangential;
-                d.sliding += c.dissipatedSliding;
+                d.normal += toFixed(c.dissipatedNormal * invqT_);
+                d.tangential += toFixed(c.dissipatedTangential * invqT_);
+                d.sliding += toFixed(c.dissipatedSliding * invqT_);
             }
             wallAcc_[static_cast<std::size_t>(t) * nw + wi] = a;
         }
@@ -676,7 +676,7 @@ void DPMBase::computeAllForces(bool record) {
         fail("blow-up at step {} (t = {:.6g} s): {} overlap by {:.0f} % of the radius (limit {:.0f} %); the time step {:.3g} s "
              "is too large for these contacts or the impact too violent for this stiffness",
              step_, time_, describe(worst), 100 * worst.ratio, 100 * overlapLimit_, dt_);
-    DissipationTally d;
+    FixedTally d;
     for (const auto& x : threadDiss_) {
         d.normal += x.normal;
         d.tangential += x.tangential;
@@ -684,9 +684,9 @@ void DPMBase::computeAllForces(bool record) {
     }
     if (record)
         for (int t = 1; t < T; ++t) records_.insert(records_.end(), threadRecords_[t].begin(), threadRecords_[t].end());
-    dissipation_.normal += d.normal;
-    dissipation_.tangential += d.tangential;
-    dissipation_.sliding += d.sliding;
+    dissipation_.normal += static_cast<double>(d.normal) * qT_;
+    dissipation_.tangential += static_cast<double>(d.tangential) * qT_;
+    dissipation_.sliding += static_cast<double>(d.sliding) * qT_;
     if (record) recordsStep_ = stateStep_;
     computeAdditionalForces();
     auto t4 = clock::now();
@@ -793,7 +793,7 @@ Vec3D DPMBase::pairRollingSpring(const PairRecord& r) const {
     return r.rolling;
 }
 
-void DPMBase::addRollingResistance(FixedVec* tAcc, DissipationTally& d) {
+void DPMBase::addRollingResistance(FixedVec* tAcc, FixedTally& d) {
     const auto& P = particleHandler;
     auto& L = neighbours_;
     for (std::uint32_t i = 0; i < L.nSmall; ++i)
@@ -812,7 +812,7 @@ void DPMBase::addRollingResistance(FixedVec* tAcc, DissipationTally& d) {
             const Vec3D n = dx / dist;
             const double meff = reducedMass(P.invM[i], P.invM[j]);
             const double fn = p.k * (rs - dist) - (p.gammaConstant + p.gammaPerMass * meff) * Vec3D::dot(P.v[i] - P.v[j], n);
-            const Vec3D T = rollingTorque(p, P.r[i] * P.r[j] / rs, n, P.w[i] - P.w[j], fn, meff, dt_, L.rollSpring[q], d);
+            const Vec3D T = rollingTorque(p, P.r[i] * P.r[j] / rs, n, P.w[i] - P.w[j], fn, meff, dt_, L.rollSpring[q], d, invqT_);
             addFixed(tAcc[i], T, invqT_);
             subFixed(tAcc[j], T, invqT_);
         }
@@ -832,7 +832,7 @@ void DPMBase::addRollingResistance(FixedVec* tAcc, DissipationTally& d) {
             if (!(p.mur > 0)) continue;
             const double meff = 1.0 / P.invM[j];
             const double fn = p.k * overlap - (p.gammaConstant + p.gammaPerMass * meff) * Vec3D::dot(P.v[j] - pl.velocity, n);
-            addFixed(tAcc[j], rollingTorque(p, P.r[j], n, P.w[j], fn, meff, dt_, l.rollSpring[q], d), invqT_);
+            addFixed(tAcc[j], rollingTorque(p, P.r[j], n, P.w[j], fn, meff, dt_, l.rollSpring[q], d, invqT_), invqT_);
         }
     }
 }

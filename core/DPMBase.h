@@ -63,6 +63,12 @@ struct DissipationTally {
     double total() const { return normal + tangential + sliding; }
 };
 
+/// One force pass's dissipated energies in fixed point (quanta of the torque quantum, N m = J): exact integer sums, so
+/// the energy bookkeeping, like the forces, does not depend on the number of threads or the order of the pairs.
+struct FixedTally {
+    std::int64_t normal = 0, tangential = 0, sliding = 0;
+};
+
 /// The largest overlap of a force pass relative to the smaller radius of the pair (a wall contact: the particle's),
 /// with its partners (idI = wall index when wall >= 0).
 struct OverlapRecord {
@@ -227,7 +233,7 @@ private:
     void prepareContactTable();
     /// Rolling resistance of every grain pair and wall contact (only when a pair type has rolling friction):
     /// torques into the thread-0 accumulators, energies into `d`.
-    void addRollingResistance(FixedVec* tAcc, DissipationTally& d);
+    void addRollingResistance(FixedVec* tAcc, FixedTally& d);
     bool rollingEnabled_ = false;
     /// The rolling spring of a recorded pair, from the neighbour list (the record's own copy if the list does not
     /// hold the pair, e.g. just after reading a restart file).
@@ -304,7 +310,7 @@ private:
     std::vector<OverlapRecord> threadOverlap_;
     std::vector<std::vector<FixedVec>> threadF_, threadT_;
     std::vector<std::vector<PairRecord>> threadRecords_;
-    std::vector<DissipationTally> threadDiss_;
+    std::vector<FixedTally> threadDiss_;
     std::vector<WallAccumulator> wallAcc_;
 };
 

@@ -25,6 +25,7 @@ struct PairBatch {
     // the total force on i and the torques on i and on j, then the same in fixed point (minus the force on j)
     alignas(64) double Fdx[B], Fdy[B], Fdz[B], tidx[B], tidy[B], tidz[B], tjdx[B], tjdy[B], tjdz[B];
     alignas(64) std::int64_t Fx[B], Fy[B], Fz[B], tix[B], tiy[B], tiz[B], tjx[B], tjy[B], tjz[B];
+    alignas(64) std::int64_t EN[B], ET[B], ES[B]; ///< the dissipated energies in fixed point (torque quantum)
 };
 
 /// The constants of a force pass.

@@ -156,6 +156,9 @@ std::pair<std::vector<Vec3D>, std::uint64_t> boxRun(std::uint64_t seed, double t
         out.push_back(p->getAngularVelocity());
     }
     for (auto* w : s.wallHandler) out.push_back(w->getForce());
+    // the energy bookkeeping too: the dissipated energies are fixed-point sums as well
+    const auto& d = s.getDissipation();
+    out.push_back(Vec3D(d.normal, d.tangential, d.sliding));
     return {out, s.getNeighbourList().getNumberOfBuilds()};
 }
 } // namespace

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <fmt/format.h>
 
 using namespace dpm;
@@ -82,6 +84,31 @@ TEST_CASE("reference impact: F_base^max, its time and W* are pinned; the log equ
     CHECK(matched + 1 >= frames.size());
     // both are the same pass's forces; the .fstat prints 10 significant digits per contact and the log 9 per sum
     CHECK(worst < 1e-7);
+}
+
+TEST_CASE("the reference impact gives the same bits on one and two threads, its energy bookkeeping included") {
+    // Forces, torques and the dissipated energies are summed in fixed point, so the thread count changes nothing:
+    // the per-step log, the .fstat, the .ene (dissipation columns) and the energy balance agree exactly. With the
+    // dissipation summed in double per thread, the energy error differed in its last digits (0.009305177249208575
+    // against ...207515 for this run). 1 ms after the peak keeps the test short.
+    const std::string one = runImpact("threads-1", "--after-peak 0.001 --threads 1");
+    const std::string two = runImpact("threads-2", "--after-peak 0.001 --threads 2");
+    auto text = [](const std::string& f) {
+        std::ifstream in(f, std::ios::binary);
+        REQUIRE(in);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    for (const char* f : {"/impact.log", "/impact.fstat", "/impact.ene"}) {
+        INFO(f);
+        CHECK(text(one + f) == text(two + f));
+    }
+    const auto a = analysis::readJson(one + "/summary.json"), b = analysis::readJson(two + "/summary.json");
+    for (const char* k : {"W_star_N", "F_max_N", "t_peak_s", "energy_error"}) {
+        INFO(k);
+        CHECK(a.number(k) == b.number(k)); // exactly
+    }
+    fs::remove_all(one);
+    fs::remove_all(two);
 }
 
 TEST_CASE("starting the projectile at h0 gives the same peak as the analytic start, within the chaotic spread") {

@@ -83,6 +83,7 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
         b.Fx[c] = fixedOf(b.Fdx[c] * qF), b.Fy[c] = fixedOf(b.Fdy[c] * qF), b.Fz[c] = fixedOf(b.Fdz[c] * qF);
         b.tix[c] = fixedOf(b.tidx[c] * qT), b.tiy[c] = fixedOf(b.tidy[c] * qT), b.tiz[c] = fixedOf(b.tidz[c] * qT);
         b.tjx[c] = fixedOf(b.tjdx[c] * qT), b.tjy[c] = fixedOf(b.tjdy[c] * qT), b.tjz[c] = fixedOf(b.tjdz[c] * qT);
+        b.EN[c] = fixedOf(b.eN[c] * qT), b.ET[c] = fixedOf(b.eT[c] * qT), b.ES[c] = fixedOf(b.eS[c] * qT);
     }
 }
 
