@@ -196,6 +196,7 @@ def main():
     rows = []
     for key, members in groups.items():
         w, side, phib, phic, peaks, ratios, wall, nimp = [], [], [], [], [], [], 0.0, 0
+        bedPeaks = []  # each bed's mean peak over its impact points
         cmd = ""
         for b in members:
             j = bed_json(out, b)
@@ -211,6 +212,7 @@ def main():
             side.append(j["side_walls_Fz_N"] / j["weight_N"])
             phib.append(j["phi_bulk"])
             phic.append(j["phi_container"])
+            bedPeaks.append(statistics.mean(s["F_max_N"] for _, s in imps))
             for _, s in imps:
                 w.append(s["W_star_N"])
                 peaks.append(s["F_max_N"])
@@ -231,15 +233,18 @@ def main():
             key = key[: -len(" (seeds)")] + (f" ({len(side)} seeds)" if len(side) > 1 else "")
         rows.append(dict(variant=key, beds=len(side), impacts=nimp, W=mean_sd(w), side=mean_sd(side),
                          phib=mean_sd(phib), phic=mean_sd(phic), peak=mean_sd(peaks), pmin=min(peaks),
-                         pmax=max(peaks), ratio=mean_sd(ratios), wall=wall, cmd=cmd))
+                         pmax=max(peaks), ratio=mean_sd(ratios), wall=wall, cmd=cmd,
+                         # standard error of the ensemble's mean peak, from the spread of the bed means
+                         se=statistics.stdev(bedPeaks) / math.sqrt(len(bedPeaks)) if len(bedPeaks) > 1 else None))
     rows.sort(key=lambda r: (not r["variant"].startswith("literal"), r["variant"]))
     print("| variant | beds x points | W* [N] | side walls carry | phi bulk | phi container | F_base^max [N] mean +- sd "
-          "(min-max) | peak / W* | wall-clock [s] | bed made by |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "(min-max) | s.e. of the mean over beds [N] | peak / W* | wall-clock [s] | bed made by |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['variant']} | {r['beds']} x {r['impacts'] // max(1, r['beds'])} | {r['W'][0]:.2f} +- {r['W'][1]:.2f} "
               f"| {100 * r['side'][0]:.1f} % | {r['phib'][0]:.4f} | {r['phic'][0]:.4f} | {r['peak'][0]:.1f} +- "
-              f"{r['peak'][1]:.1f} ({r['pmin']:.0f}-{r['pmax']:.0f}) | {r['ratio'][0]:.1f} | {r['wall']:.0f} | "
+              f"{r['peak'][1]:.1f} ({r['pmin']:.0f}-{r['pmax']:.0f}) | "
+              f"{'-' if r['se'] is None else format(r['se'], '.1f')} | {r['ratio'][0]:.1f} | {r['wall']:.0f} | "
               f"`{r['cmd']}` |")
     print(f"\npaper: W* {PAPER_WSTAR} N (Eq. 7 fit; Fig. 6 about 5 N), peak about {PAPER_PEAK} N, peak / W* "
           f"{PAPER_PEAK / PAPER_WSTAR:.1f}, phi 0.557, weight {PAPER_WEIGHT} N\n")
