@@ -485,17 +485,23 @@ void DPMBase::integrateBeforeForceComputation() {
     double maxSq = 0;
     int finite = 1;
     const std::size_t nSmall = neighbours_.nSmall;
-#pragma omp parallel for schedule(static) num_threads(std::max(1, threads_)) if (threads_ > 1) \
-    reduction(max : maxSq) reduction(& : finite)
-    for (std::size_t k = 0; k < n; ++k) {
-        // half-kick, drift
-        if (driftFirst) P.x[k] += P.v[k] * dt_;
-        P.v[k] += P.f[k] * (P.invM[k] * h);
-        if (!driftFirst) P.x[k] += P.v[k] * dt_;
-        P.w[k] += P.t[k] * (P.invI[k] * h);
-        const double d2 = (P.x[k] - P.xRef[k]).getLengthSquared();
-        finite &= d2 < std::numeric_limits<double>::max();
-        if (k < nSmall) maxSq = std::max(maxSq, d2);
+    const int T = std::max(1, threads_);
+    const bool timed = T > 1 && threadBusy_.size() == static_cast<std::size_t>(T);
+#pragma omp parallel num_threads(T) if (T > 1) reduction(max : maxSq) reduction(& : finite)
+    {
+        const auto from = std::chrono::steady_clock::now();
+        const auto [begin, end] = threadBlock(threadIndex(), T, n);
+        for (std::size_t k = begin; k < end; ++k) {
+            // half-kick, drift
+            if (driftFirst) P.x[k] += P.v[k] * dt_;
+            P.v[k] += P.f[k] * (P.invM[k] * h);
+            if (!driftFirst) P.x[k] += P.v[k] * dt_;
+            P.w[k] += P.t[k] * (P.invI[k] * h);
+            const double d2 = (P.x[k] - P.xRef[k]).getLengthSquared();
+            finite &= d2 < std::numeric_limits<double>::max();
+            if (k < nSmall) maxSq = std::max(maxSq, d2);
+        }
+        if (timed) threadBusy_[threadIndex()] += std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count();
     }
     maxDispSq_ = maxSq;
     if (!finite) {
@@ -512,12 +518,51 @@ void DPMBase::integrateAfterForceComputation() {
     auto& P = particleHandler;
     const std::size_t n = P.getNumberOfObjects();
     const double h = integrator_ == Integrator::VELOCITY_VERLET ? 0.5 * dt_ : 0.0;
-#pragma omp parallel for schedule(static) num_threads(std::max(1, threads_)) if (threads_ > 1)
-    for (std::size_t k = 0; k < n; ++k) {
-        P.v[k] += P.f[k] * (P.invM[k] * h);
-        P.w[k] += P.t[k] * (P.invI[k] * h);
+    const int T = std::max(1, threads_);
+    const bool timed = T > 1 && threadBusy_.size() == static_cast<std::size_t>(T);
+#pragma omp parallel num_threads(T) if (T > 1)
+    {
+        const auto from = std::chrono::steady_clock::now();
+        const auto [begin, end] = threadBlock(threadIndex(), T, n);
+        for (std::size_t k = begin; k < end; ++k) {
+            P.v[k] += P.f[k] * (P.invM[k] * h);
+            P.w[k] += P.t[k] * (P.invI[k] * h);
+        }
+        if (timed) threadBusy_[threadIndex()] += std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count();
     }
     for (BaseWall* w : wallHandler) w->integrateAfterForceComputation(time_ + dt_, dt_);
+}
+
+void DPMBase::updateThreadShares(int T, bool measured, const std::vector<double>& used) {
+    if (T <= 1) {
+        threadSpeed_.clear(), threadCut_.clear(), threadBusy_.clear();
+        return;
+    }
+    if (static_cast<int>(threadSpeed_.size()) != T) {
+        threadSpeed_.assign(T, 1.0);
+        threadBusy_.assign(T, 0.0);
+        measured = false;
+    }
+    if (measured) {
+        // each thread's speed in this pass (its share of the work over its time), relative to the mean, smoothed
+        // over about 20 passes so that one preempted pass does not move the split much
+        std::vector<double> v(T, 0.0);
+        double mean = 0;
+        for (int t = 0; t < T; ++t) {
+            const double work = used[t + 1] - used[t];
+            v[t] = threadBusy_[t] > 0 && work > 0 ? work / threadBusy_[t] : 0.0;
+            mean += v[t] / T;
+        }
+        if (mean > 0)
+            for (int t = 0; t < T; ++t) threadSpeed_[t] = 0.95 * threadSpeed_[t] + 0.05 * (v[t] > 0 ? v[t] / mean : 1.0);
+        std::fill(threadBusy_.begin(), threadBusy_.end(), 0.0);
+    }
+    // shares proportional to the speeds, none below a quarter of an equal share
+    double sum = 0;
+    for (int t = 0; t < T; ++t) sum += std::max(threadSpeed_[t], 0.25);
+    threadCut_.assign(T + 1, 0.0);
+    for (int t = 0; t < T; ++t) threadCut_[t + 1] = threadCut_[t] + std::max(threadSpeed_[t], 0.25) / sum;
+    threadCut_[T] = 1.0;
 }
 
 void DPMBase::computeAllForces(bool record) {
@@ -550,6 +595,13 @@ void DPMBase::computeAllForces(bool record) {
         threadRecords_.assign(T, {});
     }
     threadDiss_.assign(T, FixedTally{});
+    updateThreadShares(T, false);
+    // passes that record the contacts split the rows equally, so that the records (and the files written from
+    // them) come in the same order whatever the threads' speeds
+    std::vector<double> equalCut;
+    if (record && T > 1)
+        for (int u = 0; u <= T; ++u) equalCut.push_back(static_cast<double>(u) / T);
+    const std::vector<double>& cut = record && T > 1 ? equalCut : threadCut_;
     threadOverlap_.assign(T, OverlapRecord{});
     wallAcc_.assign(static_cast<std::size_t>(T) * nw, WallAccumulator{});
     if (record) records_.clear();
@@ -559,6 +611,7 @@ void DPMBase::computeAllForces(bool record) {
 #pragma omp parallel num_threads(T) if (T > 1)
     {
         const int t = threadIndex();
+        const auto busyFrom = clock::now();
         Kernel k{P.x.data(), P.v.data(), P.w.data(), P.r.data(), P.invM.data(), P.species.data(), P.id.data(),
                  t == 0 ? P.fAcc.data() : threadF_[t].data(), t == 0 ? P.tAcc.data() : threadT_[t].data(),
                  table_.data(), nSpecies_, dt_, invqF_, invqT_, law};
@@ -569,11 +622,12 @@ void DPMBase::computeAllForces(bool record) {
         // particle pairs: grains from the half list, then the large-particle pairs
         auto pairs = [&](auto recordTag) {
             constexpr bool R = decltype(recordTag)::value;
-            // each thread takes one contiguous block of grain rows holding about 1/T of the listed pairs
+            // each thread takes one contiguous block of grain rows holding its share of the listed pairs
             const std::uint32_t rows = L.nSmall;
             auto split = [&](int u) {
                 if (u == T) return rows;
-                const std::uint64_t target = std::uint64_t(L.rowStart[rows]) * u / T;
+                if (u == 0) return 0u;
+                const auto target = static_cast<std::uint64_t>(cut[u] * L.rowStart[rows]);
                 return static_cast<std::uint32_t>(
                     std::lower_bound(L.rowStart.begin(), L.rowStart.begin() + rows, target) - L.rowStart.begin());
             };
@@ -635,11 +689,13 @@ void DPMBase::computeAllForces(bool record) {
         if (rollingEnabled_ && t == 0) addRollingResistance(k.tAcc, d);
         threadDiss_[t] = d;
         threadOverlap_[t] = {o.ratio, o.idP, o.idI, o.wall};
+        double busy = std::chrono::duration<double>(clock::now() - busyFrom).count();
 #pragma omp barrier
         if (t == 0) t3 = clock::now();
         // totals: the threads' integer sums, back to double, plus gravity
-#pragma omp for schedule(static)
-        for (std::size_t q = 0; q < n; ++q) {
+        const auto totalsFrom = clock::now();
+        const auto [qBegin, qEnd] = threadBlock(t, T, n);
+        for (std::size_t q = qBegin; q < qEnd; ++q) {
             for (int u = 1; u < T; ++u)
                 for (int c = 0; c < 3; ++c) {
                     P.fAcc[q][c] += threadF_[u][q][c];
@@ -653,7 +709,12 @@ void DPMBase::computeAllForces(bool record) {
             P.fAcc[q] = {0, 0, 0};
             P.tAcc[q] = {0, 0, 0};
         }
+        // this thread's working time (not its waits at the barrier), for the load balance
+        if (T > 1) threadBusy_[t] += busy + std::chrono::duration<double>(clock::now() - totalsFrom).count();
     }
+    // a recording pass split its rows equally, not by the shares: its times are not a measurement of them
+    if (T > 1 && !record) updateThreadShares(T, true, cut);
+    else std::fill(threadBusy_.begin(), threadBusy_.end(), 0.0);
     for (std::size_t wi = 0; wi < nw; ++wi) {
         WallAccumulator sum;
         for (int t = 0; t < T; ++t) sum += wallAcc_[static_cast<std::size_t>(t) * nw + wi];

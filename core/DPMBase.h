@@ -311,6 +311,23 @@ private:
     std::vector<std::vector<FixedVec>> threadF_, threadT_;
     std::vector<std::vector<PairRecord>> threadRecords_;
     std::vector<FixedTally> threadDiss_;
+    // Load balance of the threaded loops: each thread's share of the grain pairs and of the particles follows its
+    // measured speed (cores of one machine need not be equally fast). The result does not depend on the split.
+    std::vector<double> threadSpeed_; ///< smoothed work per second of each thread (relative)
+    std::vector<double> threadCut_;   ///< cumulative shares: thread t takes [cut[t], cut[t+1]) of the work
+    std::vector<double> threadBusy_;  ///< each thread's time in the last force pass's contact loops [s]
+    void updateThreadShares(int threads, bool measured, const std::vector<double>& used = {});
+    /// Thread t's block [begin, end) of n items when T threads share them (equal blocks until shares are known).
+    std::pair<std::size_t, std::size_t> threadBlock(int t, int T, std::size_t n) const {
+        const bool shares = threadCut_.size() == static_cast<std::size_t>(T) + 1;
+        auto at = [&](int u) {
+            if (u <= 0) return std::size_t(0);
+            if (u >= T) return n;
+            return shares ? static_cast<std::size_t>(threadCut_[u] * static_cast<double>(n))
+                          : static_cast<std::size_t>(std::uint64_t(n) * u / T);
+        };
+        return {at(t), at(t + 1)};
+    }
     std::vector<WallAccumulator> wallAcc_;
 };
 
