@@ -32,10 +32,28 @@ std::vector<std::uint32_t> NeighbourList::bigSlots() const {
 
 void NeighbourList::saveHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {
     savedPairs_.clear();
-    for (std::uint32_t i = 0; i + 1 < rowStart.size(); ++i)
-        for (std::uint32_t k = rowStart[i]; k < rowStart[i + 1]; ++k)
-            if (spring[k] != Vec3D{} || (rolling && rollSpring[k] != Vec3D{}))
-                savedPairs_.push_back({p.id[i], p.id[partner[k]], spring[k], 0, {}, rolling ? rollSpring[k] : Vec3D{}});
+    // the pairs in contact, by blocks of rows on the threads, appended in block order
+    const std::uint32_t rows = rowStart.empty() ? 0 : static_cast<std::uint32_t>(rowStart.size() - 1);
+    const int T = std::max(1, std::min<int>(threads_, static_cast<int>(rows / 64) + 1));
+    savedParts_.resize(T);
+    auto saveRows = [&](std::uint32_t b, std::uint32_t e, std::vector<Saved>& out) {
+        for (std::uint32_t i = b; i < e; ++i)
+            for (std::uint32_t k = rowStart[i]; k < rowStart[i + 1]; ++k)
+                if (spring[k] != Vec3D{} || (rolling && rollSpring[k] != Vec3D{}))
+                    out.push_back({p.id[i], p.id[partner[k]], spring[k], 0, {}, rolling ? rollSpring[k] : Vec3D{}});
+    };
+    if (T == 1) {
+        saveRows(0, rows, savedPairs_);
+    } else {
+#pragma omp parallel num_threads(T)
+        {
+            const int t = omp_get_thread_num();
+            savedParts_[t].clear();
+            saveRows(static_cast<std::uint32_t>(std::uint64_t(rows) * t / T),
+                     static_cast<std::uint32_t>(std::uint64_t(rows) * (t + 1) / T), savedParts_[t]);
+        }
+        for (const auto& part : savedParts_) savedPairs_.insert(savedPairs_.end(), part.begin(), part.end());
+    }
     saveBigHistory(p);
     savedWall_.clear();
     for (std::uint32_t w = 0; w < walls.size(); ++w) {
@@ -155,7 +173,7 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
             else perm[fill[rankOf_[cellOf_[k]]]++] = static_cast<std::uint32_t>(k);
         }
     }
-    p.reorder(perm);
+    p.reorder(perm, threads_);
     nSmall = static_cast<std::uint32_t>(ns);
     isBig_.assign(n, 0);
     for (std::size_t k = ns; k < n; ++k) isBig_[k] = 1;
@@ -307,7 +325,11 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p) {
 
 void NeighbourList::buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {
     const std::size_t n = p.getNumberOfObjects();
-    for (BaseWall* w : walls) {
+    const int nw = static_cast<int>(walls.size());
+    // one wall per thread at a time: each wall's list is its own
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads_)) if (threads_ > 1 && nw > 1)
+    for (int wi = 0; wi < nw; ++wi) {
+        BaseWall* w = walls[wi];
         auto& l = w->list;
         l.slot.clear();
         const Plane pl = w->getPlane();
@@ -348,7 +370,10 @@ void NeighbourList::restorePairHistory(const ParticleHandler& p) {
         else if (Vec3D* q4 = inBig(b, a)) *q4 = -s.spring;
         // else: the pair is no longer within reach (cannot happen for a pair in contact)
     };
-    for (const auto& s : savedPairs_) restore(s);
+    // each saved pair has its own slot: the threads restore them in any order
+    const std::size_t nSaved = savedPairs_.size();
+#pragma omp parallel for schedule(static) num_threads(std::max(1, threads_)) if (threads_ > 1 && nSaved > 4096)
+    for (std::size_t q = 0; q < nSaved; ++q) restore(savedPairs_[q]);
     for (const auto& s : savedBig_) restore(s);
 }
 

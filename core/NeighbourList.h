@@ -95,6 +95,7 @@ private:
     std::uint64_t builds_ = 0, bigBuilds_ = 0;
     int threads_ = 1;
     std::vector<std::vector<std::uint32_t>> blockBuffers_; ///< partners of the row blocks of threads 1..T-1
+    std::vector<std::vector<Saved>> savedParts_;          ///< springs saved by each thread's block of rows
 };
 
 } // namespace dpm

@@ -124,22 +124,30 @@ void ParticleHandler::permute(std::vector<V>& a, const std::vector<std::uint32_t
     a.swap(tmp);
 }
 
-void ParticleHandler::reorder(const std::vector<std::uint32_t>& perm) {
-    permute(x, perm);
-    permute(v, perm);
-    permute(w, perm);
-    permute(f, perm);
-    permute(t, perm);
-    permute(fAcc, perm);
-    permute(tAcc, perm);
-    permute(r, perm);
-    permute(m, perm);
-    permute(invM, perm);
-    permute(invI, perm);
-    permute(species, perm);
-    permute(id, perm);
-    permute(fixed, perm);
-    permute(xRef, perm);
+void ParticleHandler::reorder(const std::vector<std::uint32_t>& perm, int threads) {
+    // the arrays are independent: threads take them in turns (the larger ones first)
+    auto task = [&](int a) {
+        switch (a) {
+        case 0: permute(x, perm); break;
+        case 1: permute(v, perm); break;
+        case 2: permute(w, perm); break;
+        case 3: permute(f, perm); break;
+        case 4: permute(t, perm); break;
+        case 5: permute(fAcc, perm); break;
+        case 6: permute(tAcc, perm); break;
+        case 7: permute(xRef, perm); break;
+        case 8: permute(r, perm); break;
+        case 9: permute(m, perm); break;
+        case 10: permute(invM, perm); break;
+        case 11: permute(invI, perm); break;
+        case 12: permute(species, perm); break;
+        case 13: permute(id, perm); break;
+        default: permute(fixed, perm); break;
+        }
+    };
+    constexpr int tasks = 15;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads)) if (threads > 1)
+    for (int a = 0; a < tasks; ++a) task(a);
     for (std::size_t k = 0; k < id.size(); ++k) slotOfId[id[k]] = static_cast<std::uint32_t>(k);
 }
 

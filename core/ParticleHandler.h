@@ -59,7 +59,8 @@ public:
     std::vector<std::uint32_t> slotOfId; ///< storage index of each id
 
     /// Permute storage: new slot k holds old slot perm[k].
-    void reorder(const std::vector<std::uint32_t>& perm);
+    /// Re-orders every per-particle array: slot k takes what slot perm[k] held. `threads` share the arrays.
+    void reorder(const std::vector<std::uint32_t>& perm, int threads = 1);
     /// Set when particles were added or moved by hand; the neighbour list is then rebuilt before the next force pass.
     bool needsRebuild = true;
     void setSpeciesHandler(const SpeciesHandler* s) { speciesHandler_ = s; }
