@@ -48,7 +48,7 @@ ALPHA_P_MIN = 0.05  # the alpha(r_p) check: alphas consistent at the 95 % level
 NOMINAL_V0 = [(10.0, "10"), (10 / math.sqrt(2), "10/√2"), (10 / math.sqrt(4), "10/√4"), (10 / math.sqrt(8), "10/√8")]
 REQUIRED = ["sweep", "status", "wall_mass_kg", "v0_mps", "F_max_N", "dir"]
 NUMERIC = ["wall_mass_kg", "v0_mps", "h0_m", "projectile_radius_m", "stiffness_Npm", "v_impact_mps", "W_star_N",
-           "F_max_N", "t_peak_s", "dx_max_m", "max_overlap_ratio", "energy_error", "wall_s"]
+           "F_max_N", "t_peak_s", "dx_max_m", "dx_release_m", "max_overlap_ratio", "energy_error", "wall_s"]
 SWEEPS = ["table1", "fig9", "fig11", "fig12"]
 # rainbow from blue (largest mass) to red (lightest), as in the paper's Figs. 7, 8 and 13
 PALETTE = [(0.0, (0, 0, 255)), (0.33, (0, 200, 255)), (0.5, (0, 190, 0)), (0.67, (240, 200, 0)), (1.0, (255, 0, 0))]
@@ -215,6 +215,8 @@ def read_results(path):
         r["line"] = i + 2
         for k in NUMERIC:
             r[k] = fnum(row.get(k))
+        # the wall's displacement from X0 at the peak of the impact: the release's plus the impact's own
+        r["dx_total_m"] = r["dx_max_m"] + (r["dx_release_m"] if isfin(r["dx_release_m"]) else 0.0)
         runs.append(r)
     return runs
 
@@ -575,14 +577,15 @@ class Report:
         f = self.fits["eq9"] = Fit("eq9", "Eq. 9, Delta x(M_w)")
         groups = self.table1_by_v0()
         self.eq9_v0 = 10.0 if 10.0 in groups else (max(groups) if groups else None)
-        rows = [(r["wall_mass_kg"], r["dx_max_m"]) for r in groups.get(self.eq9_v0, []) if isfin(r["dx_max_m"])]
+        dx = self.dx_key()
+        rows = [(r["wall_mass_kg"], r[dx]) for r in groups.get(self.eq9_v0, []) if isfin(r[dx])]
         if len(rows) >= 3:
-            write_csv(fdir / "eq9.csv", ["wall_mass_kg", "dx_max_m"], rows)
-            log("fit Eq. 9 (%d points, v0 = %s m/s)" % (len(rows), v0_label(self.eq9_v0)))
-            an.run(f, ["fit", "eq9", "eq9.csv", "--mass", "wall_mass_kg", "--dx", "dx_max_m", "--eta", ETA],
+            write_csv(fdir / "eq9.csv", ["wall_mass_kg", dx], rows)
+            log("fit Eq. 9 (%d points, v0 = %s m/s, Delta x = %s)" % (len(rows), v0_label(self.eq9_v0), dx))
+            an.run(f, ["fit", "eq9", "eq9.csv", "--mass", "wall_mass_kg", "--dx", dx, "--eta", ETA],
                    "eq9.json")
         else:
-            f.message = "not enough table1 points with dx_max_m (%d; need 3)" % len(rows)
+            f.message = "not enough table1 points with %s (%d; need 3)" % (dx, len(rows))
 
         # Eq. 11 on the collapse of Fig. 10: (F_max - W*) / (a v^alpha), Eq. 7 of the soft static wall
         self.collapse = []
@@ -1132,6 +1135,9 @@ class Report:
                        "evaluated at the panel's mean impact speed.")
         self.render(fig, "\n".join(s), width=1200, height=900 if nrow > 1 else 500)
 
+    def dx_key(self):
+        return "dx_max_m" if self.args.dx == "impact" else "dx_total_m"
+
     def fig_dx(self):
         fig = self.figure("dx", "Δx vs M_w with the Eq. 9 fit", "fig_dx_vs_mass.png", ["table1"])
         groups = self.table1_by_v0()
@@ -1140,7 +1146,8 @@ class Report:
             return
         plots, ys, ms = [], [], []
         for k, (v0, rows) in enumerate(groups.items()):
-            pts = [(r["wall_mass_kg"], r["dx_max_m"]) for r in rows if isfin(r["dx_max_m"]) and r["dx_max_m"] > 0]
+            dx = self.dx_key()
+            pts = [(r["wall_mass_kg"], r[dx]) for r in rows if isfin(r[dx]) and r[dx] > 0]
             if not pts:
                 continue
             ys += [y for _, y in pts]
@@ -1149,7 +1156,7 @@ class Report:
             plots.append("%s using 1:2 with linespoints pt %d lc rgb '%s' title %s" % (
                 gp_str(d), [7, 5, 9, 11, 13][k % 5], SERIES[k % len(SERIES)], gp_str("v_0 = %s m/s" % v0_label(v0))))
         if not plots:
-            fig.note = "no positive dx_max_m in table1"
+            fig.note = "no positive %s in table1" % self.dx_key()
             return
         f = self.fits["eq9"]
         if f.ok:
@@ -1161,12 +1168,15 @@ class Report:
         else:
             fig.note = "Eq. 9 fit failed: %s" % f.message
         lo, hi = min(ys), max(ys)
-        s = ["set logscale xy", "set xlabel 'M_w [kg]'", "set ylabel 'Δx = max. wall displacement [m]'",
-             "set key top right", "set yrange [%g:%g]" % (lo / 3, hi * 3), "set format y '10^{%L}'",
+        ylabel = "Δx = max. wall displacement in the impact [m]" if self.args.dx == "impact" else \
+            "Δx = wall displacement from X_0, release + impact [m]"
+        s = ["set logscale xy", "set xlabel 'M_w [kg]'", "set ylabel '%s'" % ylabel,
+             "set key bottom left", "set yrange [%g:%g]" % (lo / 3, hi * 3), "set format y '10^{%L}'",
              "plot " + ", ".join(plots)]
-        fig.caption = ("The movable wall's maximum displacement during the impact against its mass, each v0, with "
-                       "the Eq. 9 fit to the v0 = %s m/s runs (paper: Δx_0 = 29.8 m, ζ = 102.3)." %
-                       v0_label(self.eq9_v0))
+        what = ("The movable wall's maximum displacement during the impact" if self.args.dx == "impact" else
+                "The movable wall's largest displacement from X_0, its release's and the impact's together (`--dx total`)")
+        fig.caption = ("%s against its mass, each v0, with the Eq. 9 fit to the v0 = %s m/s runs (paper: Δx_0 = "
+                       "29.8 m, ζ = 102.3)." % (what, v0_label(self.eq9_v0)))
         self.render(fig, "\n".join(s))
 
     # ---- writing ----
@@ -1448,6 +1458,9 @@ def main(argv=None):
     ap.add_argument("--monotonic-tol", type=float, default=0.0,
                     help="F_max increase [N] tolerated between adjacent masses before it counts as a violation")
     ap.add_argument("--max-log-points", type=int, default=1500, help="points per F_base(t) curve in Figs. 6-7")
+    ap.add_argument("--dx", choices=["impact", "total"], default="impact",
+                    help="Delta x of Eqs. 9-11: the wall's largest displacement during the impact (default), or its "
+                         "displacement from X0 including the release (the container's width at the impact)")
     args = ap.parse_args(argv)
     if shutil.which(args.gnuplot) is None and not os.path.isfile(args.gnuplot):
         print("error: gnuplot not found: %s" % args.gnuplot, file=sys.stderr)

@@ -65,7 +65,31 @@ grep -q "^- v0 = 10 m/s: FAIL, 1 of 5 adjacent pairs violate it; largest excess 
 grep -q "^- v0 = 10/√4 m/s: PASS, 0 of 5" "$md" || fail "perturbed: v0 = 5 m/s should still PASS"
 ok "monotonic check FAIL with one perturbed point"
 
-# 3. every fit fails (analyse exits non-zero): still a report, each fit named as failed with the message
+# 3. --dx total: Delta x of Eq. 9 is the release's displacement plus the impact's. With a release column equal to
+#    the impact's displacement, Delta x doubles: the fitted Delta x_0 doubles (2 within 1 %; the fit is linear in
+#    Delta x_0 and the same points are fitted) and zeta stays
+dx0() { sed -n 's/^| Eq\. 9: Δx_0 \[m\] | \([0-9.e+-]*\) ± .*/\1/p' "$1"; }
+mkdir -p "$work/sweep-release"
+cp -r "$work/sweep/." "$work/sweep-release/"
+python3 - "$work/sweep/results.csv" "$work/sweep-release/results.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+with open(sys.argv[2], "w", newline="") as fh:
+    w = csv.DictWriter(fh, fieldnames=list(rows[0].keys()) + ["dx_release_m"])
+    w.writeheader()
+    for r in rows:
+        w.writerow(dict(r, dx_release_m=r["dx_max_m"]))
+PY
+python3 "$report" "$work/sweep-release" --out "$work/report-total" --analyse "$analyse" --dx total \
+    > "$work/report-total.log" 2>&1 || { cat "$work/report-total.log"; fail "report.py --dx total failed"; }
+a=$(dx0 "$work/report/report.md") b=$(dx0 "$work/report-total/report.md")
+[ -n "$a" ] && [ -n "$b" ] || fail "no Eq. 9 Delta x_0 row (default '$a', total '$b')"
+python3 -c "import sys; a,b=map(float,sys.argv[1:]); sys.exit(abs(b/a-2)>0.02)" "$a" "$b" ||
+    fail "--dx total: Delta x_0 $b is not twice $a"
+grep -q "release's and the impact's together" "$work/report-total/report.md" || fail "--dx total: caption"
+ok "--dx total adds the release's displacement (Delta x_0 $a -> $b)"
+
+# 4. every fit fails (analyse exits non-zero): still a report, each fit named as failed with the message
 run_report "$work/sweep" "$work/report-nofit" /bin/false
 md=$work/report-nofit/report.md
 test -s "$md" || fail "no report.md when the fits fail"
