@@ -35,6 +35,12 @@ inline void subFixed(FixedVec& a, const Vec3D& v, double inv) {
     a[1] -= toFixed(v.Y * inv);
     a[2] -= toFixed(v.Z * inv);
 }
+/// A contact's dissipated energies into a fixed-point tally (inv = 1 / energy quantum).
+inline void addDissipation(FixedTally& d, const ContactForce& c, double inv) {
+    d.normal += toFixed(c.dissipatedNormal * inv);
+    d.tangential += toFixed(c.dissipatedTangential * inv);
+    d.sliding += toFixed(c.dissipatedSliding * inv);
+}
 inline Vec3D fromFixed(const FixedVec& a, double q) {
     return {static_cast<double>(a[0]) * q, static_cast<double>(a[1]) * q, static_cast<double>(a[2]) * q};
 }
@@ -90,9 +96,7 @@ inline void pairForce(const Kernel& k, std::uint32_t i, std::uint32_t j, const V
     subFixed(k.fAcc[j], F, k.invqF);
     addFixed(ti, Vec3D::cross(armI, c.ft), k.invqT);
     addFixed(k.tAcc[j], Vec3D::cross(armJ, -c.ft), k.invqT);
-    d.normal += toFixed(c.dissipatedNormal * k.invqT);
-    d.tangential += toFixed(c.dissipatedTangential * k.invqT);
-    d.sliding += toFixed(c.dissipatedSliding * k.invqT);
+    addDissipation(d, c, k.invqT);
     o.see(overlap / std::min(k.r[i], k.r[j]), k.id[i], k.id[j], -1);
     if constexpr (Record) rec->push_back({k.id[i], k.id[j], c.fn, c.ft, xi});
 }
@@ -533,7 +537,7 @@ void DPMBase::integrateAfterForceComputation() {
     for (BaseWall* w : wallHandler) w->integrateAfterForceComputation(time_ + dt_, dt_);
 }
 
-void DPMBase::updateThreadShares(int T, bool measured, const std::vector<double>& used) {
+void DPMBase::updateThreadShares(int T, bool measured) {
     if (T <= 1) {
         threadSpeed_.clear(), threadCut_.clear(), threadBusy_.clear();
         return;
@@ -549,7 +553,7 @@ void DPMBase::updateThreadShares(int T, bool measured, const std::vector<double>
         std::vector<double> v(T, 0.0);
         double mean = 0;
         for (int t = 0; t < T; ++t) {
-            const double work = used[t + 1] - used[t];
+            const double work = threadCut_[t + 1] - threadCut_[t]; // the shares this pass used
             v[t] = threadBusy_[t] > 0 && work > 0 ? work / threadBusy_[t] : 0.0;
             mean += v[t] / T;
         }
@@ -596,12 +600,6 @@ void DPMBase::computeAllForces(bool record) {
     }
     threadDiss_.assign(T, FixedTally{});
     updateThreadShares(T, false);
-    // passes that record the contacts split the rows equally, so that the records (and the files written from
-    // them) come in the same order whatever the threads' speeds
-    std::vector<double> equalCut;
-    if (record && T > 1)
-        for (int u = 0; u <= T; ++u) equalCut.push_back(static_cast<double>(u) / T);
-    const std::vector<double>& cut = record && T > 1 ? equalCut : threadCut_;
     threadOverlap_.assign(T, OverlapRecord{});
     wallAcc_.assign(static_cast<std::size_t>(T) * nw, WallAccumulator{});
     if (record) records_.clear();
@@ -622,12 +620,15 @@ void DPMBase::computeAllForces(bool record) {
         // particle pairs: grains from the half list, then the large-particle pairs
         auto pairs = [&](auto recordTag) {
             constexpr bool R = decltype(recordTag)::value;
-            // each thread takes one contiguous block of grain rows holding its share of the listed pairs
+            // each thread takes one contiguous block of grain rows holding its share of the listed pairs; passes
+            // that record the contacts share them equally, so that the records (and the files written from them)
+            // come in the same order whatever the threads' speeds
             const std::uint32_t rows = L.nSmall;
             auto split = [&](int u) {
                 if (u == T) return rows;
                 if (u == 0) return 0u;
-                const auto target = static_cast<std::uint64_t>(cut[u] * L.rowStart[rows]);
+                const double share = record ? static_cast<double>(u) / T : threadCut_[u];
+                const auto target = static_cast<std::uint64_t>(share * L.rowStart[rows]);
                 return static_cast<std::uint32_t>(
                     std::lower_bound(L.rowStart.begin(), L.rowStart.begin() + rows, target) - L.rowStart.begin());
             };
@@ -680,9 +681,7 @@ void DPMBase::computeAllForces(bool record) {
                 l.fn[q] = c.fn;
                 l.ft[q] = c.ft;
                 o.see(overlap / P.r[j], P.id[j], static_cast<std::uint32_t>(wi), static_cast<int>(wi));
-                d.normal += toFixed(c.dissipatedNormal * invqT_);
-                d.tangential += toFixed(c.dissipatedTangential * invqT_);
-                d.sliding += toFixed(c.dissipatedSliding * invqT_);
+                addDissipation(d, c, invqT_);
             }
             wallAcc_[static_cast<std::size_t>(t) * nw + wi] = a;
         }
@@ -713,7 +712,7 @@ void DPMBase::computeAllForces(bool record) {
         if (T > 1) threadBusy_[t] += busy + std::chrono::duration<double>(clock::now() - totalsFrom).count();
     }
     // a recording pass split its rows equally, not by the shares: its times are not a measurement of them
-    if (T > 1 && !record) updateThreadShares(T, true, cut);
+    if (T > 1 && !record) updateThreadShares(T, true);
     else std::fill(threadBusy_.begin(), threadBusy_.end(), 0.0);
     for (std::size_t wi = 0; wi < nw; ++wi) {
         WallAccumulator sum;

@@ -315,8 +315,10 @@ private:
     // measured speed (cores of one machine need not be equally fast). The result does not depend on the split.
     std::vector<double> threadSpeed_; ///< smoothed work per second of each thread (relative)
     std::vector<double> threadCut_;   ///< cumulative shares: thread t takes [cut[t], cut[t+1]) of the work
-    std::vector<double> threadBusy_;  ///< each thread's time in the last force pass's contact loops [s]
-    void updateThreadShares(int threads, bool measured, const std::vector<double>& used = {});
+    std::vector<double> threadBusy_;  ///< each thread's working time since the last update (integration, contacts, totals) [s]
+    /// Sizes the load-balance state for `threads`; with `measured`, first updates the speeds from the busy times of
+    /// the pass that used the current shares. Then derives the shares (threadCut_) from the speeds.
+    void updateThreadShares(int threads, bool measured);
     /// Thread t's block [begin, end) of n items when T threads share them (equal blocks until shares are known).
     std::pair<std::size_t, std::size_t> threadBlock(int t, int T, std::size_t n) const {
         const bool shares = threadCut_.size() == static_cast<std::size_t>(T) + 1;

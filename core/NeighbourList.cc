@@ -16,6 +16,10 @@ inline int omp_get_thread_num() { return 0; }
 namespace dpm {
 
 namespace {
+/// Threads for a pass over `rows` grain rows: at most `threads`, and at least 64 rows each.
+int rowThreads(int threads, std::uint32_t rows) { return std::max(1, std::min<int>(threads, static_cast<int>(rows / 64) + 1)); }
+/// First row of thread t's block when T threads share `rows` rows equally.
+std::uint32_t blockStart(std::uint32_t rows, int t, int T) { return static_cast<std::uint32_t>(std::uint64_t(rows) * t / T); }
 /// The 13 "forward" neighbour cells of the half stencil.
 struct Offset {
     int x, y, z;
@@ -34,7 +38,7 @@ void NeighbourList::saveHistory(const ParticleHandler& p, const std::vector<Base
     savedPairs_.clear();
     // the pairs in contact, by blocks of rows on the threads, appended in block order
     const std::uint32_t rows = rowStart.empty() ? 0 : static_cast<std::uint32_t>(rowStart.size() - 1);
-    const int T = std::max(1, std::min<int>(threads_, static_cast<int>(rows / 64) + 1));
+    const int T = rowThreads(threads_, rows);
     savedParts_.resize(T);
     auto saveRows = [&](std::uint32_t b, std::uint32_t e, std::vector<Saved>& out) {
         for (std::uint32_t i = b; i < e; ++i)
@@ -49,8 +53,7 @@ void NeighbourList::saveHistory(const ParticleHandler& p, const std::vector<Base
         {
             const int t = omp_get_thread_num();
             savedParts_[t].clear();
-            saveRows(static_cast<std::uint32_t>(std::uint64_t(rows) * t / T),
-                     static_cast<std::uint32_t>(std::uint64_t(rows) * (t + 1) / T), savedParts_[t]);
+            saveRows(blockStart(rows, t, T), blockStart(rows, t + 1, T), savedParts_[t]);
         }
         for (const auto& part : savedParts_) savedPairs_.insert(savedPairs_.end(), part.begin(), part.end());
     }
@@ -257,7 +260,7 @@ void NeighbourList::buildGrainPairs(ParticleHandler& p) {
     const RowBuilder rows{p.x, p.r, p.fixed, cellOf_, cellStart_, rankOf_, n_, skin_};
     // Threads take contiguous blocks of rows (at least 64 each); thread 0 writes into `partner`, the others into
     // their own buffers, appended in block order: the same list, in the same order, as one thread builds.
-    const int T = std::max(1, std::min<int>(threads_, static_cast<int>(nSmall / 64) + 1));
+    const int T = rowThreads(threads_, nSmall);
     if (T == 1) {
         partner.resize(rowStart[nSmall] = static_cast<std::uint32_t>(rows(0, nSmall, partner, rowStart.data())));
     } else {
@@ -266,8 +269,7 @@ void NeighbourList::buildGrainPairs(ParticleHandler& p) {
 #pragma omp parallel num_threads(T)
         {
             const int t = omp_get_thread_num();
-            const auto b = static_cast<std::uint32_t>(std::uint64_t(nSmall) * t / T);
-            const auto e = static_cast<std::uint32_t>(std::uint64_t(nSmall) * (t + 1) / T);
+            const std::uint32_t b = blockStart(nSmall, t, T), e = blockStart(nSmall, t + 1, T);
             size[t + 1] = rows(b, e, t == 0 ? partner : blockBuffers_[t], rowStart.data());
 #pragma omp barrier
 #pragma omp single

@@ -27,7 +27,7 @@ public:
     void setSkin(double s) { skin_ = s; }
     /// The time step, which sets the speed above which a grain counts as fast.
     void setTimeStep(double dt) { dt_ = dt; }
-    /// Threads of the rebuild (the grain-pair build); the list is the same for any number.
+    /// Threads of the rebuild (pair build, spring history, re-ordering, wall lists); the list is the same for any number.
     void setThreads(int t) { threads_ = t; }
     double getSkin() const { return skin_; }
     /// Full rebuild: re-orders the particles, rebuilds grain pairs, large-particle pairs and wall lists.
