@@ -1232,6 +1232,39 @@ class Report:
             rows.append(("Reference peak F_base^max [N] (3.4914 kg, 10 m/s)", "—", "≈ 60", "n/a", None))
         return rows
 
+    def budget_table(self):
+        """The wall-clock budget by part: the fills and releases of the sweep directory (their fill.json /
+        release.json) and the done impacts of each sweep (results.csv). Every run uses one core, so the sum is
+        core-time; a run that was resumed after a kill records only the time of its last part."""
+        parts = []
+        for kind, result in (("fill", "fill.json"), ("release", "release.json")):
+            times = []
+            for p in sorted((self.sweep_out / (kind + "s")).glob("*/" + result)):
+                try:
+                    w = json.load(open(p)).get("wall_s")
+                except (OSError, ValueError):
+                    continue
+                if isinstance(w, (int, float)) and math.isfinite(w):
+                    times.append(float(w))
+            parts.append((kind + "s", times))
+        for s in SWEEPS:
+            parts.append(("impacts, " + s, [r["wall_s"] for r in self.runs if r["sweep"] == s and isfin(r["wall_s"])]))
+        parts = [(name, t) for name, t in parts if t]
+        if not parts:
+            return []
+        md = ["Wall-clock budget (one core per run; a resumed run counts only its last part):", "",
+              "| part | runs | per run: min / median / max | sum |", "|---|---|---|---|"]
+        total = 0.0
+        for name, t in parts:
+            t = sorted(t)
+            total += sum(t)
+            md.append("| %s | %d | %.0f / %.0f / %.0f s | %.0f s (%.2f h) |" % (
+                name, len(t), t[0], t[len(t) // 2], t[-1], sum(t), sum(t) / 3600))
+        md.append("| all | %d | | %.0f s (%.2f h); on two cores at best %.2f h |" % (
+            sum(len(t) for _, t in parts), total, total / 3600, total / 7200))
+        md.append("")
+        return md
+
     def write(self):
         a = self.args
         md = []
@@ -1260,6 +1293,7 @@ class Report:
                 s, len(rows), nd, expected.get(s) or "—", ("%.0f s (%.2f h)" % (ws, ws / 3600)) if rows else "—",
                 fmt(max(ov)) if ov else "—", fmt(max(ee)) if ee else "—"))
         md.append("")
+        md += self.budget_table()
         if self.failed:
             md.append("Runs not done (skipped):")
             md.append("")
