@@ -50,6 +50,7 @@ REQUIRED = ["sweep", "status", "wall_mass_kg", "v0_mps", "F_max_N", "dir"]
 NUMERIC = ["wall_mass_kg", "v0_mps", "h0_m", "projectile_radius_m", "stiffness_Npm", "v_impact_mps", "W_star_N",
            "F_max_N", "t_peak_s", "dx_max_m", "dx_release_m", "max_overlap_ratio", "energy_error", "wall_s"]
 SWEEPS = ["table1", "fig9", "fig11", "fig12"]
+SLID_M = 1e-3  # a wall whose release moved it more than this [m] "slid" (the trend check's split)
 # rainbow from blue (largest mass) to red (lightest), as in the paper's Figs. 7, 8 and 13
 PALETTE = [(0.0, (0, 0, 255)), (0.33, (0, 200, 255)), (0.5, (0, 190, 0)), (0.67, (240, 200, 0)), (1.0, (255, 0, 0))]
 SERIES = ["#1f4fd8", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2"]
@@ -78,6 +79,55 @@ def fmt(x, sig=4):
     if abs(x) >= 1e5 or abs(x) < 1e-3:
         return "%.*e" % (sig - 1, x)
     return "%.*g" % (sig, x)
+
+
+def kendall(xs, ys):
+    """Kendall's tau-b between xs and ys and the one-sided p-value of tau > 0 (normal approximation with the
+    tie-corrected variance of Kendall 1970); (nan, nan) for fewer than three points."""
+    n = len(xs)
+    if n < 3:
+        return float("nan"), float("nan")
+    conc = disc = tx = ty = 0
+    for i in range(n):
+        for j in range(i + 1, n):
+            sx = (xs[i] > xs[j]) - (xs[i] < xs[j])
+            sy = (ys[i] > ys[j]) - (ys[i] < ys[j])
+            if sx == 0 and sy == 0:
+                continue
+            if sx == 0:
+                tx += 1
+            elif sy == 0:
+                ty += 1
+            elif sx == sy:
+                conc += 1
+            else:
+                disc += 1
+    denom = math.sqrt((conc + disc + tx) * (conc + disc + ty))
+    if denom == 0:
+        return float("nan"), float("nan")
+    tau = (conc - disc) / denom
+
+    def ties(v):
+        counts = {}
+        for x in v:
+            counts[x] = counts.get(x, 0) + 1
+        return [t for t in counts.values() if t > 1]
+    txs, tys = ties(xs), ties(ys)
+    var = (n * (n - 1) * (2 * n + 5) - sum(t * (t - 1) * (2 * t + 5) for t in txs)
+           - sum(t * (t - 1) * (2 * t + 5) for t in tys)) / 18
+    var += sum(t * (t - 1) for t in txs) * sum(t * (t - 1) for t in tys) / (2 * n * (n - 1))
+    var += (sum(t * (t - 1) * (t - 2) for t in txs) * sum(t * (t - 1) * (t - 2) for t in tys)
+            / (9 * n * (n - 1) * (n - 2)))
+    z = (conc - disc) / math.sqrt(var) if var > 0 else float("nan")
+    return tau, 0.5 * math.erfc(z / math.sqrt(2)) if math.isfinite(z) else float("nan")
+
+
+def mean_sd(v):
+    """Mean and sample standard deviation (nan for fewer than two values)."""
+    if not v:
+        return float("nan"), float("nan")
+    m = sum(v) / len(v)
+    return m, math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1)) if len(v) > 1 else float("nan")
 
 
 def fm(m):
@@ -699,7 +749,15 @@ class Report:
                                  "F_heavier_N": hv["F_max_N"], "F_lighter_N": lt["F_max_N"], "excess_N": d,
                                  "excess_rel": d / hv["F_max_N"] if hv["F_max_N"] else float("nan")})
             ok = ok and not viol and len(rows) >= 2
+            # the trend on average, for noisy data: rank correlation of F_max with M_w, and the walls that slid
+            # during their release (Delta x > SLID_M) against those that held
+            tau, p = kendall([r["wall_mass_kg"] for r in rows], [r["F_max_N"] for r in rows])
+            slid = [r["F_max_N"] for r in rows if isfin(r.get("dx_release_m")) and r["dx_release_m"] > SLID_M]
+            held = [r["F_max_N"] for r in rows if isfin(r.get("dx_release_m")) and r["dx_release_m"] <= SLID_M]
             res["per_v0"].append({"v0_mps": v0, "v0_label": v0_label(v0), "masses": len(rows),
+                                  "kendall_tau": tau, "p_one_sided": p,
+                                  "slid": dict(zip(("n", "mean_N", "sd_N"), (len(slid),) + mean_sd(slid))),
+                                  "held": dict(zip(("n", "mean_N", "sd_N"), (len(held),) + mean_sd(held))),
                                   "pairs": max(0, len(rows) - 1), "violations": viol,
                                   "F_heaviest_N": rows[0]["F_max_N"], "F_lightest_N": rows[-1]["F_max_N"],
                                   "M_heaviest_kg": rows[0]["wall_mass_kg"], "M_lightest_kg": rows[-1]["wall_mass_kg"]})
@@ -1360,6 +1418,15 @@ class Report:
                                 fmt(sum(x["excess_N"] for x in v), 3)))
                 line += "; F_max %s N at %s kg → %s N at %s kg." % (fmt(g["F_heaviest_N"]), fm(g["M_heaviest_kg"]),
                                                                  fmt(g["F_lightest_N"]), fm(g["M_lightest_kg"]))
+                if isfin(g["kendall_tau"]):
+                    line += (" On average: Kendall's τ(M_w, F_max) = %.2f (one-sided p = %.2g that F_max rises with "
+                             "M_w)" % (g["kendall_tau"], g["p_one_sided"]))
+                    sl, he = g["slid"], g["held"]
+                    if sl["n"] and he["n"]:
+                        line += ("; walls that held in the release (Δx ≤ %g mm): %s ± %s N (%d), walls that slid: "
+                                 "%s ± %s N (%d; mean ± sd)" % (SLID_M * 1e3, fmt(he["mean_N"]), fmt(he["sd_N"], 2),
+                                                              he["n"], fmt(sl["mean_N"]), fmt(sl["sd_N"], 2), sl["n"]))
+                    line += "."
                 md.append(line)
         md.append("")
         ar = self.checks["alpha_rp"]

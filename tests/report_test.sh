@@ -6,6 +6,8 @@
 #  - report.md's Eq. 7 alpha of the fig9 sweep is within ALPHA_TOL of the alpha the data were generated with;
 #  - the monotonic-trend check says PASS on the monotonic data and FAIL (one violating pair at v0 = 10 m/s) when one
 #    point is perturbed; the alpha(r_p) check says PASS; the failed run is listed;
+#  - the rank trend: Kendall's tau = 1 with p = 0.0024 on six monotonic masses (exact: the normal approximation's
+#    z = 15 / sqrt(6 * 5 * 17 / 18)), 0.73 = 11/15 with one point moved above two heavier walls' values;
 #  - with an analyse that exits non-zero, the report is still written and names each fit as failed.
 # Usage: report_test.sh REPORT_PY ANALYSE_BIN WORKDIR
 #
@@ -50,6 +52,9 @@ ok "alpha = $alpha (generated with $ALPHA_GEN, tolerance $ALPHA_TOL)"
 grep -q "^### PASS: F_max falls monotonically as M_w falls, for every v0" "$md" || fail "monotonic check is not PASS"
 grep -q "^- v0 = 10 m/s: PASS, 0 of 5 adjacent pairs violate it" "$md" || fail "monotonic detail at v0 = 10 m/s"
 ok "monotonic check PASS on monotonic data"
+grep -q "^- v0 = 10 m/s: PASS.*Kendall's τ(M_w, F_max) = 1.00 (one-sided p = 0.0024" "$md" ||
+    fail "monotonic data: Kendall's tau is not 1.00 with p = 0.0024"
+ok "Kendall's tau 1.00 on monotonic data"
 grep -q "^### PASS: alpha does not depend on r_p" "$md" || fail "alpha(r_p) check is not PASS"
 ok "alpha(r_p) check PASS"
 grep -q 'fig9 `v20.0000` (status failed' "$md" || fail "the failed run is not listed"
@@ -63,6 +68,8 @@ grep -q "^### FAIL: F_max falls monotonically as M_w falls, for every v0" "$md" 
 grep -q "^- v0 = 10 m/s: FAIL, 1 of 5 adjacent pairs violate it; largest excess .* from 1.3966 kg .* to 0.5819 kg" \
     "$md" || fail "perturbed: the violating pair is not reported"
 grep -q "^- v0 = 10/√4 m/s: PASS, 0 of 5" "$md" || fail "perturbed: v0 = 5 m/s should still PASS"
+grep -q "^- v0 = 10 m/s: FAIL.*Kendall's τ(M_w, F_max) = 0.73 " "$md" || fail "perturbed: Kendall's tau is not 0.73"
+ok "Kendall's tau 0.73 with one perturbed point"
 ok "monotonic check FAIL with one perturbed point"
 
 # 3. --dx total: Delta x of Eq. 9 is the release's displacement plus the impact's. With a release column equal to
