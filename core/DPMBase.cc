@@ -604,6 +604,20 @@ void DPMBase::computeAllForces(bool record) {
     wallAcc_.assign(static_cast<std::size_t>(T) * nw, WallAccumulator{});
     if (record) records_.clear();
     auto& L = neighbours_;
+    // each thread takes one contiguous block of grain rows holding its share of the listed pairs; passes that record
+    // the contacts share them equally, so that the records (and the files written from them) come in the same order
+    // whatever the threads' speeds
+    {
+        const std::uint32_t rows = L.nSmall;
+        rowCut_.assign(T + 1, 0);
+        for (int u = 1; u < T; ++u) {
+            const double share = record ? static_cast<double>(u) / T : threadCut_[u];
+            const auto target = static_cast<std::uint64_t>(share * L.rowStart[rows]);
+            rowCut_[u] = static_cast<std::uint32_t>(
+                std::lower_bound(L.rowStart.begin(), L.rowStart.begin() + rows, target) - L.rowStart.begin());
+        }
+        rowCut_[T] = rows;
+    }
     const PairLawFunction law = pairLaw(); // may throw (DPM_SIMD): not inside the threaded region
     std::chrono::steady_clock::time_point t2, t3;
 #pragma omp parallel num_threads(T) if (T > 1)
@@ -620,19 +634,7 @@ void DPMBase::computeAllForces(bool record) {
         // particle pairs: grains from the half list, then the large-particle pairs
         auto pairs = [&](auto recordTag) {
             constexpr bool R = decltype(recordTag)::value;
-            // each thread takes one contiguous block of grain rows holding its share of the listed pairs; passes
-            // that record the contacts share them equally, so that the records (and the files written from them)
-            // come in the same order whatever the threads' speeds
-            const std::uint32_t rows = L.nSmall;
-            auto split = [&](int u) {
-                if (u == T) return rows;
-                if (u == 0) return 0u;
-                const double share = record ? static_cast<double>(u) / T : threadCut_[u];
-                const auto target = static_cast<std::uint64_t>(share * L.rowStart[rows]);
-                return static_cast<std::uint32_t>(
-                    std::lower_bound(L.rowStart.begin(), L.rowStart.begin() + rows, target) - L.rowStart.begin());
-            };
-            grainRows<R>(k, L, split(t), split(t + 1), L.spring.data(), d, o, rec);
+            grainRows<R>(k, L, rowCut_[t], rowCut_[t + 1], L.spring.data(), d, o, rec);
 #pragma omp for schedule(static) nowait
             for (std::size_t q = 0; q < L.bigPairs.size(); ++q) {
                 auto& b = L.bigPairs[q];
@@ -655,8 +657,14 @@ void DPMBase::computeAllForces(bool record) {
             const Vec3D nrm = -pl.normal; // from the wall into the grain
             auto& l = w->list;
             WallAccumulator a; // thread-local, stored once per wall
-#pragma omp for schedule(static) nowait
-            for (std::size_t q = 0; q < l.slot.size(); ++q) {
+            // the candidates among this thread's particles (the list is in ascending slot order)
+            const auto slotFrom = [&](int u) {
+                if (u == 0) return std::size_t(0);
+                if (u == T) return l.slot.size();
+                return static_cast<std::size_t>(std::lower_bound(l.slot.begin(), l.slot.end(), rowCut_[u]) - l.slot.begin());
+            };
+            const std::size_t qEnd = slotFrom(t + 1);
+            for (std::size_t q = slotFrom(t); q < qEnd; ++q) {
                 const std::uint32_t j = l.slot[q];
                 const double overlap = P.r[j] - Vec3D::dot(pl.point - P.x[j], pl.normal);
                 if (overlap <= 0) {

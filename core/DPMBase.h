@@ -319,14 +319,20 @@ private:
     /// Sizes the load-balance state for `threads`; with `measured`, first updates the speeds from the busy times of
     /// the pass that used the current shares. Then derives the shares (threadCut_) from the speeds.
     void updateThreadShares(int threads, bool measured);
-    /// Thread t's block [begin, end) of n items when T threads share them (equal blocks until shares are known).
+    /// The particles each thread owns in the last force pass: grains [rowCut_[t], rowCut_[t+1]) (its block of rows of
+    /// the half list), the last thread also the large particles. The walls' contacts and the particle passes
+    /// (totals, integration) follow the same split, so that a thread mostly touches the particles whose rows it
+    /// handled. Empty before the first threaded force pass.
+    std::vector<std::uint32_t> rowCut_;
+    /// Thread t's block [begin, end) of the n particles when T threads share them: its rows of the last force pass
+    /// (equal blocks before the first one, or when particles were removed since).
     std::pair<std::size_t, std::size_t> threadBlock(int t, int T, std::size_t n) const {
-        const bool shares = threadCut_.size() == static_cast<std::size_t>(T) + 1;
+        // any ascending cuts up to n split [0, n) into blocks; the last block takes the rest
+        const bool owned = rowCut_.size() == static_cast<std::size_t>(T) + 1 && rowCut_[T] <= n;
         auto at = [&](int u) {
             if (u <= 0) return std::size_t(0);
             if (u >= T) return n;
-            return shares ? static_cast<std::size_t>(threadCut_[u] * static_cast<double>(n))
-                          : static_cast<std::size_t>(std::uint64_t(n) * u / T);
+            return owned ? static_cast<std::size_t>(rowCut_[u]) : static_cast<std::size_t>(std::uint64_t(n) * u / T);
         };
         return {at(t), at(t + 1)};
     }
