@@ -490,7 +490,6 @@ void DPMBase::integrateBeforeForceComputation() {
     int finite = 1;
     const std::size_t nSmall = neighbours_.nSmall;
     const int T = std::max(1, threads_);
-    const bool timed = T > 1 && threadBusy_.size() == static_cast<std::size_t>(T);
 #pragma omp parallel num_threads(T) if (T > 1) reduction(max : maxSq) reduction(& : finite)
     {
         const auto from = std::chrono::steady_clock::now();
@@ -505,7 +504,7 @@ void DPMBase::integrateBeforeForceComputation() {
             finite &= d2 < std::numeric_limits<double>::max();
             if (k < nSmall) maxSq = std::max(maxSq, d2);
         }
-        if (timed) threadBusy_[threadIndex()] += std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count();
+        if (T > 1) particleShares_.addBusy(threadIndex(), T, std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count());
     }
     maxDispSq_ = maxSq;
     if (!finite) {
@@ -523,7 +522,6 @@ void DPMBase::integrateAfterForceComputation() {
     const std::size_t n = P.getNumberOfObjects();
     const double h = integrator_ == Integrator::VELOCITY_VERLET ? 0.5 * dt_ : 0.0;
     const int T = std::max(1, threads_);
-    const bool timed = T > 1 && threadBusy_.size() == static_cast<std::size_t>(T);
 #pragma omp parallel num_threads(T) if (T > 1)
     {
         const auto from = std::chrono::steady_clock::now();
@@ -532,41 +530,42 @@ void DPMBase::integrateAfterForceComputation() {
             P.v[k] += P.f[k] * (P.invM[k] * h);
             P.w[k] += P.t[k] * (P.invI[k] * h);
         }
-        if (timed) threadBusy_[threadIndex()] += std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count();
+        if (T > 1) particleShares_.addBusy(threadIndex(), T, std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count());
     }
     for (BaseWall* w : wallHandler) w->integrateAfterForceComputation(time_ + dt_, dt_);
 }
 
-void DPMBase::updateThreadShares(int T, bool measured) {
+void DPMBase::LoadShares::update(int T, bool measured) {
     if (T <= 1) {
-        threadSpeed_.clear(), threadCut_.clear(), threadBusy_.clear();
+        speed.clear(), cut.clear(), busy.clear();
         return;
     }
-    if (static_cast<int>(threadSpeed_.size()) != T) {
-        threadSpeed_.assign(T, 1.0);
-        threadBusy_.assign(T, 0.0);
+    if (static_cast<int>(speed.size()) != T) {
+        speed.assign(T, 1.0);
+        busy.assign(T, 0.0);
+        cut.clear();
         measured = false;
     }
-    if (measured) {
-        // each thread's speed in this pass (its share of the work over its time), relative to the mean, smoothed
-        // over about 20 passes so that one preempted pass does not move the split much
-        std::vector<double> v(T, 0.0);
-        double mean = 0;
-        for (int t = 0; t < T; ++t) {
-            const double work = threadCut_[t + 1] - threadCut_[t]; // the shares this pass used
-            v[t] = threadBusy_[t] > 0 && work > 0 ? work / threadBusy_[t] : 0.0;
-            mean += v[t] / T;
+    if (measured && cut.size() == static_cast<std::size_t>(T) + 1) {
+        // each thread's speed in this work (its share over its time), relative to the mean, smoothed over about 20
+        // updates so that one preempted pass does not move the split much
+        double v[64], mean = 0;
+        const int n = std::min(T, 64);
+        for (int t = 0; t < n; ++t) {
+            const double work = cut[t + 1] - cut[t]; // the shares the work used
+            v[t] = busy[t] > 0 && work > 0 ? work / busy[t] : 0.0;
+            mean += v[t] / n;
         }
         if (mean > 0)
-            for (int t = 0; t < T; ++t) threadSpeed_[t] = 0.95 * threadSpeed_[t] + 0.05 * (v[t] > 0 ? v[t] / mean : 1.0);
-        std::fill(threadBusy_.begin(), threadBusy_.end(), 0.0);
+            for (int t = 0; t < n; ++t) speed[t] = 0.95 * speed[t] + 0.05 * (v[t] > 0 ? v[t] / mean : 1.0);
     }
+    if (measured) std::fill(busy.begin(), busy.end(), 0.0);
     // shares proportional to the speeds, none below a quarter of an equal share
     double sum = 0;
-    for (int t = 0; t < T; ++t) sum += std::max(threadSpeed_[t], 0.25);
-    threadCut_.assign(T + 1, 0.0);
-    for (int t = 0; t < T; ++t) threadCut_[t + 1] = threadCut_[t] + std::max(threadSpeed_[t], 0.25) / sum;
-    threadCut_[T] = 1.0;
+    for (int t = 0; t < T; ++t) sum += std::max(speed[t], 0.25);
+    cut.assign(T + 1, 0.0);
+    for (int t = 0; t < T; ++t) cut[t + 1] = cut[t] + std::max(speed[t], 0.25) / sum;
+    cut[T] = 1.0;
 }
 
 void DPMBase::computeAllForces(bool record) {
@@ -599,7 +598,8 @@ void DPMBase::computeAllForces(bool record) {
         threadRecords_.assign(T, {});
     }
     threadDiss_.assign(T, FixedTally{});
-    updateThreadShares(T, false);
+    pairShares_.update(T, false);
+    particleShares_.update(T, false);
     threadOverlap_.assign(T, OverlapRecord{});
     wallAcc_.assign(static_cast<std::size_t>(T) * nw, WallAccumulator{});
     if (record) records_.clear();
@@ -611,7 +611,7 @@ void DPMBase::computeAllForces(bool record) {
         const std::uint32_t rows = L.nSmall;
         rowCut_.assign(T + 1, 0);
         for (int u = 1; u < T; ++u) {
-            const double share = record ? static_cast<double>(u) / T : threadCut_[u];
+            const double share = record ? static_cast<double>(u) / T : pairShares_.cut[u];
             const auto target = static_cast<std::uint64_t>(share * L.rowStart[rows]);
             rowCut_[u] = static_cast<std::uint32_t>(
                 std::lower_bound(L.rowStart.begin(), L.rowStart.begin() + rows, target) - L.rowStart.begin());
@@ -717,11 +717,16 @@ void DPMBase::computeAllForces(bool record) {
             P.tAcc[q] = {0, 0, 0};
         }
         // this thread's working time (not its waits at the barrier), for the load balance
-        if (T > 1) threadBusy_[t] += busy + std::chrono::duration<double>(clock::now() - totalsFrom).count();
+        if (T > 1) {
+            pairShares_.addBusy(t, T, busy);
+            particleShares_.addBusy(t, T, std::chrono::duration<double>(clock::now() - totalsFrom).count());
+        }
     }
-    // a recording pass split its rows equally, not by the shares: its times are not a measurement of them
-    if (T > 1 && !record) updateThreadShares(T, true);
-    else std::fill(threadBusy_.begin(), threadBusy_.end(), 0.0);
+    // a recording pass split its rows equally, not by the shares: its times are not a measurement of them (the
+    // particle passes always follow their shares)
+    if (record) std::fill(pairShares_.busy.begin(), pairShares_.busy.end(), 0.0);
+    else pairShares_.update(T, true);
+    particleShares_.update(T, true);
     for (std::size_t wi = 0; wi < nw; ++wi) {
         WallAccumulator sum;
         for (int t = 0; t < T; ++t) sum += wallAcc_[static_cast<std::size_t>(t) * nw + wi];

@@ -311,28 +311,38 @@ private:
     std::vector<std::vector<FixedVec>> threadF_, threadT_;
     std::vector<std::vector<PairRecord>> threadRecords_;
     std::vector<FixedTally> threadDiss_;
-    // Load balance of the threaded loops: each thread's share of the grain pairs and of the particles follows its
-    // measured speed (cores of one machine need not be equally fast). The result does not depend on the split.
-    std::vector<double> threadSpeed_; ///< smoothed work per second of each thread (relative)
-    std::vector<double> threadCut_;   ///< cumulative shares: thread t takes [cut[t], cut[t+1]) of the work
-    std::vector<double> threadBusy_;  ///< each thread's working time since the last update (integration, contacts, totals) [s]
-    /// Sizes the load-balance state for `threads`; with `measured`, first updates the speeds from the busy times of
-    /// the pass that used the current shares. Then derives the shares (threadCut_) from the speeds.
-    void updateThreadShares(int threads, bool measured);
-    /// The particles each thread owns in the last force pass: grains [rowCut_[t], rowCut_[t+1]) (its block of rows of
-    /// the half list), the last thread also the large particles. The walls' contacts and the particle passes
-    /// (totals, integration) follow the same split, so that a thread mostly touches the particles whose rows it
-    /// handled. Empty before the first threaded force pass.
+    // Load balance of the threaded loops: each thread's share of the work follows its measured speed (cores of one
+    // machine need not be equally fast), separately for the grain pairs (contacts and walls) and for the passes over
+    // the particles (totals, integration), since a thread's speed differs between the two kinds of work and each
+    // kind ends at its own barrier. The result does not depend on the split.
+    struct LoadShares {
+        std::vector<double> speed; ///< smoothed work per second of each thread (relative)
+        std::vector<double> cut;   ///< cumulative shares: thread t takes [cut[t], cut[t+1]) of the work
+        std::vector<double> busy;  ///< each thread's working time since the last update [s]
+        /// Sizes the state for T threads (equal shares when new); with `measured`, first updates the speeds from
+        /// the busy times of the work done with the current shares. Then derives the shares from the speeds.
+        void update(int T, bool measured);
+        /// Adds thread t's working time, when the shares are sized for T threads.
+        void addBusy(int t, int T, double seconds) {
+            if (busy.size() == static_cast<std::size_t>(T)) busy[t] += seconds;
+        }
+    };
+    LoadShares pairShares_;     ///< of the listed grain pairs
+    LoadShares particleShares_; ///< of the particles
+    /// The grain rows each thread handled in the last force pass, [rowCut_[t], rowCut_[t+1]) (its share of the
+    /// listed pairs); the walls' contacts follow the same split, so that a thread handles the wall contacts of the
+    /// grains whose rows it handled.
     std::vector<std::uint32_t> rowCut_;
-    /// Thread t's block [begin, end) of the n particles when T threads share them: its rows of the last force pass
-    /// (equal blocks before the first one, or when particles were removed since).
+    /// Thread t's block [begin, end) of the n particles when T threads share them (equal blocks until the shares
+    /// are known).
     std::pair<std::size_t, std::size_t> threadBlock(int t, int T, std::size_t n) const {
-        // any ascending cuts up to n split [0, n) into blocks; the last block takes the rest
-        const bool owned = rowCut_.size() == static_cast<std::size_t>(T) + 1 && rowCut_[T] <= n;
+        const auto& cut = particleShares_.cut;
+        const bool shares = cut.size() == static_cast<std::size_t>(T) + 1;
         auto at = [&](int u) {
             if (u <= 0) return std::size_t(0);
             if (u >= T) return n;
-            return owned ? static_cast<std::size_t>(rowCut_[u]) : static_cast<std::size_t>(std::uint64_t(n) * u / T);
+            return shares ? static_cast<std::size_t>(cut[u] * static_cast<double>(n))
+                          : static_cast<std::size_t>(std::uint64_t(n) * u / T);
         };
         return {at(t), at(t + 1)};
     }
