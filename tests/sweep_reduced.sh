@@ -32,5 +32,12 @@ python3 "$here/drivers/sweep.py" reduced --out "$work" --bin "$build" --after-pe
 grep -q "4 already done, 0 to run" "$work.again.log" || { echo "FAIL: second call re-ran finished runs"; cat "$work.again.log"; status=1; }
 # the analysis tool reproduces the runner's numbers from the log
 "$build/analyse" reduce "$work/reduced/M1.0474-v10" > "$work.reduce.log" 2>&1 || { echo "FAIL: analyse reduce"; cat "$work.reduce.log"; status=1; }
+# what the release did to the bed under the impact (scripts/bed-depth.py): neither wall slid (at most 0.1 mm), so both
+# impacts meet the shipped bed's surface on the axis, at the same height to 0.1 mm (the light wall moved 6 um) and
+# between the shipped bed's surface (91.9 mm, mean) and highest grain top (94.8 mm) less a grain diameter
+python3 "$here/scripts/bed-depth.py" "$work" --sweep reduced > "$work.depth.md" 2>&1 || { echo "FAIL: bed-depth.py"; cat "$work.depth.md"; status=1; }
+awk -F'|' 'NR > 2 {n++; if ($3 + 0 > 0.1) bad = bad " slide " $3; z[n] = $4 + 0; if (z[n] < 85 || z[n] > 95) bad = bad " surface " $4}
+           END {if (n != 2) bad = bad " rows " n; else if ((z[1] - z[2])^2 > 0.01) bad = bad " surfaces differ"; if (bad) {print bad; exit 1}}' \
+    "$work.depth.md" || { echo "FAIL: bed-depth.py table:"; cat "$work.depth.md"; status=1; }
 [ $status = 0 ] && echo "ok: reduced sweep: F_max $Fheavy N (3.4914 kg) and $Flight N (1.0474 kg), wall moved $dxl m"
 exit $status
