@@ -549,15 +549,15 @@ void DPMBase::LoadShares::update(int T, bool measured) {
     if (measured && cut.size() == static_cast<std::size_t>(T) + 1) {
         // each thread's speed in this work (its share over its time), relative to the mean, smoothed over about 20
         // updates so that one preempted pass does not move the split much
-        double v[64], mean = 0;
-        const int n = std::min(T, 64);
-        for (int t = 0; t < n; ++t) {
+        rate.resize(T); // sized once: no allocation per pass
+        double mean = 0;
+        for (int t = 0; t < T; ++t) {
             const double work = cut[t + 1] - cut[t]; // the shares the work used
-            v[t] = busy[t] > 0 && work > 0 ? work / busy[t] : 0.0;
-            mean += v[t] / n;
+            rate[t] = busy[t] > 0 && work > 0 ? work / busy[t] : 0.0;
+            mean += rate[t] / T;
         }
         if (mean > 0)
-            for (int t = 0; t < n; ++t) speed[t] = 0.95 * speed[t] + 0.05 * (v[t] > 0 ? v[t] / mean : 1.0);
+            for (int t = 0; t < T; ++t) speed[t] = 0.95 * speed[t] + 0.05 * (rate[t] > 0 ? rate[t] / mean : 1.0);
     }
     if (measured) std::fill(busy.begin(), busy.end(), 0.0);
     // shares proportional to the speeds, none below a quarter of an equal share

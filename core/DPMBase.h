@@ -319,6 +319,7 @@ private:
         std::vector<double> speed; ///< smoothed work per second of each thread (relative)
         std::vector<double> cut;   ///< cumulative shares: thread t takes [cut[t], cut[t+1]) of the work
         std::vector<double> busy;  ///< each thread's working time since the last update [s]
+        std::vector<double> rate;  ///< scratch: each thread's speed in the last measured work
         /// Sizes the state for T threads (equal shares when new); with `measured`, first updates the speeds from
         /// the busy times of the work done with the current shares. Then derives the shares from the speeds.
         void update(int T, bool measured);
