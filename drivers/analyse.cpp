@@ -258,6 +258,7 @@ int fitEq7Command(int argc, char** argv) {
         "F", po::value<std::string>()->required(), "column of F_base^max [N]")(
         "sigma", po::value<std::string>(), "column of the standard error of F_base^max [N] (default: equal weights)")(
         "fix-wstar", po::value<double>(), "hold W* at this value [N] and fit a, alpha only")(
+        "stiff", po::bool_switch(), "compare with the paper's fit for the stiff grains, k = 1.2e6 N/m (Fig. 11)")(
         "out", po::value(&out), "write the parameters to this JSON file");
     po::variables_map vm;
     if (!parse(argc, argv, "analyse fit eq7 <csv>: F_max(v) = a v^alpha + W* (Eq. 7, Fig. 9) and beta (Eq. 16)", opts,
@@ -269,11 +270,15 @@ int fitEq7Command(int argc, char** argv) {
     const FitResult f = fixed ? fitEq7FixedWeight(v, F, vm["fix-wstar"].as<double>(), sigma) : fitEq7(v, F, sigma);
     const double wStar = fixed ? vm["fix-wstar"].as<double>() : f.value("W*");
     printQuality("fit eq7", f, input, "N", !sigma.empty());
-    printParameter("a", f.value("a"), f.uncertainty("a"), "N/(m/s)^alpha", paper::a);
-    printParameter("alpha", f.value("alpha"), f.uncertainty("alpha"), "", paper::alpha);
-    printParameter("W*", wStar, fixed ? unknown : f.uncertainty("W*"), "N", paper::wStar);
+    // the paper's values to compare with: Fig. 9 (k = 1.2e5 N/m) or Fig. 11 (k = 1.2e6 N/m)
+    const bool stiff = vm["stiff"].as<bool>();
+    const double paperA = stiff ? paper::aStiff : paper::a, paperAlpha = stiff ? paper::alphaStiff : paper::alpha,
+                 paperWStar = stiff ? paper::wStarStiff : paper::wStar;
+    printParameter("a", f.value("a"), f.uncertainty("a"), "N/(m/s)^alpha", paperA);
+    printParameter("alpha", f.value("alpha"), f.uncertainty("alpha"), "", paperAlpha);
+    printParameter("W*", wStar, fixed ? unknown : f.uncertainty("W*"), "N", paperWStar);
     const Beta b = betaOrUndefined(f.value("alpha"), f.uncertainty("alpha"));
-    printParameter("beta", b.value, b.uncertainty, "(Eq. 16)", betaFromAlpha(paper::alpha).value);
+    printParameter("beta", b.value, b.uncertainty, "(Eq. 16)", betaFromAlpha(paperAlpha).value);
     if (!out.empty()) {
         driver::Json j;
         j.add("equation", "7");

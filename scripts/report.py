@@ -621,7 +621,7 @@ class Report:
 
         f = self.fits["eq7_stiff"] = Fit("eq7_stiff", "Eq. 7, k = 1.2e6 N/m (Fig. 11)")
         self._fit_eq7(an, f, [(self.speed(r), r["F_max_N"]) for r in self.sweep["fig11"] if isfin(self.speed(r))],
-                      "eq7_stiff")
+                      "eq7_stiff", ["--stiff"])
 
         # Eq. 9 on the reference velocity of table1
         f = self.fits["eq9"] = Fit("eq9", "Eq. 9, Delta x(M_w)")
@@ -721,7 +721,7 @@ class Report:
             self.fits[f.name] = f
 
     def _fit_eq7(self, an, f, pts, stem, extra=()):
-        if len(pts) < 3 + (0 if extra else 1):
+        if len(pts) < 3 + (0 if "--fix-wstar" in extra else 1):
             f.message = "not fitted: %d points" % len(pts)
             return
         write_csv(self.out / "fits" / (stem + ".csv"), ["v_impact_mps", "F_max_N"], pts)

@@ -6,6 +6,7 @@
 #  - report.md's Eq. 7 alpha of the fig9 sweep is within ALPHA_TOL of the alpha the data were generated with;
 #  - the monotonic-trend check says PASS on the monotonic data and FAIL (one violating pair at v0 = 10 m/s) when one
 #    point is perturbed; the alpha(r_p) check says PASS; the failed run is listed;
+#  - the stiff grains' Eq. 7 fit is printed beside the paper's Fig. 11 values, the soft one beside Fig. 9's;
 #  - the rank trend: Kendall's tau = 1 with p = 0.0024 on six monotonic masses (exact: the normal approximation's
 #    z = 15 / sqrt(6 * 5 * 17 / 18)), 0.73 = 11/15 with one point moved above two heavier walls' values;
 #  - with an analyse that exits non-zero, the report is still written and names each fit as failed.
@@ -57,6 +58,12 @@ grep -q "^- v0 = 10 m/s: PASS.*Kendall's τ(M_w, F_max) = 1.00 (one-sided p = 0.
 ok "Kendall's tau 1.00 on monotonic data"
 grep -q "^### PASS: alpha does not depend on r_p" "$md" || fail "alpha(r_p) check is not PASS"
 ok "alpha(r_p) check PASS"
+# the stiff grains' Eq. 7 fit is compared with the paper's Fig. 11 fit (a = 10.11), the soft one with Fig. 9's (2.49)
+grep -A4 '^\$ .*analyse fit eq7 eq7_stiff.csv' "$md" | grep -q '^  a .* paper 10.11 ' ||
+    fail "the stiff Eq. 7 fit is not compared with the paper's a = 10.11"
+grep -A4 '^\$ .*analyse fit eq7 eq7_soft.csv' "$md" | grep -q '^  a .* paper 2.49 ' ||
+    fail "the soft Eq. 7 fit is not compared with the paper's a = 2.49"
+ok "Eq. 7 fits compared with the paper's soft and stiff values"
 grep -q 'fig9 `v20.0000` (status failed' "$md" || fail "the failed run is not listed"
 ok "failed run listed"
 
