@@ -582,7 +582,7 @@ void DPMBase::computeAllForces(bool record) {
     if (neighbours_.update(P, wallPtrs_, maxDispSq_)) maxDispSq_ = 0;
     auto t1 = clock::now();
 
-    // Threads split the grain rows, the large-particle pairs and each wall's candidates. Thread 0 accumulates into the
+    // Threads split the grain rows; the large-particle pairs and each wall's candidates go with their grain's row. Thread 0 accumulates into the
     // particle arrays, thread t > 0 into its own buffers; the integer sums are then added up, so the result is the
     // same bits for any number of threads.
     const int T = std::max(1, threads_);
@@ -635,9 +635,11 @@ void DPMBase::computeAllForces(bool record) {
         auto pairs = [&](auto recordTag) {
             constexpr bool R = decltype(recordTag)::value;
             grainRows<R>(k, L, rowCut_[t], rowCut_[t + 1], L.spring.data(), d, o, rec);
-#pragma omp for schedule(static) nowait
+            // the large-particle pairs of this thread's grains (a pair of two large particles: the last thread's)
+            const std::uint32_t ownFrom = rowCut_[t], ownTo = t == T - 1 ? ~0u : rowCut_[t + 1];
             for (std::size_t q = 0; q < L.bigPairs.size(); ++q) {
                 auto& b = L.bigPairs[q];
+                if (b.j < ownFrom || b.j >= ownTo) continue;
                 FixedVec fi{0, 0, 0}, ti{0, 0, 0};
                 pairContact<R>(k, b.i, b.j, b.spring, fi, ti, d, o, rec);
                 for (int c = 0; c < 3; ++c) {
@@ -703,7 +705,9 @@ void DPMBase::computeAllForces(bool record) {
         const auto totalsFrom = clock::now();
         const auto [qBegin, qEnd] = threadBlock(t, T, n);
         for (std::size_t q = qBegin; q < qEnd; ++q) {
-            for (int u = 1; u < T; ++u)
+            // thread u wrote only to the particles from its first row on (rows list later grains, the walls' and
+            // large particles' contacts go to the thread of the grain): its buffer is zero below rowCut_[u]
+            for (int u = 1; u < T && rowCut_[u] <= q; ++u)
                 for (int c = 0; c < 3; ++c) {
                     P.fAcc[q][c] += threadF_[u][q][c];
                     P.tAcc[q][c] += threadT_[u][q][c];

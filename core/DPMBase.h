@@ -331,8 +331,8 @@ private:
     LoadShares pairShares_;     ///< of the listed grain pairs
     LoadShares particleShares_; ///< of the particles
     /// The grain rows each thread handled in the last force pass, [rowCut_[t], rowCut_[t+1]) (its share of the
-    /// listed pairs); the walls' contacts follow the same split, so that a thread handles the wall contacts of the
-    /// grains whose rows it handled.
+    /// listed pairs); the walls' and the large particles' contacts follow the same split (by the grain), so that a
+    /// thread writes only to the particles from its first row on (rows list later grains only).
     std::vector<std::uint32_t> rowCut_;
     /// Thread t's block [begin, end) of the n particles when T threads share them (equal blocks until the shares
     /// are known).

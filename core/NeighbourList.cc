@@ -4,6 +4,7 @@
 #include "Error.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -20,12 +21,21 @@ namespace {
 int rowThreads(int threads, std::uint32_t rows) { return std::max(1, std::min<int>(threads, static_cast<int>(rows / 64) + 1)); }
 /// First row of thread t's block when T threads share `rows` rows equally.
 std::uint32_t blockStart(std::uint32_t rows, int t, int T) { return static_cast<std::uint32_t>(std::uint64_t(rows) * t / T); }
-/// The 13 "forward" neighbour cells of the half stencil.
+/// The 26 neighbour cells. A grain's row lists the later grains of its own cell and every grain of the neighbour
+/// cells that come later on the space-filling curve: each pair once, always from its earlier grain (j > i), so that a
+/// thread handling a block of rows writes only to the grains from its first row on.
 struct Offset {
     int x, y, z;
 };
-constexpr Offset forward[13] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1}, {0, -1, 1}, {1, -1, 1},
-                                {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},  {-1, 1, 1}, {0, 1, 1},   {1, 1, 1}};
+constexpr auto neighbourOffsets = [] {
+    std::array<Offset, 26> o{};
+    int k = 0;
+    for (int z = -1; z <= 1; ++z)
+        for (int y = -1; y <= 1; ++y)
+            for (int x = -1; x <= 1; ++x)
+                if (x || y || z) o[k++] = {x, y, z};
+    return o;
+}();
 } // namespace
 
 std::vector<std::uint32_t> NeighbourList::bigSlots() const {
@@ -208,9 +218,9 @@ struct RowBuilder {
 
     std::size_t operator()(std::uint32_t begin, std::uint32_t end, std::vector<std::uint32_t>& out,
                            std::uint32_t* rowStart) const {
-        // slot ranges of the own cell and of the forward cells, recomputed only when the cell changes (slots are
+        // slot ranges of the own cell and of the later neighbour cells, recomputed only when the cell changes (slots are
         // sorted by cell)
-        std::uint32_t rangeBegin[14], rangeEnd[14];
+        std::uint32_t rangeBegin[27], rangeEnd[27];
         int ranges = 0;
         std::uint32_t lastCell = ~0u;
         std::size_t m = 0;
@@ -224,12 +234,13 @@ struct RowBuilder {
                 const int cz = static_cast<int>(c / (static_cast<std::size_t>(n[0]) * n[1]));
                 ranges = 1;
                 rangeEnd[0] = cellStart[rankOf[c] + 1]; // own cell: the later slots, begin set per particle
-                for (const auto& o : forward) {
+                const std::uint32_t own = rankOf[c];
+                for (const auto& o : neighbourOffsets) {
                     const int nx = cx + o.x, ny = cy + o.y, nz = cz + o.z;
                     if (nx < 0 || ny < 0 || nz < 0 || nx >= n[0] || ny >= n[1] || nz >= n[2]) continue;
                     const std::size_t nc = nx + static_cast<std::size_t>(n[0]) * (ny + static_cast<std::size_t>(n[1]) * nz);
                     const std::uint32_t rc = rankOf[nc];
-                    if (cellStart[rc] == cellStart[rc + 1]) continue;
+                    if (rc < own || cellStart[rc] == cellStart[rc + 1]) continue; // earlier cells list this pair
                     rangeBegin[ranges] = cellStart[rc], rangeEnd[ranges] = cellStart[rc + 1];
                     ++ranges;
                 }
