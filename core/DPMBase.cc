@@ -431,13 +431,36 @@ void DPMBase::initialiseSolve() {
 void DPMBase::solve() {
     try {
         initialiseSolve();
+        deferKick_ = fusedHalfKicks_;
         // run while at least half a step remains, so that timeMax/dt steps are done despite rounding in time += dt
         while (time_ < timeMax_ - 0.5 * dt_ && continueSolve()) computeOneTimeStep();
+        completePendingKick();
+        deferKick_ = false;
         finaliseSolve();
     } catch (...) {
+        deferKick_ = kickPending_ = false;
         abortOutputs();
         throw;
     }
+}
+
+void DPMBase::computeTimeSteps(std::uint64_t n) {
+    const bool outer = deferKick_;
+    deferKick_ = true;
+    try {
+        for (std::uint64_t s = 0; s < n; ++s) computeOneTimeStep();
+    } catch (...) {
+        deferKick_ = outer, kickPending_ = false;
+        throw;
+    }
+    completePendingKick();
+    deferKick_ = outer;
+}
+
+void DPMBase::completePendingKick() {
+    if (!kickPending_) return;
+    kickPending_ = false;
+    secondHalfKick();
 }
 
 void DPMBase::abortOutputs() {
@@ -453,6 +476,8 @@ bool DPMBase::outputsDueAt(std::uint64_t step) const {
 void DPMBase::computeOneTimeStep() {
     using clock = std::chrono::steady_clock;
     auto t0 = clock::now();
+    // the outputs see the state of step by step: no kick is left pending when one is written
+    if (kickPending_ && (dataFile.isDue(step_) || outputsDueAt(step_))) completePendingKick();
     writeOutputFiles();
     auto t1 = clock::now();
     integrateBeforeForceComputation();
@@ -464,7 +489,13 @@ void DPMBase::computeOneTimeStep() {
     computeAllForces(record);
     actionsAfterTimeStep();
     auto t3 = clock::now();
-    integrateAfterForceComputation();
+    if (deferKick_ && integrator_ == Integrator::VELOCITY_VERLET) {
+        // the particles' second half-kick waits for the next step's first, which performs it first (same bits)
+        kickPending_ = true;
+        for (BaseWall* w : wallHandler) w->integrateAfterForceComputation(time_ + dt_, dt_);
+    } else {
+        integrateAfterForceComputation();
+    }
     time_ += dt_;
     ++step_;
     auto t4 = clock::now();
@@ -475,7 +506,10 @@ void DPMBase::computeOneTimeStep() {
         timers_.total += s(t0, t4);
         (void)t3;
     }
-    if (energyCheckEvery_ > 0 && step_ % energyCheckEvery_ == 0) checkEnergy();
+    if (energyCheckEvery_ > 0 && step_ % energyCheckEvery_ == 0) {
+        completePendingKick();
+        checkEnergy();
+    }
     if (progressInterval_ > 0 && (step_ & 255) == 0) progress();
 }
 
@@ -490,11 +524,21 @@ void DPMBase::integrateBeforeForceComputation() {
     int finite = 1;
     const std::size_t nSmall = neighbours_.nSmall;
     const int T = std::max(1, threads_);
+    // the last step's second half-kick, if it was left for this pass (velocity Verlet): the same operations
+    // secondHalfKick() performs, particle by particle, before this step's
+    const bool pending = kickPending_;
+    const double h2 = 0.5 * dt_;
+    kickPending_ = false;
+    if (pending) ++fusedKicks_;
 #pragma omp parallel num_threads(T) if (T > 1) reduction(max : maxSq) reduction(& : finite)
     {
         const auto from = std::chrono::steady_clock::now();
         const auto [begin, end] = threadBlock(threadIndex(), T, n);
         for (std::size_t k = begin; k < end; ++k) {
+            if (pending) {
+                P.v[k] += P.f[k] * (P.invM[k] * h2);
+                P.w[k] += P.t[k] * (P.invI[k] * h2);
+            }
             // half-kick, drift
             if (driftFirst) P.x[k] += P.v[k] * dt_;
             P.v[k] += P.f[k] * (P.invM[k] * h);
@@ -518,6 +562,11 @@ void DPMBase::integrateBeforeForceComputation() {
 }
 
 void DPMBase::integrateAfterForceComputation() {
+    secondHalfKick();
+    for (BaseWall* w : wallHandler) w->integrateAfterForceComputation(time_ + dt_, dt_);
+}
+
+void DPMBase::secondHalfKick() {
     auto& P = particleHandler;
     const std::size_t n = P.getNumberOfObjects();
     const double h = integrator_ == Integrator::VELOCITY_VERLET ? 0.5 * dt_ : 0.0;
@@ -532,7 +581,6 @@ void DPMBase::integrateAfterForceComputation() {
         }
         if (T > 1) particleShares_.addBusy(threadIndex(), T, std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count());
     }
-    for (BaseWall* w : wallHandler) w->integrateAfterForceComputation(time_ + dt_, dt_);
 }
 
 void DPMBase::LoadShares::update(int T, bool measured) {
@@ -792,6 +840,7 @@ void DPMBase::progress() {
     const auto now = std::chrono::steady_clock::now();
     if (std::chrono::duration<double>(now - lastProgress_).count() < progressInterval_) return;
     lastProgress_ = now;
+    completePendingKick(); // the progress line may show velocities (the kinetic energy)
     printTime();
 }
 

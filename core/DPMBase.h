@@ -10,6 +10,8 @@
 ///   5. actionsAfterTimeStep()  (forces are fresh here: read wall loads, write per-step logs);
 ///   6. second half-kick of particles, then walls (integrateAfterForceComputation);
 ///   7. time += dt.
+/// With setFusedHalfKicks(true) (and in computeTimeSteps) the particles' part of 6 is left for the next step's
+/// pass 2, which does it first: the same operations in the same order, one pass over the particles fewer.
 ///
 /// Determinism: contact forces and torques are summed in 64-bit fixed point (quantum 2^-52 x k r_max, i.e. 1.3e-13 N
 /// for the study), so every sum is exact and independent of the order of the contacts. A run is therefore
@@ -128,6 +130,17 @@ public:
 
     // ---- running ----
     void solve();
+    /// Runs n time steps: the same bits as n calls of computeOneTimeStep(), but between two steps the second
+    /// half-kick is merged into the next step's first (one pass over the particles instead of two; velocity Verlet
+    /// only). Every hook and every output sees the state it sees step by step: the merge is skipped before a step
+    /// that writes an output, checks the energy or prints the progress line.
+    void computeTimeSteps(std::uint64_t n);
+    /// Let solve() merge the half-kicks as computeTimeSteps() does (default off: MercuryDPM's order exactly). The
+    /// only difference a driver can see: continueSolve(), called between steps, then sees the velocities before the
+    /// second half-kick (as actionsAfterTimeStep() does). Our drivers' continueSolve() reads flags only.
+    void setFusedHalfKicks(bool b) { fusedHalfKicks_ = b; }
+    /// How many second half-kicks were merged into the next step's first so far.
+    std::uint64_t getNumberOfFusedHalfKicks() const { return fusedKicks_; }
     /// Reads a restart file written by this code; solve() then continues from it (setupInitialConditions skipped,
     /// actionsOnRestart called). The output name is kept from the file unless setName is called afterwards.
     void readRestartFile(const std::string& path);
@@ -240,6 +253,14 @@ private:
     Vec3D pairRollingSpring(const PairRecord& r) const;
     void integrateBeforeForceComputation();
     void integrateAfterForceComputation();
+    /// The particles' second half-kick (velocity Verlet) with the forces of the last pass: v += F h / m, w += T h / I.
+    void secondHalfKick();
+    /// Applies a second half-kick that was left for the next step to merge (none pending: nothing).
+    void completePendingKick();
+    bool fusedHalfKicks_ = false; ///< solve() merges the half-kicks
+    bool deferKick_ = false;      ///< the running loop merges the half-kicks
+    bool kickPending_ = false;    ///< the particles' second half-kick of the last step is still to do
+    std::uint64_t fusedKicks_ = 0;
     void writeDataFrame();
     void writeVtkFrame();
     void writeFstatFrame();

@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
         b.setVerletSkin(skin);
         b.setTimeMax(1e9);
         b.initialiseSolve();
-        for (unsigned s = 0; s < settle + warmup; ++s) b.computeOneTimeStep();
+        b.computeTimeSteps(settle + warmup);
         if (projectile > 0) {
             // run until the projectile touches the bed, then time the impact
             SphericalParticle* p = b.addProjectile(projectile, v0);
@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
         const auto buildsBefore = b.getNeighbourList().getNumberOfBuilds();
         const auto bigBefore = b.getNeighbourList().getNumberOfLargeParticleBuilds();
         const auto t0 = std::chrono::steady_clock::now();
-        for (unsigned s = 0; s < steps; ++s) b.computeOneTimeStep();
+        b.computeTimeSteps(steps); // the half-kicks merged between steps, as in the drivers
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const unsigned n = b.particleHandler.getNumberOfObjects();
         const auto& T = b.getTimers();

@@ -188,6 +188,7 @@ int main(int argc, char** argv) {
         fill.setProgressInterval(1.0);
         const auto t0 = std::chrono::steady_clock::now();
         const auto step0 = fill.getNumberOfTimeSteps();
+        fill.setFusedHalfKicks(true); // continueSolve() reads a flag only (DPMBase.h)
         fill.solve();
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

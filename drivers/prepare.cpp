@@ -205,6 +205,7 @@ int main(int argc, char** argv) {
         prep.setProgressInterval(1.0);
         const auto t0 = std::chrono::steady_clock::now();
         const auto step0 = prep.getNumberOfTimeSteps();
+        prep.setFusedHalfKicks(true); // continueSolve() reads a flag only (DPMBase.h)
         prep.solve();
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double steps = static_cast<double>(prep.getNumberOfTimeSteps() - step0);

@@ -155,6 +155,7 @@ int main(int argc, char** argv) {
         r.setProgressInterval(1.0);
         const auto t0 = std::chrono::steady_clock::now();
         const auto step0 = r.getNumberOfTimeSteps();
+        r.setFusedHalfKicks(true); // continueSolve() reads a flag only (DPMBase.h)
         r.solve();
         r.wallLog.commit();
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -7,6 +7,8 @@
 #include <doctest/doctest.h>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <memory>
 #include <tuple>
 
 using namespace dpm;
@@ -129,6 +131,59 @@ TEST_CASE("turning outputs on changes no trajectory") {
     loud.solve();
     CHECK(stateOf(quiet) == stateOf(loud));
     for (const char* ext : {".data", ".fstat", ".ene", ".restart"}) CHECK(fs::exists(dir + "/loud" + ext));
+}
+
+TEST_CASE("merging the second half-kick into the next step's first changes no bit, and no output") {
+    // solve() with setFusedHalfKicks and computeTimeSteps() leave the particles' second half-kick for the next
+    // step's first pass; steps that write an output, check the energy or end the run do it in place. Against
+    // MercuryDPM's order step by step: the same state, the same .ene and .fstat text, for one and two threads;
+    // and the merge did happen (the .ene every 7 steps and the energy check every 100 leave 850 of 1000 merges).
+    const std::string dir = Sim::tempDir() + "/fused";
+    fs::create_directories(dir);
+    auto slurp = [](const std::string& path) {
+        std::ifstream in(path);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    for (int threads : {1, 2}) {
+        CAPTURE(threads);
+        auto run = [&](const std::string& name, bool fused, bool stepwise) {
+            auto s = std::make_unique<Sim>();
+            s->setup = pour;
+            configure(*s, 2e-3); // 1000 steps
+            s->setNumberOfOMPThreads(threads);
+            s->setName(dir + "/" + name);
+            for (File* f : {&s->eneFile, &s->fStatFile}) {
+                f->setFileType(FileType::ONE_FILE);
+                f->setSaveCount(7);
+            }
+            s->setEnergyCheck(100, 1);
+            s->setFusedHalfKicks(fused);
+            if (stepwise) {
+                s->initialiseSolve();
+                s->computeTimeSteps(1000);
+                s->finaliseSolve();
+            } else {
+                s->solve();
+            }
+            return s;
+        };
+        const auto plain = run("plain", false, false), fused = run("fused", true, false),
+                   steps = run("steps", false, true);
+        CHECK(plain->getNumberOfFusedHalfKicks() == 0);
+        CHECK(fused->getNumberOfFusedHalfKicks() > 800);
+        CHECK(fused->getNumberOfFusedHalfKicks() < 1000);
+        CHECK(steps->getNumberOfFusedHalfKicks() > 800);
+        CHECK(fused->getNumberOfTimeSteps() == plain->getNumberOfTimeSteps());
+        CHECK(stateOf(*fused) == stateOf(*plain));
+        CHECK(stateOf(*steps) == stateOf(*plain));
+        for (const char* ext : {".ene", ".fstat"}) {
+            CAPTURE(ext);
+            const std::string a = slurp(dir + "/plain" + ext);
+            CHECK(a.size() > 1000);
+            CHECK(slurp(dir + "/fused" + ext) == a);
+            CHECK(slurp(dir + "/steps" + ext) == a);
+        }
+    }
 }
 
 TEST_CASE("bad particle and species values are refused with a message naming the value") {
