@@ -446,7 +446,7 @@ void DPMBase::solve() {
 
 void DPMBase::computeTimeSteps(std::uint64_t n) {
     const bool outer = deferKick_;
-    deferKick_ = true;
+    deferKick_ = fusedHalfKicks_;
     try {
         for (std::uint64_t s = 0; s < n; ++s) computeOneTimeStep();
     } catch (...) {

@@ -130,14 +130,16 @@ public:
 
     // ---- running ----
     void solve();
-    /// Runs n time steps: the same bits as n calls of computeOneTimeStep(), but between two steps the second
-    /// half-kick is merged into the next step's first (one pass over the particles instead of two; velocity Verlet
-    /// only). Every hook and every output sees the state it sees step by step: the merge is skipped before a step
-    /// that writes an output, checks the energy or prints the progress line.
+    /// Runs n time steps, as n calls of computeOneTimeStep(), merging the half-kicks if setFusedHalfKicks(true).
     void computeTimeSteps(std::uint64_t n);
-    /// Let solve() merge the half-kicks as computeTimeSteps() does (default off: MercuryDPM's order exactly). The
-    /// only difference a driver can see: continueSolve(), called between steps, then sees the velocities before the
-    /// second half-kick (as actionsAfterTimeStep() does). Our drivers' continueSolve() reads flags only.
+    /// Let solve() and computeTimeSteps() merge the particles' second half-kick into the next step's first (one
+    /// pass over the particles instead of two; velocity Verlet only; default off: MercuryDPM's order exactly). The
+    /// result is the same bits, and the standard outputs, the energy check, the progress line and the hooks
+    /// actionsBeforeTimeStep/actionsAfterTimeStep see what they see without it (the merge is skipped before a step
+    /// that writes a file, checks the energy or prints progress). What can tell: continueSolve() and an overridden
+    /// writeOutputFiles(), called between the two halves, see the velocities before the second half-kick (as
+    /// actionsAfterTimeStep does). So switch it on only where neither reads velocities: fill, release and prepare
+    /// (their continueSolve reads a flag), not impact (its per-step log reads the projectile's velocity).
     void setFusedHalfKicks(bool b) { fusedHalfKicks_ = b; }
     /// How many second half-kicks were merged into the next step's first so far.
     std::uint64_t getNumberOfFusedHalfKicks() const { return fusedKicks_; }

@@ -131,6 +131,9 @@ int main(int argc, char** argv) {
         b.setTimeStep(1.1e-6);
         b.setVerletSkin(skin);
         b.setTimeMax(1e9);
+        // the half-kicks merged between steps as in the fill and release drivers; not for an impact, as in the
+        // impact driver (whose per-step log reads velocities, DPMBase.h)
+        b.setFusedHalfKicks(projectile == 0);
         b.initialiseSolve();
         b.computeTimeSteps(settle + warmup);
         if (projectile > 0) {
@@ -146,7 +149,7 @@ int main(int argc, char** argv) {
         const auto buildsBefore = b.getNeighbourList().getNumberOfBuilds();
         const auto bigBefore = b.getNeighbourList().getNumberOfLargeParticleBuilds();
         const auto t0 = std::chrono::steady_clock::now();
-        b.computeTimeSteps(steps); // the half-kicks merged between steps, as in the drivers
+        b.computeTimeSteps(steps);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const unsigned n = b.particleHandler.getNumberOfObjects();
         const auto& T = b.getTimers();

@@ -296,7 +296,7 @@ int main(int argc, char** argv) {
         sim.log.setSaveCount(1);
         const auto t0 = std::chrono::steady_clock::now();
         const auto step0 = sim.getNumberOfTimeSteps();
-        sim.setFusedHalfKicks(true); // continueSolve() reads a flag only (DPMBase.h)
+        // no setFusedHalfKicks: the per-step log (writeOutputFiles) reads the projectile's velocity at every step
         sim.solve();
         sim.log.commit();
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

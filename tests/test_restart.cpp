@@ -168,7 +168,7 @@ TEST_CASE("merging the second half-kick into the next step's first changes no bi
             return s;
         };
         const auto plain = run("plain", false, false), fused = run("fused", true, false),
-                   steps = run("steps", false, true);
+                   steps = run("steps", true, true);
         CHECK(plain->getNumberOfFusedHalfKicks() == 0);
         CHECK(fused->getNumberOfFusedHalfKicks() > 800);
         CHECK(fused->getNumberOfFusedHalfKicks() < 1000);
