@@ -10,7 +10,7 @@
 ///   5. actionsAfterTimeStep()  (forces are fresh here: read wall loads, write per-step logs);
 ///   6. second half-kick of particles, then walls (integrateAfterForceComputation);
 ///   7. time += dt.
-/// With setFusedHalfKicks(true) (and in computeTimeSteps) the particles' part of 6 is left for the next step's
+/// With setFusedHalfKicks(true) (in solve and computeTimeSteps) the particles' part of 6 is left for the next step's
 /// pass 2, which does it first: the same operations in the same order, one pass over the particles fewer.
 ///
 /// Determinism: contact forces and torques are summed in 64-bit fixed point (quantum 2^-52 x k r_max, i.e. 1.3e-13 N
