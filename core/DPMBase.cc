@@ -489,13 +489,7 @@ void DPMBase::computeOneTimeStep() {
     computeAllForces(record);
     actionsAfterTimeStep();
     auto t3 = clock::now();
-    if (deferKick_ && integrator_ == Integrator::VELOCITY_VERLET) {
-        // the particles' second half-kick waits for the next step's first, which performs it first (same bits)
-        kickPending_ = true;
-        for (BaseWall* w : wallHandler) w->integrateAfterForceComputation(time_ + dt_, dt_);
-    } else {
-        integrateAfterForceComputation();
-    }
+    integrateAfterForceComputation();
     time_ += dt_;
     ++step_;
     auto t4 = clock::now();
@@ -562,7 +556,11 @@ void DPMBase::integrateBeforeForceComputation() {
 }
 
 void DPMBase::integrateAfterForceComputation() {
-    secondHalfKick();
+    // merging: the particles' second half-kick waits for the next step's first, which performs it first (same bits)
+    if (deferKick_ && integrator_ == Integrator::VELOCITY_VERLET)
+        kickPending_ = true;
+    else
+        secondHalfKick();
     for (BaseWall* w : wallHandler) w->integrateAfterForceComputation(time_ + dt_, dt_);
 }
 
@@ -630,9 +628,9 @@ void DPMBase::computeAllForces(bool record) {
     if (neighbours_.update(P, wallPtrs_, maxDispSq_)) maxDispSq_ = 0;
     auto t1 = clock::now();
 
-    // Threads split the grain rows; the large-particle pairs and each wall's candidates go with their grain's row. Thread 0 accumulates into the
-    // particle arrays, thread t > 0 into its own buffers; the integer sums are then added up, so the result is the
-    // same bits for any number of threads.
+    // Threads split the grain rows; the large-particle pairs and each wall's candidates go with their grain's row.
+    // Thread 0 accumulates into the particle arrays, thread t > 0 into its own buffers; the integer sums are then
+    // added up, so the result is the same bits for any number of threads.
     const int T = std::max(1, threads_);
     const std::size_t n = P.getNumberOfObjects();
     const std::size_t nw = wallPtrs_.size();

@@ -218,8 +218,8 @@ struct RowBuilder {
 
     std::size_t operator()(std::uint32_t begin, std::uint32_t end, std::vector<std::uint32_t>& out,
                            std::uint32_t* rowStart) const {
-        // slot ranges of the own cell and of the later neighbour cells, recomputed only when the cell changes (slots are
-        // sorted by cell)
+        // slot ranges of the own cell and of the later neighbour cells, recomputed only when the cell changes
+        // (slots are sorted by cell)
         std::uint32_t rangeBegin[27], rangeEnd[27];
         int ranges = 0;
         std::uint32_t lastCell = ~0u;
