@@ -202,6 +202,39 @@ TEST_CASE("the threaded neighbour build lists the same pairs in the same order")
     CHECK(three.partner == one.partner);
 }
 
+TEST_CASE("the batch law's fixed-point conversion agrees across SIMD variants, out of range and on odd counts") {
+    // AVX2 converts four lanes at once for |value| < 2^51 quanta and falls back to the scalar loop for any group of
+    // four holding a larger (or non-finite) value; 11 lanes (not a multiple of four), with overlaps from 1e-9 to 0.9
+    // of the radius and a force quantum chosen so that the deepest reach beyond 2^51 quanta, must give SSE2's bits.
+    PairBatch in{};
+    const int n = 11;
+    for (int c = 0; c < n; ++c) {
+        const double overlap = c == 5 ? 0.9e-3 : 1e-9 * std::pow(10.0, c % 6), r = 1e-3, d = 2 * r - overlap;
+        in.dx[c] = d * 0.6, in.dy[c] = -d * 0.8 * (c % 2 ? 1 : -1), in.dz[c] = 0, in.d2[c] = d * d;
+        in.ri[c] = r, in.rj[c] = r, in.invM[c] = 2e3;
+        in.vix[c] = 0.1 * c, in.viy[c] = -0.2, in.viz[c] = 0.05, in.wix[c] = 3, in.wiy[c] = -c, in.wiz[c] = 1;
+        in.vjx[c] = -0.1, in.vjy[c] = 0.3, in.vjz[c] = 0, in.wjx[c] = 0, in.wjy[c] = 2, in.wjz[c] = -c;
+        in.sx[c] = 1e-7 * c, in.sy[c] = -2e-7, in.sz[c] = 0;
+        in.k[c] = 1e3, in.g0[c] = 0.01, in.g1[c] = 0, in.kt[c] = 2e2, in.gt0[c] = 0.005, in.gt1[c] = 0, in.mu[c] = 0.5;
+    }
+    // k r = 1 N is 2^52 quanta: the 0.9 mm overlap (0.9 N) lies beyond 2^51, the others far below
+    const PairLawConstants K{1e-6, 0x1p52, 0x1p52 / 1e-3};
+    PairBatch base = in;
+    pairLawSse2(base, n, K);
+    REQUIRE(std::abs(static_cast<double>(base.Fx[5])) + std::abs(static_cast<double>(base.Fy[5])) > 0x1p51);
+    for (const char* v : {"avx2", "avx512"}) {
+        if (!pairLawSupported(v)) continue;
+        PairBatch b = in;
+        (std::string(v) == "avx2" ? pairLawAvx2 : pairLawAvx512)(b, n, K);
+        bool same = true;
+        for (int c = 0; c < n; ++c)
+            for (auto m : {&PairBatch::Fx, &PairBatch::Fy, &PairBatch::Fz, &PairBatch::tix, &PairBatch::tiy, &PairBatch::tiz,
+                           &PairBatch::tjx, &PairBatch::tjy, &PairBatch::tjz, &PairBatch::EN, &PairBatch::ET, &PairBatch::ES})
+                same &= (b.*m)[c] == (base.*m)[c];
+        CHECK_MESSAGE(same, v);
+    }
+}
+
 TEST_CASE("trajectories are bit-identical whatever the SIMD variant of the contact law") {
     // The batch law is compiled for SSE2, AVX2 and AVX-512 (core/PairBatch.h) from one source, without fused
     // multiply-adds: each lane performs the same IEEE operations, so every variant this processor runs agrees with

@@ -1,14 +1,38 @@
 // SPDX-License-Identifier: MIT
 // The contact law on a batch of pairs (PairBatch.h): included once per instruction set by core/simd/PairLaw*.cc,
 // with DPM_PAIR_LAW naming the function. It performs, lane by lane, exactly the operations of
-// linearSpringDashpot (ContactLaw.h) as the grain loop calls it, so every variant gives the same bits. Builtins only
-// (no shared inline code, see PairBatch.h).
+// linearSpringDashpot (ContactLaw.h) as the grain loop calls it, so every variant gives the same bits. Builtins and
+// the compiler's intrinsics only (no shared inline code, see PairBatch.h; the intrinsics are always inlined).
+
+#if defined(__AVX2__) && !defined(__AVX512DQ__)
+#include <immintrin.h>
+#endif
 
 namespace dpm {
 
 namespace {
 /// Rounds to the nearest integer, halves away from zero: (-x) -> -(x) exactly.
 inline std::int64_t fixedOf(double y) { return static_cast<std::int64_t>(y + __builtin_copysign(0.5, y)); }
+
+#if defined(__AVX2__) && !defined(__AVX512DQ__)
+/// fixedOf on four lanes, out[l] = fixedOf(in[l] * q), with the same IEEE operations: the product, the half added
+/// with the sign of the product, then the truncation, done by vroundpd (exact) and, for |t| < 2^51, by adding
+/// 2^52 + 2^51 (exact: the sum lies in [2^52, 2^53), where doubles are the integers) and subtracting that number's
+/// bit pattern from the sum's. Returns false, having written nothing, if a lane is out of that range or not finite.
+inline bool fixedOf4(const double* in, double q, std::int64_t* out) {
+    const __m256d y = _mm256_mul_pd(_mm256_load_pd(in), _mm256_set1_pd(q));
+    const __m256d sign = _mm256_and_pd(y, _mm256_set1_pd(-0.0));
+    const __m256d t = _mm256_add_pd(y, _mm256_or_pd(sign, _mm256_set1_pd(0.5)));
+    const __m256d tr = _mm256_round_pd(t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+    const __m256d magnitude = _mm256_andnot_pd(_mm256_set1_pd(-0.0), tr);
+    const __m256d inRange = _mm256_cmp_pd(magnitude, _mm256_set1_pd(0x1p51), _CMP_LT_OQ); // false for NaN
+    if (_mm256_movemask_pd(inRange) != 0xf) return false;
+    const __m256d magic = _mm256_set1_pd(0x1p52 + 0x1p51);
+    const __m256i bits = _mm256_sub_epi64(_mm256_castpd_si256(_mm256_add_pd(tr, magic)), _mm256_castpd_si256(magic));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(out), bits);
+    return true;
+}
+#endif
 } // namespace
 
 void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
@@ -76,10 +100,22 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
         b.tidx[c] = aiy * fz - aiz * fy, b.tidy[c] = aiz * fx - aix * fz, b.tidz[c] = aix * fy - aiy * fx;
         b.tjdx[c] = ajy * -fz - ajz * -fy, b.tjdy[c] = ajz * -fx - ajx * -fz, b.tjdz[c] = ajx * -fy - ajy * -fx;
     }
-    // fixed point, in a loop of its own: without a packed double-to-int64 conversion (SSE2, AVX2) it stays scalar
-    // and must not keep the law above from vectorising
+    // fixed point, in a loop of its own: without a packed double-to-int64 conversion (SSE2) it stays scalar and must
+    // not keep the law above from vectorising; AVX2 converts four lanes at once (fixedOf4), AVX-512 has vcvttpd2qq
     const double qF = K.invqF, qT = K.invqT;
-    for (int c = 0; c < n; ++c) {
+    int c = 0;
+#if defined(__AVX2__) && !defined(__AVX512DQ__)
+    for (; c + 4 <= n; c += 4) {
+        bool exact = fixedOf4(b.Fdx + c, qF, b.Fx + c) & fixedOf4(b.Fdy + c, qF, b.Fy + c) &
+                     fixedOf4(b.Fdz + c, qF, b.Fz + c) & fixedOf4(b.tidx + c, qT, b.tix + c) &
+                     fixedOf4(b.tidy + c, qT, b.tiy + c) & fixedOf4(b.tidz + c, qT, b.tiz + c) &
+                     fixedOf4(b.tjdx + c, qT, b.tjx + c) & fixedOf4(b.tjdy + c, qT, b.tjy + c) &
+                     fixedOf4(b.tjdz + c, qT, b.tjz + c) & fixedOf4(b.eN + c, qT, b.EN + c) &
+                     fixedOf4(b.eT + c, qT, b.ET + c) & fixedOf4(b.eS + c, qT, b.ES + c);
+        if (!exact) break; // a value of 2^51 quanta or more (or not finite) in these lanes: the scalar loop below
+    }
+#endif
+    for (; c < n; ++c) {
         b.Fx[c] = fixedOf(b.Fdx[c] * qF), b.Fy[c] = fixedOf(b.Fdy[c] * qF), b.Fz[c] = fixedOf(b.Fdz[c] * qF);
         b.tix[c] = fixedOf(b.tidx[c] * qT), b.tiy[c] = fixedOf(b.tidy[c] * qT), b.tiz[c] = fixedOf(b.tidz[c] * qT);
         b.tjx[c] = fixedOf(b.tjdx[c] * qT), b.tjy[c] = fixedOf(b.tjdy[c] * qT), b.tjz[c] = fixedOf(b.tjdz[c] * qT);
