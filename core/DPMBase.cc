@@ -149,7 +149,7 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
                FixedTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
     constexpr int B = PairBatch::B;
     PairBatch b;
-    std::uint32_t is[B], js[B], qs[B];
+    std::uint32_t is[B], js[B], qs[B], ts[B];
     const PairLawConstants K{k.dt, k.invqF, k.invqT};
     std::uint32_t i = begin, q = begin < end ? L.rowStart[begin] : 0;
     while (i < end) {
@@ -184,17 +184,30 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
             if (q < qEnd) break; // the batch is full inside row i: continue this row next batch
         }
         // (1b) gather the touching pairs' data
+        const std::uint32_t t0 = nt > 0 ? k.sp[is[0]] * k.nsp + k.sp[js[0]] : 0;
+        bool uniform = true;
         for (int c = 0; c < nt; ++c) {
             const std::uint32_t a = is[c], j = js[c];
-            const ContactParameters& p = k.table[k.sp[a] * k.nsp + k.sp[j]];
+            ts[c] = k.sp[a] * k.nsp + k.sp[j];
+            uniform &= ts[c] == t0;
             b.ri[c] = k.r[a], b.rj[c] = k.r[j], b.invM[c] = k.invM[a] + k.invM[j];
             b.vix[c] = k.v[a].X, b.viy[c] = k.v[a].Y, b.viz[c] = k.v[a].Z;
             b.wix[c] = k.w[a].X, b.wiy[c] = k.w[a].Y, b.wiz[c] = k.w[a].Z;
             b.vjx[c] = k.v[j].X, b.vjy[c] = k.v[j].Y, b.vjz[c] = k.v[j].Z;
             b.wjx[c] = k.w[j].X, b.wjy[c] = k.w[j].Y, b.wjz[c] = k.w[j].Z;
-            b.k[c] = p.k, b.g0[c] = p.gammaConstant, b.g1[c] = p.gammaPerMass, b.kt[c] = p.kt;
-            b.gt0[c] = p.gammatConstant, b.gt1[c] = p.gammatPerMass, b.mu[c] = p.mu;
         }
+        // the contact parameters: one set when every pair of the batch has the same species pair (a one-species
+        // bed, always), else per pair
+        b.uniform = uniform;
+        if (uniform) {
+            const ContactParameters& p = k.table[t0];
+            b.u = {p.k, p.gammaConstant, p.gammaPerMass, p.kt, p.gammatConstant, p.gammatPerMass, p.mu};
+        } else
+            for (int c = 0; c < nt; ++c) {
+                const ContactParameters& p = k.table[ts[c]];
+                b.k[c] = p.k, b.g0[c] = p.gammaConstant, b.g1[c] = p.gammaPerMass, b.kt[c] = p.kt;
+                b.gt0[c] = p.gammatConstant, b.gt1[c] = p.gammatPerMass, b.mu[c] = p.mu;
+            }
         // (2) the contact law
         k.law(b, nt, K);
         // (3) write back in list order

@@ -20,6 +20,12 @@ struct PairBatch {
     alignas(64) double vjx[B], vjy[B], vjz[B], wjx[B], wjy[B], wjz[B];
     alignas(64) double sx[B], sy[B], sz[B]; ///< the spring, advanced in place
     alignas(64) double k[B], g0[B], g1[B], kt[B], gt0[B], gt1[B], mu[B];
+    /// All pairs of the batch share one species pair (the study's grains): its parameters are u, and the per-pair
+    /// arrays above are not filled.
+    bool uniform = false;
+    struct Parameters {
+        double k, g0, g1, kt, gt0, gt1, mu;
+    } u{};
     // outputs: normal and tangential force on i, dissipated energies, overlap / smaller radius
     alignas(64) double fn[B], ftx[B], fty[B], ftz[B], eN[B], eT[B], eS[B], ovr[B];
     // the total force on i and the torques on i and on j, then the same in fixed point (minus the force on j)

@@ -202,7 +202,7 @@ TEST_CASE("the threaded neighbour build lists the same pairs in the same order")
     CHECK(three.partner == one.partner);
 }
 
-TEST_CASE("the batch law's fixed-point conversion agrees across SIMD variants, out of range and on odd counts") {
+TEST_CASE("the batch law gives the same bits in every SIMD variant: fixed point out of range, odd counts, one parameter set") {
     // AVX2 converts four lanes at once for |value| < 2^51 quanta and falls back to the scalar loop for any group of
     // four holding a larger (or non-finite) value; 11 lanes (not a multiple of four), with overlaps from 1e-9 to 0.9
     // of the radius and a force quantum chosen so that the deepest reach beyond 2^51 quanta, must give SSE2's bits.
@@ -233,6 +233,42 @@ TEST_CASE("the batch law's fixed-point conversion agrees across SIMD variants, o
                 same &= (b.*m)[c] == (base.*m)[c];
         CHECK_MESSAGE(same, v);
     }
+    // the same parameters given once for the batch (a one-species bed) instead of per pair: the same bits
+    for (const char* v : {"sse2", "avx2", "avx512"}) {
+        if (!pairLawSupported(v)) continue;
+        PairBatch b = in;
+        b.uniform = true;
+        b.u = {in.k[0], in.g0[0], in.g1[0], in.kt[0], in.gt0[0], in.gt1[0], in.mu[0]};
+        for (int c = 0; c < n; ++c) b.k[c] = b.g0[c] = b.g1[c] = b.kt[c] = b.gt0[c] = b.gt1[c] = b.mu[c] = -1; // unread
+        (std::string(v) == "sse2" ? pairLawSse2 : std::string(v) == "avx2" ? pairLawAvx2 : pairLawAvx512)(b, n, K);
+        bool same = true;
+        for (int c = 0; c < n; ++c)
+            for (auto m : {&PairBatch::sx, &PairBatch::sy, &PairBatch::sz, &PairBatch::fn, &PairBatch::ftx,
+                           &PairBatch::fty, &PairBatch::ftz, &PairBatch::ovr})
+                same &= (b.*m)[c] == (base.*m)[c];
+        for (int c = 0; c < n; ++c)
+            for (auto m : {&PairBatch::Fx, &PairBatch::Fy, &PairBatch::Fz, &PairBatch::tix, &PairBatch::tiy, &PairBatch::tiz,
+                           &PairBatch::tjx, &PairBatch::tjy, &PairBatch::tjz, &PairBatch::EN, &PairBatch::ET, &PairBatch::ES})
+                same &= (b.*m)[c] == (base.*m)[c];
+        CHECK_MESSAGE(same, v << " with one parameter set for the batch");
+    }
+}
+
+TEST_CASE("a bed of two identical species gives the one-species bits (per-pair contact parameters)") {
+    // Batches whose pairs all share one species pair take the parameters once (PairBatch::uniform); a bed whose
+    // every other grain has a copy of the species (which mixes to itself) fills them per pair: the same physics.
+    const auto one = boxRun(19, 3e-3, [](Sim&) {}).first;
+    const auto two = boxRun(19, 3e-3, [](Sim& s) {
+                         auto inner = s.setup;
+                         s.setup = [inner](Sim& q) {
+                             inner(q);
+                             auto* second = q.speciesHandler.copyAndAddObject(*q.speciesHandler.getObject(0));
+                             unsigned k = 0;
+                             for (auto* p : q.particleHandler)
+                                 if (k++ % 2) p->setSpecies(second);
+                         };
+                     }).first;
+    CHECK(two == one);
 }
 
 TEST_CASE("trajectories are bit-identical whatever the SIMD variant of the contact law") {

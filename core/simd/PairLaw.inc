@@ -37,6 +37,14 @@ inline bool fixedOf4(const double* in, double q, std::int64_t* out) {
 
 void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
     const double dt = K.dt;
+    if (b.uniform) {
+        // one parameter set for the batch: broadcast into the per-pair arrays (vector stores), then the one law
+        const PairBatch::Parameters u = b.u;
+        for (int c = 0; c < n; ++c) {
+            b.k[c] = u.k, b.g0[c] = u.g0, b.g1[c] = u.g1, b.kt[c] = u.kt;
+            b.gt0[c] = u.gt0, b.gt1[c] = u.gt1, b.mu[c] = u.mu;
+        }
+    }
     for (int c = 0; c < n; ++c) {
         const double rs = b.ri[c] + b.rj[c];
         const double ds = __builtin_sqrt(b.d2[c]);
