@@ -20,8 +20,8 @@ struct PairBatch {
     alignas(64) double vjx[B], vjy[B], vjz[B], wjx[B], wjy[B], wjz[B];
     alignas(64) double sx[B], sy[B], sz[B]; ///< the spring, advanced in place
     alignas(64) double k[B], g0[B], g1[B], kt[B], gt0[B], gt1[B], mu[B];
-    /// All pairs of the batch share one species pair (the study's grains): its parameters are u, and the per-pair
-    /// arrays above are not filled.
+    /// All pairs of the batch share one species pair (the study's grains): its parameters are u; the grain loop then
+    /// leaves the seven per-pair arrays above to the law, which broadcasts u into them.
     bool uniform = false;
     struct Parameters {
         double k, g0, g1, kt, gt0, gt1, mu;

@@ -114,7 +114,7 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
     int c = 0;
 #if defined(__AVX2__) && !defined(__AVX512DQ__)
     for (; c + 4 <= n; c += 4) {
-        bool exact = fixedOf4(b.Fdx + c, qF, b.Fx + c) & fixedOf4(b.Fdy + c, qF, b.Fy + c) &
+        const bool exact = fixedOf4(b.Fdx + c, qF, b.Fx + c) & fixedOf4(b.Fdy + c, qF, b.Fy + c) &
                      fixedOf4(b.Fdz + c, qF, b.Fz + c) & fixedOf4(b.tidx + c, qT, b.tix + c) &
                      fixedOf4(b.tidy + c, qT, b.tiy + c) & fixedOf4(b.tidz + c, qT, b.tiz + c) &
                      fixedOf4(b.tjdx + c, qT, b.tjx + c) & fixedOf4(b.tjdy + c, qT, b.tjy + c) &
