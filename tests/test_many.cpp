@@ -222,16 +222,21 @@ TEST_CASE("the batch law gives the same bits in every SIMD variant: fixed point 
     PairBatch base = in;
     pairLawSse2(base, n, K);
     REQUIRE(std::abs(static_cast<double>(base.Fx[5])) + std::abs(static_cast<double>(base.Fy[5])) > 0x1p51);
-    for (const char* v : {"avx2", "avx512"}) {
-        if (!pairLawSupported(v)) continue;
-        PairBatch b = in;
-        (std::string(v) == "avx2" ? pairLawAvx2 : pairLawAvx512)(b, n, K);
+    // the fixed-point results of lanes [0, n) equal the SSE2 baseline's
+    const auto sameFixed = [&](const PairBatch& b) {
         bool same = true;
         for (int c = 0; c < n; ++c)
             for (auto m : {&PairBatch::Fx, &PairBatch::Fy, &PairBatch::Fz, &PairBatch::tix, &PairBatch::tiy, &PairBatch::tiz,
                            &PairBatch::tjx, &PairBatch::tjy, &PairBatch::tjz, &PairBatch::EN, &PairBatch::ET, &PairBatch::ES})
                 same &= (b.*m)[c] == (base.*m)[c];
-        CHECK_MESSAGE(same, v);
+        return same;
+    };
+    for (const char* v : {"avx2", "avx512"}) {
+        if (!pairLawSupported(v)) continue;
+        PairBatch b = in;
+        setPairLaw(v);
+        pairLaw()(b, n, K);
+        CHECK_MESSAGE(sameFixed(b), v);
     }
     // the same parameters given once for the batch (a one-species bed) instead of per pair: the same bits
     for (const char* v : {"sse2", "avx2", "avx512"}) {
@@ -240,18 +245,16 @@ TEST_CASE("the batch law gives the same bits in every SIMD variant: fixed point 
         b.uniform = true;
         b.u = {in.k[0], in.g0[0], in.g1[0], in.kt[0], in.gt0[0], in.gt1[0], in.mu[0]};
         for (int c = 0; c < n; ++c) b.k[c] = b.g0[c] = b.g1[c] = b.kt[c] = b.gt0[c] = b.gt1[c] = b.mu[c] = -1; // unread
-        (std::string(v) == "sse2" ? pairLawSse2 : std::string(v) == "avx2" ? pairLawAvx2 : pairLawAvx512)(b, n, K);
-        bool same = true;
+        setPairLaw(v);
+        pairLaw()(b, n, K);
+        bool same = sameFixed(b);
         for (int c = 0; c < n; ++c)
             for (auto m : {&PairBatch::sx, &PairBatch::sy, &PairBatch::sz, &PairBatch::fn, &PairBatch::ftx,
                            &PairBatch::fty, &PairBatch::ftz, &PairBatch::ovr})
                 same &= (b.*m)[c] == (base.*m)[c];
-        for (int c = 0; c < n; ++c)
-            for (auto m : {&PairBatch::Fx, &PairBatch::Fy, &PairBatch::Fz, &PairBatch::tix, &PairBatch::tiy, &PairBatch::tiz,
-                           &PairBatch::tjx, &PairBatch::tjy, &PairBatch::tjz, &PairBatch::EN, &PairBatch::ET, &PairBatch::ES})
-                same &= (b.*m)[c] == (base.*m)[c];
         CHECK_MESSAGE(same, v << " with one parameter set for the batch");
     }
+    setPairLaw("auto");
 }
 
 TEST_CASE("a bed of two identical species gives the one-species bits (per-pair contact parameters)") {
