@@ -225,7 +225,10 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
             d.normal += b.EN[c];
             d.tangential += b.ET[c];
             d.sliding += b.ES[c];
-            if (b.ovr[c] > o.ratio) o.see(b.ovr[c], k.id[a], k.id[j], -1);
+            // the overlap ratio as pairForce computes it, for the pairs that can exceed the largest so far (the
+            // screen is looser than any rounding of overlap / r_min: no pair that would win is skipped)
+            const double rmin = b.rj[c] < b.ri[c] ? b.rj[c] : b.ri[c];
+            if (b.overlap[c] > o.ratio * rmin * 0.999) o.see(b.overlap[c] / rmin, k.id[a], k.id[j], -1);
             if constexpr (Record)
                 rec->push_back({k.id[a], k.id[j], b.fn[c], Vec3D(b.ftx[c], b.fty[c], b.ftz[c]), springs[qs[c]]});
         }

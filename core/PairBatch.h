@@ -26,12 +26,17 @@ struct PairBatch {
     struct Parameters {
         double k, g0, g1, kt, gt0, gt1, mu;
     } u{};
-    // outputs: normal and tangential force on i, dissipated energies, overlap / smaller radius
-    alignas(64) double fn[B], ftx[B], fty[B], ftz[B], eN[B], eT[B], eS[B], ovr[B];
+    // outputs: normal and tangential force on i, dissipated energies, overlap (the grain loop divides by the smaller
+    // radius only for a pair that may be the pass's largest: a division per pair costs the law a few per cent)
+    alignas(64) double fn[B], ftx[B], fty[B], ftz[B], eN[B], eT[B], eS[B], overlap[B];
     // the total force on i and the torques on i and on j, then the same in fixed point (minus the force on j)
     alignas(64) double Fdx[B], Fdy[B], Fdz[B], tidx[B], tidy[B], tidz[B], tjdx[B], tjdy[B], tjdz[B];
     alignas(64) std::int64_t Fx[B], Fy[B], Fz[B], tix[B], tiy[B], tiz[B], tjx[B], tjy[B], tjz[B];
     alignas(64) std::int64_t EN[B], ET[B], ES[B]; ///< the dissipated energies in fixed point (torque quantum)
+    // between the law's two loops: whether the pair slides, and what its sliding law needs again (the normal, the
+    // arms' lengths along it, the tangential velocity and damping, the spring's squared length before the step)
+    alignas(64) std::int64_t slide[B];
+    alignas(64) double nx[B], ny[B], nz[B], ai[B], aj[B], vtx[B], vty[B], vtz[B], gt[B], oldSq[B];
 };
 
 /// The constants of a force pass.

@@ -2,10 +2,12 @@
 // Many-grain checks: energy conservation without dissipation, the neighbour list against brute force (with a large
 // particle), and the determinism the fixed-point force sums give (neighbour-list history, ordering).
 #include "TestHelpers.h"
+#include "core/ContactLaw.h"
 #include "core/Error.h"
 #include "core/PairBatch.h"
 
 #include <doctest/doctest.h>
+#include <cstring>
 #include <set>
 
 using namespace dpm;
@@ -250,11 +252,78 @@ TEST_CASE("the batch law gives the same bits in every SIMD variant: fixed point 
         bool same = sameFixed(b);
         for (int c = 0; c < n; ++c)
             for (auto m : {&PairBatch::sx, &PairBatch::sy, &PairBatch::sz, &PairBatch::fn, &PairBatch::ftx,
-                           &PairBatch::fty, &PairBatch::ftz, &PairBatch::ovr})
+                           &PairBatch::fty, &PairBatch::ftz, &PairBatch::overlap})
                 same &= (b.*m)[c] == (base.*m)[c];
         CHECK_MESSAGE(same, v << " with one parameter set for the batch");
     }
     setPairLaw("auto");
+}
+
+TEST_CASE("the batch law performs pairForce's operations, lane by lane: sticking, sliding, and sliding with k_t = 0") {
+    // The law decides the Coulomb cap in its vector loop and redoes the sliding pairs in a loop of their own
+    // (PairLaw.inc); each lane must still give the bits of linearSpringDashpot as the scalar pair path calls it.
+    // Lanes alternate between a high and a low friction coefficient, so both kinds occur; lane 6 slides with k_t = 0 (a
+    // spring that is not reset), and lanes 8 and 9 use the reduced-mass damping.
+    PairBatch in{};
+    const int n = 13;
+    for (int c = 0; c < n; ++c) {
+        const double r = 1e-3 * (1 + 0.1 * (c % 3)), rj = 1e-3, overlap = 1e-6 * (1 + c), d = r + rj - overlap;
+        const Vec3D u = Vec3D(0.3 + 0.1 * c, -0.5, 0.2 * (c % 4) - 0.3) / Vec3D(0.3 + 0.1 * c, -0.5, 0.2 * (c % 4) - 0.3).getLength();
+        in.dx[c] = d * u.X, in.dy[c] = d * u.Y, in.dz[c] = d * u.Z;
+        in.d2[c] = in.dx[c] * in.dx[c] + in.dy[c] * in.dy[c] + in.dz[c] * in.dz[c];
+        in.ri[c] = r, in.rj[c] = rj, in.invM[c] = 1e3 + 100 * c;
+        in.vix[c] = 0.01 * c, in.viy[c] = -0.02, in.viz[c] = 0.005, in.wix[c] = 3, in.wiy[c] = -c, in.wiz[c] = 1;
+        in.vjx[c] = -0.01, in.vjy[c] = 0.03, in.vjz[c] = 0, in.wjx[c] = 0, in.wjy[c] = 2, in.wjz[c] = -c;
+        in.sx[c] = 1e-7 * c, in.sy[c] = -2e-7, in.sz[c] = 3e-8;
+        in.k[c] = 1e3, in.g0[c] = 0.01, in.g1[c] = c == 8 || c == 9 ? 50 : 0, in.kt[c] = c == 6 ? 0 : 2e2;
+        in.gt0[c] = 0.005, in.gt1[c] = c == 9 ? 20 : 0, in.mu[c] = c % 2 || c == 6 ? 1e-3 : 0.5;
+    }
+    const PairLawConstants K{1e-6, 1e12, 1e15};
+    const auto fixed = [](double y) { return static_cast<std::int64_t>(y + std::copysign(0.5, y)); };
+    int sliding = 0, sticking = 0;
+    for (const char* v : {"sse2", "avx2", "avx512"}) {
+        if (!pairLawSupported(v)) continue;
+        PairBatch b = in;
+        setPairLaw(v);
+        pairLaw()(b, n, K);
+        for (int c = 0; c < n; ++c) {
+            // pairForce's operations (DPMBase.cc), on Vec3D
+            const ContactParameters p{in.k[c], in.g0[c], in.g1[c], in.kt[c], in.gt0[c], in.gt1[c], in.mu[c]};
+            const Vec3D dx(in.dx[c], in.dy[c], in.dz[c]), vi(in.vix[c], in.viy[c], in.viz[c]),
+                vj(in.vjx[c], in.vjy[c], in.vjz[c]), wi(in.wix[c], in.wiy[c], in.wiz[c]), wj(in.wjx[c], in.wjy[c], in.wjz[c]);
+            const double dist = std::sqrt(in.d2[c]), invd = 1.0 / dist, overlap = in.ri[c] + in.rj[c] - dist;
+            const Vec3D nrm = dx * invd;
+            const Vec3D armI = nrm * -(in.ri[c] - 0.5 * overlap), armJ = nrm * (in.rj[c] - 0.5 * overlap);
+            const Vec3D vrel = (vi + Vec3D::cross(wi, armI)) - (vj + Vec3D::cross(wj, armJ));
+            const double meff = (p.gammaPerMass != 0 || p.gammatPerMass != 0) ? 1.0 / in.invM[c] : 0.0;
+            Vec3D xi(in.sx[c], in.sy[c], in.sz[c]);
+            const ContactForce f = linearSpringDashpot<true>(p, overlap, nrm, vrel, vi - vj, invd, meff, K.dt, xi);
+            const Vec3D F = f.fn * nrm + f.ft, tI = Vec3D::cross(armI, f.ft), tJ = Vec3D::cross(armJ, -f.ft);
+            (f.sliding ? sliding : sticking) += std::strcmp(v, "sse2") == 0;
+            if (c == 6) CHECK(f.sliding);
+            CAPTURE(v);
+            CAPTURE(c);
+            CHECK(b.sx[c] == xi.X);
+            CHECK(b.sy[c] == xi.Y);
+            CHECK(b.sz[c] == xi.Z);
+            CHECK(b.fn[c] == f.fn);
+            CHECK(b.ftx[c] == f.ft.X);
+            CHECK(b.fty[c] == f.ft.Y);
+            CHECK(b.ftz[c] == f.ft.Z);
+            CHECK(b.overlap[c] == overlap);
+            CHECK((b.Fx[c] == fixed(F.X * K.invqF) && b.Fy[c] == fixed(F.Y * K.invqF) && b.Fz[c] == fixed(F.Z * K.invqF)));
+            CHECK((b.tix[c] == fixed(tI.X * K.invqT) && b.tiy[c] == fixed(tI.Y * K.invqT) && b.tiz[c] == fixed(tI.Z * K.invqT)));
+            CHECK((b.tjx[c] == fixed(tJ.X * K.invqT) && b.tjy[c] == fixed(tJ.Y * K.invqT) && b.tjz[c] == fixed(tJ.Z * K.invqT)));
+            CHECK(b.EN[c] == fixed(f.dissipatedNormal * K.invqT));
+            CHECK(b.ET[c] == fixed(f.dissipatedTangential * K.invqT));
+            CHECK(b.ES[c] == fixed(f.dissipatedSliding * K.invqT));
+        }
+    }
+    setPairLaw("auto");
+    // both kinds of lane were exercised (the reference says which lane slides; the test does not assume it)
+    MESSAGE("lanes sliding " << sliding << ", sticking " << sticking);
+    CHECK(sliding >= 4);
+    CHECK(sticking >= 4);
 }
 
 TEST_CASE("a bed of two identical species gives the one-species bits (per-pair contact parameters)") {

@@ -51,7 +51,7 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
         const double invd = 1.0 / ds;
         const double nx = b.dx[c] * invd, ny = b.dy[c] * invd, nz = b.dz[c] * invd;
         const double overlap = rs - ds;
-        b.ovr[c] = overlap / (b.rj[c] < b.ri[c] ? b.rj[c] : b.ri[c]);
+        b.overlap[c] = overlap;
         const double ai = -(b.ri[c] - 0.5 * overlap), aj = b.rj[c] - 0.5 * overlap;
         const double aix = nx * ai, aiy = ny * ai, aiz = nz * ai;
         const double ajx = nx * aj, ajy = ny * aj, ajz = nz * aj;
@@ -84,27 +84,50 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
         const double gt = b.gt0[c] + b.gt1[c] * meff;
         const double mkt = -b.kt[c];
         double fx = sx * mkt - vtx * gt, fy = sy * mkt - vty * gt, fz = sz * mkt - vtz * gt;
-        // Coulomb cap and spring reset
+        // Coulomb cap: only whether it acts is decided here; the law below is the sticking one, and the sliding
+        // pairs (a tenth of a bed at rest, two fifths in an impact) are redone in the loop after this one. The
+        // cap's square root and four divisions, per lane, would otherwise take most of this loop's time.
         const double ftSq = fx * fx + fy * fy + fz * fz;
         const double cap = b.mu[c] * __builtin_fabs(fn);
-        const bool sliding = ftSq > cap * cap;
-        const double scale = cap / __builtin_sqrt(ftSq);
-        fx = sliding ? fx * scale : fx;
-        fy = sliding ? fy * scale : fy;
-        fz = sliding ? fz * scale : fz;
-        const bool reset = sliding & (b.kt[c] > 0);
-        const double rx = -(fx + vtx * gt) / b.kt[c], ry = -(fy + vty * gt) / b.kt[c], rz = -(fz + vtz * gt) / b.kt[c];
-        sx = reset ? rx : sx;
-        sy = reset ? ry : sy;
-        sz = reset ? rz : sz;
+        b.slide[c] = ftSq > cap * cap;
         const double e =
             -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * b.kt[c] * ((sx * sx + sy * sy + sz * sz) - oldSq);
-        b.eT[c] = sliding ? 0.0 : e;
-        b.eS[c] = sliding ? e : 0.0;
+        b.eT[c] = e;
+        b.eS[c] = 0.0;
         b.sx[c] = sx, b.sy[c] = sy, b.sz[c] = sz;
         b.fn[c] = fn, b.ftx[c] = fx, b.fty[c] = fy, b.ftz[c] = fz;
         b.Fdx[c] = nx * fn + fx, b.Fdy[c] = ny * fn + fy, b.Fdz[c] = nz * fn + fz;
         // torques: arm_i x f_t and arm_j x (-f_t)
+        b.tidx[c] = aiy * fz - aiz * fy, b.tidy[c] = aiz * fx - aix * fz, b.tidz[c] = aix * fy - aiy * fx;
+        b.tjdx[c] = ajy * -fz - ajz * -fy, b.tjdy[c] = ajz * -fx - ajx * -fz, b.tjdz[c] = ajx * -fy - ajy * -fx;
+        // what the sliding pairs need again
+        b.nx[c] = nx, b.ny[c] = ny, b.nz[c] = nz, b.ai[c] = ai, b.aj[c] = aj;
+        b.vtx[c] = vtx, b.vty[c] = vty, b.vtz[c] = vtz, b.gt[c] = gt, b.oldSq[c] = oldSq;
+    }
+    // the sliding pairs, listed without a branch: the force capped at mu |f_n|, the spring reset to the capped force
+    int slid[PairBatch::B], ns = 0;
+    for (int c = 0; c < n; ++c) {
+        slid[ns] = c;
+        ns += static_cast<int>(b.slide[c]);
+    }
+    for (int s = 0; s < ns; ++s) {
+        const int c = slid[s];
+        const double vtx = b.vtx[c], vty = b.vty[c], vtz = b.vtz[c], gt = b.gt[c], fn = b.fn[c];
+        double fx = b.ftx[c], fy = b.fty[c], fz = b.ftz[c];
+        const double ftSq = fx * fx + fy * fy + fz * fz;
+        const double cap = b.mu[c] * __builtin_fabs(fn);
+        const double scale = cap / __builtin_sqrt(ftSq);
+        fx *= scale, fy *= scale, fz *= scale;
+        double sx = b.sx[c], sy = b.sy[c], sz = b.sz[c];
+        if (b.kt[c] > 0) sx = -(fx + vtx * gt) / b.kt[c], sy = -(fy + vty * gt) / b.kt[c], sz = -(fz + vtz * gt) / b.kt[c];
+        b.eT[c] = 0.0;
+        b.eS[c] = -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * b.kt[c] * ((sx * sx + sy * sy + sz * sz) - b.oldSq[c]);
+        b.sx[c] = sx, b.sy[c] = sy, b.sz[c] = sz;
+        b.ftx[c] = fx, b.fty[c] = fy, b.ftz[c] = fz;
+        const double nx = b.nx[c], ny = b.ny[c], nz = b.nz[c], ai = b.ai[c], aj = b.aj[c];
+        const double aix = nx * ai, aiy = ny * ai, aiz = nz * ai;
+        const double ajx = nx * aj, ajy = ny * aj, ajz = nz * aj;
+        b.Fdx[c] = nx * fn + fx, b.Fdy[c] = ny * fn + fy, b.Fdz[c] = nz * fn + fz;
         b.tidx[c] = aiy * fz - aiz * fy, b.tidy[c] = aiz * fx - aix * fz, b.tidz[c] = aix * fy - aiy * fx;
         b.tjdx[c] = ajy * -fz - ajz * -fy, b.tjdy[c] = ajz * -fx - ajx * -fz, b.tjdz[c] = ajx * -fy - ajy * -fx;
     }
