@@ -18,19 +18,19 @@ inline std::int64_t fixedOf(double y) { return static_cast<std::int64_t>(y + __b
 /// fixedOf on four lanes, out[l] = fixedOf(in[l] * q), with the same IEEE operations: the product, the half added
 /// with the sign of the product, then the truncation, done by vroundpd (exact) and, for |t| < 2^51, by adding
 /// 2^52 + 2^51 (exact: the sum lies in [2^52, 2^53), where doubles are the integers) and subtracting that number's
-/// bit pattern from the sum's. Returns false, having written nothing, if a lane is out of that range or not finite.
-inline bool fixedOf4(const double* in, double q, std::int64_t* out) {
+/// bit pattern from the sum's. Returns the lanes within that range (all bits set; clear if out of range or not
+/// finite): the caller checks a group's twelve conversions at once and redoes a group with any lane outside.
+inline __m256d fixedOf4(const double* in, double q, std::int64_t* out) {
     const __m256d y = _mm256_mul_pd(_mm256_load_pd(in), _mm256_set1_pd(q));
     const __m256d sign = _mm256_and_pd(y, _mm256_set1_pd(-0.0));
     const __m256d t = _mm256_add_pd(y, _mm256_or_pd(sign, _mm256_set1_pd(0.5)));
     const __m256d tr = _mm256_round_pd(t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
     const __m256d magnitude = _mm256_andnot_pd(_mm256_set1_pd(-0.0), tr);
     const __m256d inRange = _mm256_cmp_pd(magnitude, _mm256_set1_pd(0x1p51), _CMP_LT_OQ); // false for NaN
-    if (_mm256_movemask_pd(inRange) != 0xf) return false;
     const __m256d magic = _mm256_set1_pd(0x1p52 + 0x1p51);
     const __m256i bits = _mm256_sub_epi64(_mm256_castpd_si256(_mm256_add_pd(tr, magic)), _mm256_castpd_si256(magic));
     _mm256_store_si256(reinterpret_cast<__m256i*>(out), bits);
-    return true;
+    return inRange;
 }
 #endif
 } // namespace
@@ -137,13 +137,19 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
     int c = 0;
 #if defined(__AVX2__) && !defined(__AVX512DQ__)
     for (; c + 4 <= n; c += 4) {
-        const bool exact = fixedOf4(b.Fdx + c, qF, b.Fx + c) & fixedOf4(b.Fdy + c, qF, b.Fy + c) &
-                     fixedOf4(b.Fdz + c, qF, b.Fz + c) & fixedOf4(b.tidx + c, qT, b.tix + c) &
-                     fixedOf4(b.tidy + c, qT, b.tiy + c) & fixedOf4(b.tidz + c, qT, b.tiz + c) &
-                     fixedOf4(b.tjdx + c, qT, b.tjx + c) & fixedOf4(b.tjdy + c, qT, b.tjy + c) &
-                     fixedOf4(b.tjdz + c, qT, b.tjz + c) & fixedOf4(b.eN + c, qT, b.EN + c) &
-                     fixedOf4(b.eT + c, qT, b.ET + c) & fixedOf4(b.eS + c, qT, b.ES + c);
-        if (!exact) break; // a value of 2^51 quanta or more (or not finite) in these lanes: the scalar loop below
+        __m256d inRange = _mm256_and_pd(fixedOf4(b.Fdx + c, qF, b.Fx + c), fixedOf4(b.Fdy + c, qF, b.Fy + c));
+        inRange = _mm256_and_pd(inRange, fixedOf4(b.Fdz + c, qF, b.Fz + c));
+        inRange = _mm256_and_pd(inRange, fixedOf4(b.tidx + c, qT, b.tix + c));
+        inRange = _mm256_and_pd(inRange, fixedOf4(b.tidy + c, qT, b.tiy + c));
+        inRange = _mm256_and_pd(inRange, fixedOf4(b.tidz + c, qT, b.tiz + c));
+        inRange = _mm256_and_pd(inRange, fixedOf4(b.tjdx + c, qT, b.tjx + c));
+        inRange = _mm256_and_pd(inRange, fixedOf4(b.tjdy + c, qT, b.tjy + c));
+        inRange = _mm256_and_pd(inRange, fixedOf4(b.tjdz + c, qT, b.tjz + c));
+        inRange = _mm256_and_pd(inRange, fixedOf4(b.eN + c, qT, b.EN + c));
+        inRange = _mm256_and_pd(inRange, fixedOf4(b.eT + c, qT, b.ET + c));
+        inRange = _mm256_and_pd(inRange, fixedOf4(b.eS + c, qT, b.ES + c));
+        // a value of 2^51 quanta or more (or not finite) in these lanes: the scalar loop below, from this group on
+        if (_mm256_movemask_pd(inRange) != 0xf) break;
     }
 #endif
     for (; c < n; ++c) {
