@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #ifdef _OPENMP
@@ -104,13 +105,25 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     std::size_t nBig = 0;
     for (double r : p.r) nBig += r > threshold;
     const bool useBig = nBig > 0 && nBig <= std::max<std::size_t>(8, n / 100);
-    // Fast grains (ejecta, which would cross half the skin within 50 steps) join them while they are few, so that
-    // they do not force a rebuild of everything every few steps.
-    const double vFast = skin_ > 0 && dt_ > 0 ? skin_ / (100 * dt_) : std::numeric_limits<double>::infinity();
-    auto isFast = [&](std::size_t k) { return p.v[k].getLengthSquared() > vFast * vFast && !p.fixed[k]; };
-    std::size_t nFast = 0;
-    for (std::size_t k = 0; k < n; ++k) nFast += !(useBig && p.r[k] > threshold) && isFast(k);
-    const bool useFast = nFast > 0 && (useBig ? nBig : 0) + nFast <= std::max<std::size_t>(8, n / 20);
+    // Fast grains, which would cross half the skin within 50 steps at their present speed and acceleration (ejecta,
+    // and grains the projectile is about to throw), join them, so that they do not force a rebuild of everything
+    // every few steps: all of them while they are few, else the fastest (an impact can throw more than that; the
+    // others stay in the cells).
+    const double T50 = 50 * dt_;
+    auto reach = [&](std::size_t k) { // the distance covered in 50 steps
+        return std::sqrt(p.v[k].getLengthSquared()) * T50 + 0.5 * std::sqrt(p.f[k].getLengthSquared()) * p.invM[k] * T50 * T50;
+    };
+    const std::size_t fastRoom = std::max<std::size_t>(8, n / 20) - (useBig ? nBig : 0); // useBig: nBig <= that
+    double fastReach = skin_ > 0 && dt_ > 0 ? 0.5 * skin_ : std::numeric_limits<double>::infinity();
+    std::vector<double> reaches;
+    for (std::size_t k = 0; k < n; ++k)
+        if (!(useBig && p.r[k] > threshold) && !p.fixed[k] && reach(k) > fastReach) reaches.push_back(reach(k));
+    if (reaches.size() > fastRoom) { // keep those beyond the (fastRoom + 1)-th largest: at most fastRoom
+        std::nth_element(reaches.begin(), reaches.begin() + fastRoom, reaches.end(), std::greater<>());
+        fastReach = reaches[fastRoom];
+    }
+    auto isFast = [&](std::size_t k) { return !p.fixed[k] && reach(k) > fastReach; };
+    const bool useFast = !reaches.empty() && fastRoom > 0;
     auto big = [&](std::size_t k) { return (useBig && p.r[k] > threshold) || (useFast && isFast(k)); };
 
     // Grain extent and cell size.
@@ -370,9 +383,16 @@ void NeighbourList::restorePairHistory(const ParticleHandler& p) {
     auto setRolling = [&](const Vec3D* q, const Vec3D& r) { // the rolling spring beside a grain pair's spring
         if (rolling && q >= spring.data() && q < spring.data() + spring.size()) rollSpring[q - spring.data()] = r;
     };
+    // the large-particle pairs come grouped by their large particle (buildBigPairs): where each group starts, so that
+    // a lookup scans one particle's pairs, not all (many fast grains have lists of their own in an impact)
+    const std::size_t n = p.getNumberOfObjects();
+    bigFrom_.assign(n - nSmall + 1, 0);
+    for (const auto& bp : bigPairs) ++bigFrom_[bp.i - nSmall + 1];
+    for (std::size_t b = 0; b < n - nSmall; ++b) bigFrom_[b + 1] += bigFrom_[b];
     auto inBig = [&](std::uint32_t a, std::uint32_t b) -> Vec3D* {
-        for (auto& bp : bigPairs)
-            if (bp.i == a && bp.j == b) return &bp.spring;
+        if (a < nSmall) return nullptr;
+        for (std::uint32_t k = bigFrom_[a - nSmall]; k < bigFrom_[a - nSmall + 1]; ++k)
+            if (bigPairs[k].j == b) return &bigPairs[k].spring;
         return nullptr;
     };
     auto restore = [&](const Saved& s) {

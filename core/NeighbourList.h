@@ -7,10 +7,12 @@
 ///   closer than r_i + r_j + skin. It is rebuilt only when some particle has moved more than half the skin since the
 ///   last build (or a wall has moved more than the skin minus the largest grain displacement). At each rebuild the
 ///   particles are re-ordered by cell along a Morton (space-filling) curve, so neighbours sit close in memory.
-/// - Particles much larger than the grains (radius > 1.5 x the median; the projectile), and grains fast enough to
-///   cross half the skin within 50 steps (ejecta), are kept out of the cells while they are few: each gets its own
-///   list from the cells its reach covers, rebuilt on its own displacement criterion with twice the skin, so a large
-///   or fast projectile and its ejecta neither inflate the cells nor force rebuilds of the whole grain list.
+/// - Particles much larger than the grains (radius > 1.5 x the median; the projectile), and grains that would cross
+///   half the skin within 50 steps at their speed and acceleration of the last step (ejecta, and the grains a
+///   projectile is about to throw), are kept out of the cells: each gets its own list from the cells its reach
+///   covers, rebuilt on its own displacement criterion with twice the skin, so a large or fast projectile and its
+///   ejecta neither inflate the cells nor force rebuilds of the whole grain list. At most max(8, N / 20) particles
+///   are listed so: the large ones (while they are few) and the fastest grains.
 /// - Every wall keeps the list of particles within radius + skin of its plane; large particles are always listed.
 /// - Tangential springs live beside the list entries and are carried over, by particle id, at every rebuild.
 #include "../walls/BaseWall.h"
@@ -90,6 +92,7 @@ private:
     int rankDims_[3] = {0, 0, 0};       ///< grid dimensions rankOf_ was made for
     std::vector<std::uint8_t> isBig_;  ///< per slot
     std::vector<Vec3D> bigRef_;        ///< position of each large particle at its last list build
+    std::vector<std::uint32_t> bigFrom_; ///< where each large particle's pairs start in bigPairs (history restore)
     double smallDispAtBigBuild_ = 0;
     std::vector<Saved> savedPairs_, savedBig_, savedWall_, pending_, pendingWall_;
     std::uint64_t builds_ = 0, bigBuilds_ = 0;

@@ -106,9 +106,12 @@ TEST_CASE("energy is conserved with e = 1 and mu = 0 in a box of many grains") {
 
 TEST_CASE("the neighbour list finds exactly the brute-force contacts, with one large particle, at every step") {
     // 300 grains of radius 1-3 mm and one 15 mm particle ploughing through them; 3000 steps with list rebuilds. At
-    // every 10th step the engine's contact set equals the O(N^2) one. Two regimes: agitated grains (full rebuilds
-    // dominate) and a dilute, nearly still gas (the large particle's own list is rebuilt on its own criterion).
-    for (double grainSpeed : {0.3, 0.005}) {
+    // every 10th step the engine's contact set equals the O(N^2) one. Three regimes: agitated grains (full rebuilds
+    // dominate), a dilute, nearly still gas (the large particle's own list is rebuilt on its own criterion), and fast
+    // grains (above 2 m/s, which would cross half the 0.4 mm skin within 50 steps): more of them than the 15
+    // particles that may have their own lists, so the fastest 14 join the large one there and the rest stay in the
+    // cells.
+    for (double grainSpeed : {0.3, 0.005, 3.0}) {
         CAPTURE(grainSpeed);
         const unsigned n = grainSpeed < 0.01 ? 60 : 300;
         Sim s;
@@ -122,7 +125,9 @@ TEST_CASE("the neighbour list finds exactly the brute-force contacts, with one l
         s.setOverlapLimits(1, 2); // a violent test of the search, not of the contact law's accuracy
         int checks = 0, nonEmpty = 0;
         bool allEqual = true;
+        std::size_t mostListed = 0; // particles with their own list, at most
         s.afterStep = [&](Sim& q) {
+            mostListed = std::max(mostListed, q.getNeighbourList().bigSlots().size());
             if (q.getNumberOfTimeSteps() % 10 != 0) return;
             const auto a = engineContacts(q), b = bruteForceContacts(q.particleHandler);
             allEqual = allEqual && a == b;
@@ -137,6 +142,8 @@ TEST_CASE("the neighbour list finds exactly the brute-force contacts, with one l
         MESSAGE("full builds " << L.getNumberOfBuilds() << ", large-particle builds " << L.getNumberOfLargeParticleBuilds());
         CHECK(L.getNumberOfBuilds() > 1);
         if (grainSpeed < 0.01) CHECK(L.getNumberOfLargeParticleBuilds() > L.getNumberOfBuilds()); // own rebuilds ran
+        MESSAGE("most particles with their own list " << mostListed);
+        if (grainSpeed > 1) CHECK(mostListed == 15); // max(8, n / 20): full, not emptied, when more grains are fast
     }
 }
 
