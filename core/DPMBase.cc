@@ -67,40 +67,6 @@ struct OverlapTally {
     }
 };
 
-/// One particle pair (i, j) in contact, given its separation dx = x_i - x_j, distance and inverse distance: contact
-/// force and torques into the accumulators, the spring advanced. The arithmetic is exactly antisymmetric in (i, j),
-/// so the result does not depend on which of the two the list stores first.
-template <bool Record>
-inline void pairForce(const Kernel& k, std::uint32_t i, std::uint32_t j, const Vec3D& dx, double dist, double invd,
-                      Vec3D& xi, FixedVec& fi, FixedVec& ti, FixedTally& d, OverlapTally& o,
-                      std::vector<PairRecord>* rec) {
-    // geometry
-    const double rs = k.r[i] + k.r[j];
-    const Vec3D n = dx * invd;
-    const double overlap = rs - dist;
-    const Vec3D armI = n * -(k.r[i] - 0.5 * overlap);
-    const Vec3D armJ = n * (k.r[j] - 0.5 * overlap);
-    // relative velocity at the contact point
-    const Vec3D uI = k.v[i] + Vec3D::cross(k.w[i], armI);
-    const Vec3D uJ = k.v[j] + Vec3D::cross(k.w[j], armJ);
-    const Vec3D vrel = uI - uJ;
-    const Vec3D vc = k.v[i] - k.v[j];
-    // contact law
-    const ContactParameters& p = k.table[k.sp[i] * k.nsp + k.sp[j]];
-    // the reduced mass enters only the REDUCED_MASS damping (gamma = gamma_0 + gamma_m m_eff with gamma_m = 0 else)
-    const double meff = (p.gammaPerMass != 0 || p.gammatPerMass != 0) ? reducedMass(k.invM[i], k.invM[j]) : 0.0;
-    const ContactForce c = linearSpringDashpot<true>(p, overlap, n, vrel, vc, invd, meff, k.dt, xi);
-    // action and reaction
-    const Vec3D F = c.fn * n + c.ft;
-    addFixed(fi, F, k.invqF);
-    subFixed(k.fAcc[j], F, k.invqF);
-    addFixed(ti, Vec3D::cross(armI, c.ft), k.invqT);
-    addFixed(k.tAcc[j], Vec3D::cross(armJ, -c.ft), k.invqT);
-    addDissipation(d, c, k.invqT);
-    o.see(overlap / std::min(k.r[i], k.r[j]), k.id[i], k.id[j], -1);
-    if constexpr (Record) rec->push_back({k.id[i], k.id[j], c.fn, c.ft, xi});
-}
-
 /// Rolling resistance of one contact (MercuryDPM's FrictionInteraction with a rolling spring): the spring xi_r, kept
 /// in the tangent plane, advances with the rolling velocity v_r = R (w_P - w_I) x n; f_r = -k_r xi_r - gamma_r v_r
 /// is capped at mu_r |f_n| (spring reset when it slips); the torque R n x f_r acts on P, minus it on I, so the work
@@ -125,32 +91,76 @@ inline Vec3D rollingTorque(const ContactParameters& p, double R, const Vec3D& n,
     return R * Vec3D::cross(n, f);
 }
 
-/// One particle pair (i, j) from the list: the force if they touch, else the end of its tangential history.
+/// Passes (1b)-(3) of a batch of touching pairs (grainRows): their data gathered, the contact law, then springs,
+/// fixed-point forces and torques and records written back in list order. b holds the pairs' separations and
+/// springs, is/js the pairs (i, j), sp where each spring goes back.
 template <bool Record>
-inline void pairContact(const Kernel& k, std::uint32_t i, std::uint32_t j, Vec3D& xi, FixedVec& fi, FixedVec& ti,
-                        FixedTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
-    const Vec3D dx = k.x[i] - k.x[j];
-    const double rs = k.r[i] + k.r[j];
-    const double d2 = dx.getLengthSquared();
-    if (d2 >= rs * rs) {
-        xi = Vec3D{}; // separated: the tangential history ends
-        return;
+void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, const std::uint32_t* js,
+              Vec3D* const* sp, FixedTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
+    // (1b) gather the touching pairs' data
+    std::uint32_t ts[PairBatch::B];
+    const std::uint32_t t0 = nt > 0 ? k.sp[is[0]] * k.nsp + k.sp[js[0]] : 0;
+    bool uniform = true;
+    for (int c = 0; c < nt; ++c) {
+        const std::uint32_t a = is[c], j = js[c];
+        ts[c] = k.sp[a] * k.nsp + k.sp[j];
+        uniform &= ts[c] == t0;
+        b.ri[c] = k.r[a], b.rj[c] = k.r[j], b.invM[c] = k.invM[a] + k.invM[j];
+        b.vix[c] = k.v[a].X, b.viy[c] = k.v[a].Y, b.viz[c] = k.v[a].Z;
+        b.wix[c] = k.w[a].X, b.wiy[c] = k.w[a].Y, b.wiz[c] = k.w[a].Z;
+        b.vjx[c] = k.v[j].X, b.vjy[c] = k.v[j].Y, b.vjz[c] = k.v[j].Z;
+        b.wjx[c] = k.w[j].X, b.wjy[c] = k.w[j].Y, b.wjz[c] = k.w[j].Z;
     }
-    const double dist = std::sqrt(d2);
-    pairForce<Record>(k, i, j, dx, dist, 1.0 / dist, xi, fi, ti, d, o, rec);
+    // the contact parameters: one set when every pair of the batch has the same species pair (a one-species
+    // bed, always), else per pair
+    b.uniform = uniform;
+    if (uniform) {
+        const ContactParameters& p = k.table[t0];
+        b.u = {p.k, p.gammaConstant, p.gammaPerMass, p.kt, p.gammatConstant, p.gammatPerMass, p.mu};
+    } else
+        for (int c = 0; c < nt; ++c) {
+            const ContactParameters& p = k.table[ts[c]];
+            b.k[c] = p.k, b.g0[c] = p.gammaConstant, b.g1[c] = p.gammaPerMass, b.kt[c] = p.kt;
+            b.gt0[c] = p.gammatConstant, b.gt1[c] = p.gammatPerMass, b.mu[c] = p.mu;
+        }
+    // (2) the contact law
+    k.law(b, nt, PairLawConstants{k.dt, k.invqF, k.invqT});
+    // (3) write back in list order
+    for (int c = 0; c < nt; ++c) {
+        const std::uint32_t a = is[c], j = js[c];
+        *sp[c] = Vec3D(b.sx[c], b.sy[c], b.sz[c]);
+        FixedVec& fa = k.fAcc[a];
+        FixedVec& fj = k.fAcc[j];
+        FixedVec& ta = k.tAcc[a];
+        FixedVec& tj = k.tAcc[j];
+        fa[0] += b.Fx[c], fa[1] += b.Fy[c], fa[2] += b.Fz[c];
+        fj[0] -= b.Fx[c], fj[1] -= b.Fy[c], fj[2] -= b.Fz[c];
+        ta[0] += b.tix[c], ta[1] += b.tiy[c], ta[2] += b.tiz[c];
+        tj[0] += b.tjx[c], tj[1] += b.tjy[c], tj[2] += b.tjz[c];
+        d.normal += b.EN[c];
+        d.tangential += b.ET[c];
+        d.sliding += b.ES[c];
+        // the overlap relative to the smaller radius, for the pairs that can exceed the largest so far (the screen
+        // is looser than any rounding of overlap / r_min: no pair that would win is skipped)
+        const double rmin = b.rj[c] < b.ri[c] ? b.rj[c] : b.ri[c];
+        if (b.overlap[c] > o.ratio * rmin * 0.999) o.see(b.overlap[c] / rmin, k.id[a], k.id[j], -1);
+        if constexpr (Record)
+            rec->push_back({k.id[a], k.id[j], b.fn[c], Vec3D(b.ftx[c], b.fty[c], b.ftz[c]), *sp[c]});
+    }
 }
 
-/// The grain rows [begin, end) of the half list, batch by batch of touching pairs (PairBatch.h): (1) distances, the
-/// touching pairs kept, their data gathered; (2) the contact law on the batch, a branch-free loop compiled per
-/// instruction set; (3) springs, fixed-point forces and torques and records written back, in list order.
-/// Pass 2 performs exactly the operations of pairForce and linearSpringDashpot, lane by lane: the same bits.
+/// The grain rows [begin, end) of the half list, batch by batch of touching pairs (PairBatch.h): (1a) distances, the
+/// touching pairs kept; then runBatch: (1b) their data gathered; (2) the contact law on the batch, a branch-free
+/// loop compiled per instruction set, which performs linearSpringDashpot's operations lane by lane (the same bits);
+/// (3) springs, fixed-point forces and torques and records written back, in list order. The arithmetic is exactly
+/// antisymmetric in (i, j), so the result does not depend on which of the two the list stores first.
 template <bool Record>
 void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std::uint32_t end, Vec3D* springs,
                FixedTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
     constexpr int B = PairBatch::B;
     PairBatch b;
-    std::uint32_t is[B], js[B], qs[B], ts[B];
-    const PairLawConstants K{k.dt, k.invqF, k.invqT};
+    std::uint32_t is[B], js[B];
+    Vec3D* sp[B];
     std::uint32_t i = begin, q = begin < end ? L.rowStart[begin] : 0;
     while (i < end) {
         // (1a) distances; the touching pairs kept without a branch (whether a listed pair touches is unpredictable)
@@ -172,67 +182,45 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
                 const double rs = r + k.r[j];
                 const double d2 = dx.getLengthSquared();
                 const bool touching = d2 < rs * rs;
-                is[nt] = i, js[nt] = j, qs[nt] = q;
+                is[nt] = i, js[nt] = j, sp[nt] = springs + q;
                 b.dx[nt] = dx.X, b.dy[nt] = dx.Y, b.dz[nt] = dx.Z, b.d2[nt] = d2;
                 // the spring moves into the batch and its slot is cleared: pass 3 writes the touching pairs' back,
                 // the separated pairs' history ends
-                const Vec3D sp = springs[q];
-                b.sx[nt] = sp.X, b.sy[nt] = sp.Y, b.sz[nt] = sp.Z;
+                const Vec3D s = springs[q];
+                b.sx[nt] = s.X, b.sy[nt] = s.Y, b.sz[nt] = s.Z;
                 springs[q] = Vec3D{};
                 nt += touching;
             }
             if (q < qEnd) break; // the batch is full inside row i: continue this row next batch
         }
-        // (1b) gather the touching pairs' data
-        const std::uint32_t t0 = nt > 0 ? k.sp[is[0]] * k.nsp + k.sp[js[0]] : 0;
-        bool uniform = true;
-        for (int c = 0; c < nt; ++c) {
-            const std::uint32_t a = is[c], j = js[c];
-            ts[c] = k.sp[a] * k.nsp + k.sp[j];
-            uniform &= ts[c] == t0;
-            b.ri[c] = k.r[a], b.rj[c] = k.r[j], b.invM[c] = k.invM[a] + k.invM[j];
-            b.vix[c] = k.v[a].X, b.viy[c] = k.v[a].Y, b.viz[c] = k.v[a].Z;
-            b.wix[c] = k.w[a].X, b.wiy[c] = k.w[a].Y, b.wiz[c] = k.w[a].Z;
-            b.vjx[c] = k.v[j].X, b.vjy[c] = k.v[j].Y, b.vjz[c] = k.v[j].Z;
-            b.wjx[c] = k.w[j].X, b.wjy[c] = k.w[j].Y, b.wjz[c] = k.w[j].Z;
-        }
-        // the contact parameters: one set when every pair of the batch has the same species pair (a one-species
-        // bed, always), else per pair
-        b.uniform = uniform;
-        if (uniform) {
-            const ContactParameters& p = k.table[t0];
-            b.u = {p.k, p.gammaConstant, p.gammaPerMass, p.kt, p.gammatConstant, p.gammatPerMass, p.mu};
-        } else
-            for (int c = 0; c < nt; ++c) {
-                const ContactParameters& p = k.table[ts[c]];
-                b.k[c] = p.k, b.g0[c] = p.gammaConstant, b.g1[c] = p.gammaPerMass, b.kt[c] = p.kt;
-                b.gt0[c] = p.gammatConstant, b.gt1[c] = p.gammatPerMass, b.mu[c] = p.mu;
-            }
-        // (2) the contact law
-        k.law(b, nt, K);
-        // (3) write back in list order
-        for (int c = 0; c < nt; ++c) {
-            const std::uint32_t a = is[c], j = js[c];
-            springs[qs[c]] = Vec3D(b.sx[c], b.sy[c], b.sz[c]);
-            FixedVec& fa = k.fAcc[a];
-            FixedVec& fj = k.fAcc[j];
-            FixedVec& ta = k.tAcc[a];
-            FixedVec& tj = k.tAcc[j];
-            fa[0] += b.Fx[c], fa[1] += b.Fy[c], fa[2] += b.Fz[c];
-            fj[0] -= b.Fx[c], fj[1] -= b.Fy[c], fj[2] -= b.Fz[c];
-            ta[0] += b.tix[c], ta[1] += b.tiy[c], ta[2] += b.tiz[c];
-            tj[0] += b.tjx[c], tj[1] += b.tjy[c], tj[2] += b.tjz[c];
-            d.normal += b.EN[c];
-            d.tangential += b.ET[c];
-            d.sliding += b.ES[c];
-            // the overlap ratio as pairForce computes it, for the pairs that can exceed the largest so far (the
-            // screen is looser than any rounding of overlap / r_min: no pair that would win is skipped)
-            const double rmin = b.rj[c] < b.ri[c] ? b.rj[c] : b.ri[c];
-            if (b.overlap[c] > o.ratio * rmin * 0.999) o.see(b.overlap[c] / rmin, k.id[a], k.id[j], -1);
-            if constexpr (Record)
-                rec->push_back({k.id[a], k.id[j], b.fn[c], Vec3D(b.ftx[c], b.fty[c], b.ftz[c]), springs[qs[c]]});
-        }
+        runBatch<Record>(k, b, nt, is, js, sp, d, o, rec);
     }
+}
+
+/// The large-particle pairs (i large, j a grain or large) whose j lies in [ownFrom, ownTo), batch by batch as in
+/// grainRows.
+template <bool Record>
+void largeParticlePairs(const Kernel& k, std::vector<NeighbourList::BigPair>& pairs, std::uint32_t ownFrom,
+                        std::uint32_t ownTo, FixedTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
+    constexpr int B = PairBatch::B;
+    PairBatch b;
+    std::uint32_t is[B], js[B];
+    Vec3D* sp[B];
+    int nt = 0;
+    for (auto& p : pairs) {
+        if (p.j < ownFrom || p.j >= ownTo) continue;
+        const Vec3D dx = k.x[p.i] - k.x[p.j];
+        const double rs = k.r[p.i] + k.r[p.j];
+        const double d2 = dx.getLengthSquared();
+        const bool touching = d2 < rs * rs;
+        is[nt] = p.i, js[nt] = p.j, sp[nt] = &p.spring;
+        b.dx[nt] = dx.X, b.dy[nt] = dx.Y, b.dz[nt] = dx.Z, b.d2[nt] = d2;
+        b.sx[nt] = p.spring.X, b.sy[nt] = p.spring.Y, b.sz[nt] = p.spring.Z;
+        p.spring = Vec3D{};
+        nt += touching;
+        if (nt == B) runBatch<Record>(k, b, nt, is, js, sp, d, o, rec), nt = 0;
+    }
+    runBatch<Record>(k, b, nt, is, js, sp, d, o, rec);
 }
 } // namespace
 
@@ -698,17 +686,7 @@ void DPMBase::computeAllForces(bool record) {
             constexpr bool R = decltype(recordTag)::value;
             grainRows<R>(k, L, rowCut_[t], rowCut_[t + 1], L.spring.data(), d, o, rec);
             // the large-particle pairs of this thread's grains (a pair of two large particles: the last thread's)
-            const std::uint32_t ownFrom = rowCut_[t], ownTo = t == T - 1 ? ~0u : rowCut_[t + 1];
-            for (std::size_t q = 0; q < L.bigPairs.size(); ++q) {
-                auto& b = L.bigPairs[q];
-                if (b.j < ownFrom || b.j >= ownTo) continue;
-                FixedVec fi{0, 0, 0}, ti{0, 0, 0};
-                pairContact<R>(k, b.i, b.j, b.spring, fi, ti, d, o, rec);
-                for (int c = 0; c < 3; ++c) {
-                    k.fAcc[b.i][c] += fi[c];
-                    k.tAcc[b.i][c] += ti[c];
-                }
-            }
+            largeParticlePairs<R>(k, L.bigPairs, rowCut_[t], t == T - 1 ? ~0u : rowCut_[t + 1], d, o, rec);
         };
         if (record) pairs(std::true_type{});
         else pairs(std::false_type{});

@@ -266,9 +266,10 @@ TEST_CASE("the batch law gives the same bits in every SIMD variant: fixed point 
     setPairLaw("auto");
 }
 
-TEST_CASE("the batch law performs pairForce's operations, lane by lane: sticking, sliding, and sliding with k_t = 0") {
+TEST_CASE("the batch law performs linearSpringDashpot's operations, lane by lane: sticking, sliding, and sliding with k_t = 0") {
     // The law decides the Coulomb cap in its vector loop and redoes the sliding pairs in a loop of their own
-    // (PairLaw.inc); each lane must still give the bits of linearSpringDashpot as the scalar pair path calls it.
+    // (PairLaw.inc); each lane must still give the bits of linearSpringDashpot (ContactLaw.h, the law of the walls),
+    // given the pair's geometry and relative velocity computed as below.
     // Lanes alternate between a high and a low friction coefficient, so both kinds occur; lane 6 slides with k_t = 0 (a
     // spring that is not reset), and lanes 8 and 9 use the reduced-mass damping.
     PairBatch in{};
@@ -294,7 +295,7 @@ TEST_CASE("the batch law performs pairForce's operations, lane by lane: sticking
         setPairLaw(v);
         pairLaw()(b, n, K);
         for (int c = 0; c < n; ++c) {
-            // pairForce's operations (DPMBase.cc), on Vec3D
+            // the pair's geometry and relative velocity, on Vec3D, then the scalar law
             const ContactParameters p{in.k[c], in.g0[c], in.g1[c], in.kt[c], in.gt0[c], in.gt1[c], in.mu[c]};
             const Vec3D dx(in.dx[c], in.dy[c], in.dz[c]), vi(in.vix[c], in.viy[c], in.viz[c]),
                 vj(in.vjx[c], in.vjy[c], in.vjz[c]), wi(in.wix[c], in.wiy[c], in.wiz[c]), wj(in.wjx[c], in.wjy[c], in.wjz[c]);
