@@ -33,6 +33,10 @@ inline __m256d fixedOf4(const double* in, double q, std::int64_t* out) {
     return inRange;
 }
 #endif
+/// A compile-time choice, passed to a generic lambda.
+template <bool V> struct Choice {
+    static constexpr bool value = V;
+};
 } // namespace
 
 void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
@@ -45,6 +49,24 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
             b.gt0[c] = u.gt0, b.gt1[c] = u.gt1, b.mu[c] = u.mu;
         }
     }
+    // The Coulomb cap needs a square root and four divisions per pair, the costliest operations of the law, but only
+    // for the pairs that slide: a tenth of a bed at rest, two fifths in an impact. When few slid in the batch before
+    // this one (split), the vectorised loop computes the sticking law and the sliding pairs are redone in a scalar
+    // loop after it; else the loop applies the cap on every lane. Both give the same bits; GCC unswitches the loop.
+    // the reduced mass enters only the REDUCED_MASS damping (gamma_m = 0 else): its division only where it is used
+    bool perMass = false;
+    for (int c = 0; c < n; ++c) perMass |= (b.g1[c] != 0) | (b.gt1[c] != 0);
+    if (perMass)
+        for (int c = 0; c < n; ++c) {
+            const double meffAll = 1.0 / b.invM[c];
+            b.meff[c] = (b.g1[c] != 0) | (b.gt1[c] != 0) ? meffAll : 0.0;
+        }
+    else
+        for (int c = 0; c < n; ++c) b.meff[c] = 0.0;
+    const bool split = 5 * b.lastSliding <= b.lastPairs;
+    // the loop, instantiated once per choice (a run-time test inside it would be if-converted: both ways computed)
+    auto law = [&](auto splitTag) __attribute__((always_inline)) {
+    constexpr bool Split = decltype(splitTag)::value;
     for (int c = 0; c < n; ++c) {
         const double rs = b.ri[c] + b.rj[c];
         const double ds = __builtin_sqrt(b.d2[c]);
@@ -64,10 +86,7 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
                      ujz = b.vjz[c] + (b.wjx[c] * ajy - b.wjy[c] * ajx);
         const double vrx = uix - ujx, vry = uiy - ujy, vrz = uiz - ujz;
         const double vcx = b.vix[c] - b.vjx[c], vcy = b.viy[c] - b.vjy[c], vcz = b.viz[c] - b.vjz[c];
-        // the reduced mass enters only the REDUCED_MASS damping (gamma_m = 0 else)
-        const bool perMass = (b.g1[c] != 0) | (b.gt1[c] != 0);
-        const double meffAll = 1.0 / b.invM[c];
-        const double meff = perMass ? meffAll : 0.0;
+        const double meff = b.meff[c];
         // normal part
         const double vn = vrx * nx + vry * ny + vrz * nz;
         const double gn = b.g0[c] + b.g1[c] * meff;
@@ -84,32 +103,54 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
         const double gt = b.gt0[c] + b.gt1[c] * meff;
         const double mkt = -b.kt[c];
         double fx = sx * mkt - vtx * gt, fy = sy * mkt - vty * gt, fz = sz * mkt - vtz * gt;
-        // Coulomb cap: only whether it acts is decided here; the law below is the sticking one, and the sliding
-        // pairs (a tenth of a bed at rest, two fifths in an impact) are redone in the loop after this one. The
-        // cap's square root and four divisions, per lane, would otherwise take most of this loop's time.
         const double ftSq = fx * fx + fy * fy + fz * fz;
         const double cap = b.mu[c] * __builtin_fabs(fn);
-        b.slide[c] = ftSq > cap * cap;
-        const double e =
-            -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * b.kt[c] * ((sx * sx + sy * sy + sz * sz) - oldSq);
-        b.eT[c] = e;
-        b.eS[c] = 0.0;
+        const bool sliding = ftSq > cap * cap;
+        b.slide[c] = sliding ? 1.0 : 0.0; // a double: SSE2 has no packed 64-bit mask to integer
+        if constexpr (Split) {
+            // only whether the cap acts is decided here: the sticking law, the sliding pairs redone below
+            const double e =
+                -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * b.kt[c] * ((sx * sx + sy * sy + sz * sz) - oldSq);
+            b.eT[c] = e;
+            b.eS[c] = 0.0;
+            // what the sliding pairs need again
+            b.nx[c] = nx, b.ny[c] = ny, b.nz[c] = nz, b.ai[c] = ai, b.aj[c] = aj;
+            b.vtx[c] = vtx, b.vty[c] = vty, b.vtz[c] = vtz, b.gt[c] = gt, b.oldSq[c] = oldSq;
+        } else {
+            // the Coulomb cap and the spring reset, on every lane
+            const double scale = cap / __builtin_sqrt(ftSq);
+            fx = sliding ? fx * scale : fx;
+            fy = sliding ? fy * scale : fy;
+            fz = sliding ? fz * scale : fz;
+            const bool reset = sliding & (b.kt[c] > 0);
+            const double rx = -(fx + vtx * gt) / b.kt[c], ry = -(fy + vty * gt) / b.kt[c], rz = -(fz + vtz * gt) / b.kt[c];
+            sx = reset ? rx : sx;
+            sy = reset ? ry : sy;
+            sz = reset ? rz : sz;
+            const double e =
+                -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * b.kt[c] * ((sx * sx + sy * sy + sz * sz) - oldSq);
+            b.eT[c] = sliding ? 0.0 : e;
+            b.eS[c] = sliding ? e : 0.0;
+        }
         b.sx[c] = sx, b.sy[c] = sy, b.sz[c] = sz;
         b.fn[c] = fn, b.ftx[c] = fx, b.fty[c] = fy, b.ftz[c] = fz;
         b.Fdx[c] = nx * fn + fx, b.Fdy[c] = ny * fn + fy, b.Fdz[c] = nz * fn + fz;
         // torques: arm_i x f_t and arm_j x (-f_t)
         b.tidx[c] = aiy * fz - aiz * fy, b.tidy[c] = aiz * fx - aix * fz, b.tidz[c] = aix * fy - aiy * fx;
         b.tjdx[c] = ajy * -fz - ajz * -fy, b.tjdy[c] = ajz * -fx - ajx * -fz, b.tjdz[c] = ajx * -fy - ajy * -fx;
-        // what the sliding pairs need again
-        b.nx[c] = nx, b.ny[c] = ny, b.nz[c] = nz, b.ai[c] = ai, b.aj[c] = aj;
-        b.vtx[c] = vtx, b.vty[c] = vty, b.vtz[c] = vtz, b.gt[c] = gt, b.oldSq[c] = oldSq;
     }
-    // the sliding pairs, listed without a branch: the force capped at mu |f_n|, the spring reset to the capped force
+    };
+    if (split) law(Choice<true>{});
+    else law(Choice<false>{});
+    // the sliding pairs, listed without a branch (and counted, for the next batch's choice); with split, their force
+    // capped at mu |f_n| and their spring reset to the capped force
     int slid[PairBatch::B], ns = 0;
     for (int c = 0; c < n; ++c) {
         slid[ns] = c;
-        ns += static_cast<int>(b.slide[c]);
+        ns += b.slide[c] != 0;
     }
+    b.lastSliding = ns, b.lastPairs = n;
+    if (!split) ns = 0;
     for (int s = 0; s < ns; ++s) {
         const int c = slid[s];
         const double vtx = b.vtx[c], vty = b.vty[c], vtz = b.vtz[c], gt = b.gt[c], fn = b.fn[c];
