@@ -49,9 +49,12 @@ target_link_libraries(dpm PUBLIC fmt::fmt OpenMP::OpenMP_CXX)
 target_compile_options(dpm PRIVATE -fno-math-errno -fno-trapping-math)
 # The batch contact law once per instruction set, chosen at run time (core/PairBatch.h): the default build still runs
 # on any x86-64. No fused multiply-adds (-mavx512f implies -mfma): they would change the bits.
-set_source_files_properties(core/simd/PairLawAvx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
-set_source_files_properties(core/simd/PairLawAvx512.cc PROPERTIES COMPILE_OPTIONS
-  "-mavx512f;-mavx512dq;-mavx512vl;-mprefer-vector-width=512;-ffp-contract=off")
+set(DPM_LAW_FLAGS_SSE2 "-ffp-contract=off")
+set(DPM_LAW_FLAGS_AVX2 "-mavx2;-ffp-contract=off")
+set(DPM_LAW_FLAGS_AVX512 "-mavx512f;-mavx512dq;-mavx512vl;-mprefer-vector-width=512;-ffp-contract=off")
+set_source_files_properties(core/simd/PairLawSse2.cc PROPERTIES COMPILE_OPTIONS "${DPM_LAW_FLAGS_SSE2}")
+set_source_files_properties(core/simd/PairLawAvx2.cc PROPERTIES COMPILE_OPTIONS "${DPM_LAW_FLAGS_AVX2}")
+set_source_files_properties(core/simd/PairLawAvx512.cc PROPERTIES COMPILE_OPTIONS "${DPM_LAW_FLAGS_AVX512}")
 
 # ---- analysis: readers and reducers of the output files ----
 add_library(dpm_analysis

@@ -7,6 +7,9 @@ add_executable(unit_tests main.cpp test_collisions.cpp test_friction.cpp test_ma
 target_link_libraries(unit_tests PRIVATE dpm dpm_analysis doctest::doctest)
 target_sources(unit_tests PRIVATE test_fits.cpp)
 add_test(NAME unit COMMAND unit_tests)
+# the contact law vectorised in every variant (a scalar law gives the same bits, so only this test would notice)
+add_test(NAME law_vectorised COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/law_vectorised.sh ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR}
+         "${DPM_LAW_FLAGS_SSE2}" "${DPM_LAW_FLAGS_AVX2}" "${DPM_LAW_FLAGS_AVX512}")
 
 # Bad input to the programs: one-line error naming the value and the limit, non-zero exit, nothing left behind.
 set(E ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
