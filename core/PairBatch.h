@@ -33,11 +33,6 @@ struct PairBatch {
     alignas(64) double Fdx[B], Fdy[B], Fdz[B], tidx[B], tidy[B], tidz[B], tjdx[B], tjdy[B], tjdz[B];
     alignas(64) std::int64_t Fx[B], Fy[B], Fz[B], tix[B], tiy[B], tiz[B], tjx[B], tjy[B], tjz[B];
     alignas(64) std::int64_t EN[B], ET[B], ES[B]; ///< the dissipated energies in fixed point (torque quantum)
-    // between the law's two loops: whether the pair slides, and what its sliding law needs again (the normal, the
-    // arms' lengths along it, the tangential velocity and damping, the spring's squared length before the step)
-    alignas(64) double slide[B]; ///< 1 if the pair slides, else 0
-    int lastSliding = 0, lastPairs = 0; ///< sliding pairs and pairs of the last batch: the law's choice of loop
-    alignas(64) double nx[B], ny[B], nz[B], ai[B], aj[B], vtx[B], vty[B], vtz[B], gt[B], oldSq[B];
     alignas(64) double meff[B]; ///< the reduced mass, where the damping uses it (else 0)
 };
 

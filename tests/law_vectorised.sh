@@ -1,20 +1,20 @@
 #!/usr/bin/env bash
-# The batch contact law's loop must vectorise in every variant, both of its instances (the sliding pairs redone
-# apart, or capped in place; core/simd/PairLaw.inc). GCC gives up vectorising silently on a construct it does not
-# support (a bool-to-int64 sum did, for SSE2), and the law then runs scalar: the same bits, so no other test notices.
+# The batch contact law's loop (core/simd/PairLaw.inc) must vectorise in every variant. GCC gives up vectorising
+# silently on a construct it does not support (a bool summed into an int64 did, for SSE2, in a version of the law
+# tried on 2026-12-17), and the law then runs scalar: the same bits, so no other test notices.
 # Usage: law_vectorised.sh CXX SOURCE_DIR SSE2_FLAGS AVX2_FLAGS AVX512_FLAGS (flags as CMake lists)
 set -eu
 cxx=$1 src=$2
 shift 2
-loop=$(( $(grep -n 'constexpr bool Split' "$src/core/simd/PairLaw.inc" | cut -d: -f1) + 1 )) # the loop's line
+loop=$(( $(grep -n 'const double rs = b.ri\[c\] + b.rj\[c\];' "$src/core/simd/PairLaw.inc" | cut -d: -f1) - 1 )) # its line
 status=0
 for variant in "Sse2:$1" "Avx2:$2" "Avx512:$3"; do
     name=${variant%%:*} flags=${variant#*:}
     n=$("$cxx" -std=c++20 -O3 -DNDEBUG -fno-math-errno -fno-trapping-math ${flags//;/ } -I"$src" -S -o /dev/null \
         -fopt-info-vec-optimized "$src/core/simd/PairLaw$name.cc" 2>&1 | grep -c "PairLaw.inc:$loop:.*loop vectorized" || true)
     echo "$name: the law's loop (PairLaw.inc:$loop) vectorised $n times"
-    if [ "$n" -lt 2 ]; then
-        echo "error: the $name contact law is not vectorised in both of its instances (found $n, need 2)" >&2
+    if [ "$n" -lt 1 ]; then
+        echo "error: the $name contact law's loop (PairLaw.inc:$loop) is not vectorised" >&2
         status=1
     fi
 done

@@ -267,10 +267,8 @@ TEST_CASE("the batch law gives the same bits in every SIMD variant: fixed point 
 }
 
 TEST_CASE("the batch law performs linearSpringDashpot's operations, lane by lane: sticking, sliding, and sliding with k_t = 0") {
-    // The law either decides only whether the Coulomb cap acts in its vector loop and redoes the sliding pairs in a
-    // loop of their own, or caps every lane in place (PairLaw.inc); either way each lane must give the bits of
-    // linearSpringDashpot (ContactLaw.h, the law of the walls), given the pair's geometry and relative velocity
-    // computed as below.
+    // Each lane of the vectorised law (PairLaw.inc) must give the bits of linearSpringDashpot (ContactLaw.h, the law
+    // of the walls), given the pair's geometry and relative velocity computed as below.
     // Lanes alternate between a high and a low friction coefficient, so both kinds occur; lane 6 slides with k_t = 0 (a
     // spring that is not reset), and lanes 8 and 9 use the reduced-mass damping.
     PairBatch in{};
@@ -290,15 +288,11 @@ TEST_CASE("the batch law performs linearSpringDashpot's operations, lane by lane
     const PairLawConstants K{1e-6, 1e12, 1e15};
     const auto fixed = [](double y) { return static_cast<std::int64_t>(y + std::copysign(0.5, y)); };
     int sliding = 0, sticking = 0;
-    for (const char* v : {"sse2", "avx2", "avx512"})
-    for (const bool split : {true, false}) { // the law's two loops: sliding pairs redone apart, or capped in place
+    for (const char* v : {"sse2", "avx2", "avx512"}) {
         if (!pairLawSupported(v)) continue;
         PairBatch b = in;
-        b.lastSliding = split ? 0 : 1, b.lastPairs = 1; // the choice follows the share of sliding pairs seen last
         setPairLaw(v);
         pairLaw()(b, n, K);
-        CHECK(b.lastSliding == 7); // and is recorded for the next batch (7 of these 13 lanes slide)
-        CHECK(b.lastPairs == n);
         for (int c = 0; c < n; ++c) {
             // the pair's geometry and relative velocity, on Vec3D, then the scalar law
             const ContactParameters p{in.k[c], in.g0[c], in.g1[c], in.kt[c], in.gt0[c], in.gt1[c], in.mu[c]};
@@ -312,10 +306,9 @@ TEST_CASE("the batch law performs linearSpringDashpot's operations, lane by lane
             Vec3D xi(in.sx[c], in.sy[c], in.sz[c]);
             const ContactForce f = linearSpringDashpot<true>(p, overlap, nrm, vrel, vi - vj, invd, meff, K.dt, xi);
             const Vec3D F = f.fn * nrm + f.ft, tI = Vec3D::cross(armI, f.ft), tJ = Vec3D::cross(armJ, -f.ft);
-            (f.sliding ? sliding : sticking) += std::strcmp(v, "sse2") == 0 && split;
+            (f.sliding ? sliding : sticking) += std::strcmp(v, "sse2") == 0;
             if (c == 6) CHECK(f.sliding);
             CAPTURE(v);
-            CAPTURE(split);
             CAPTURE(c);
             CHECK(b.sx[c] == xi.X);
             CHECK(b.sy[c] == xi.Y);

@@ -33,10 +33,6 @@ inline __m256d fixedOf4(const double* in, double q, std::int64_t* out) {
     return inRange;
 }
 #endif
-/// A compile-time choice, passed to a generic lambda.
-template <bool V> struct Choice {
-    static constexpr bool value = V;
-};
 } // namespace
 
 void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
@@ -49,10 +45,6 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
             b.gt0[c] = u.gt0, b.gt1[c] = u.gt1, b.mu[c] = u.mu;
         }
     }
-    // The Coulomb cap needs a square root and four divisions per pair, the costliest operations of the law, but only
-    // for the pairs that slide: a tenth of a bed at rest, two fifths in an impact. When few slid in the batch before
-    // this one (split), the vectorised loop computes the sticking law and the sliding pairs are redone in a scalar
-    // loop after it; else the loop applies the cap on every lane. Both give the same bits; GCC unswitches the loop.
     // the reduced mass enters only the REDUCED_MASS damping (gamma_m = 0 else): its division only where it is used
     bool perMass = false;
     for (int c = 0; c < n; ++c) perMass |= (b.g1[c] != 0) | (b.gt1[c] != 0);
@@ -63,10 +55,6 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
         }
     else
         for (int c = 0; c < n; ++c) b.meff[c] = 0.0;
-    const bool split = 5 * b.lastSliding <= b.lastPairs;
-    // the loop, instantiated once per choice (a run-time test inside it would be if-converted: both ways computed)
-    auto law = [&](auto splitTag) __attribute__((always_inline)) {
-    constexpr bool Split = decltype(splitTag)::value;
     for (int c = 0; c < n; ++c) {
         const double rs = b.ri[c] + b.rj[c];
         const double ds = __builtin_sqrt(b.d2[c]);
@@ -103,72 +91,27 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
         const double gt = b.gt0[c] + b.gt1[c] * meff;
         const double mkt = -b.kt[c];
         double fx = sx * mkt - vtx * gt, fy = sy * mkt - vty * gt, fz = sz * mkt - vtz * gt;
+        // Coulomb cap and spring reset
         const double ftSq = fx * fx + fy * fy + fz * fz;
         const double cap = b.mu[c] * __builtin_fabs(fn);
         const bool sliding = ftSq > cap * cap;
-        b.slide[c] = sliding ? 1.0 : 0.0; // a double: SSE2 has no packed 64-bit mask to integer
-        if constexpr (Split) {
-            // only whether the cap acts is decided here: the sticking law, the sliding pairs redone below
-            const double e =
-                -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * b.kt[c] * ((sx * sx + sy * sy + sz * sz) - oldSq);
-            b.eT[c] = e;
-            b.eS[c] = 0.0;
-            // what the sliding pairs need again
-            b.nx[c] = nx, b.ny[c] = ny, b.nz[c] = nz, b.ai[c] = ai, b.aj[c] = aj;
-            b.vtx[c] = vtx, b.vty[c] = vty, b.vtz[c] = vtz, b.gt[c] = gt, b.oldSq[c] = oldSq;
-        } else {
-            // the Coulomb cap and the spring reset, on every lane
-            const double scale = cap / __builtin_sqrt(ftSq);
-            fx = sliding ? fx * scale : fx;
-            fy = sliding ? fy * scale : fy;
-            fz = sliding ? fz * scale : fz;
-            const bool reset = sliding & (b.kt[c] > 0);
-            const double rx = -(fx + vtx * gt) / b.kt[c], ry = -(fy + vty * gt) / b.kt[c], rz = -(fz + vtz * gt) / b.kt[c];
-            sx = reset ? rx : sx;
-            sy = reset ? ry : sy;
-            sz = reset ? rz : sz;
-            const double e =
-                -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * b.kt[c] * ((sx * sx + sy * sy + sz * sz) - oldSq);
-            b.eT[c] = sliding ? 0.0 : e;
-            b.eS[c] = sliding ? e : 0.0;
-        }
+        const double scale = cap / __builtin_sqrt(ftSq);
+        fx = sliding ? fx * scale : fx;
+        fy = sliding ? fy * scale : fy;
+        fz = sliding ? fz * scale : fz;
+        const bool reset = sliding & (b.kt[c] > 0);
+        const double rx = -(fx + vtx * gt) / b.kt[c], ry = -(fy + vty * gt) / b.kt[c], rz = -(fz + vtz * gt) / b.kt[c];
+        sx = reset ? rx : sx;
+        sy = reset ? ry : sy;
+        sz = reset ? rz : sz;
+        const double e =
+            -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * b.kt[c] * ((sx * sx + sy * sy + sz * sz) - oldSq);
+        b.eT[c] = sliding ? 0.0 : e;
+        b.eS[c] = sliding ? e : 0.0;
         b.sx[c] = sx, b.sy[c] = sy, b.sz[c] = sz;
         b.fn[c] = fn, b.ftx[c] = fx, b.fty[c] = fy, b.ftz[c] = fz;
         b.Fdx[c] = nx * fn + fx, b.Fdy[c] = ny * fn + fy, b.Fdz[c] = nz * fn + fz;
         // torques: arm_i x f_t and arm_j x (-f_t)
-        b.tidx[c] = aiy * fz - aiz * fy, b.tidy[c] = aiz * fx - aix * fz, b.tidz[c] = aix * fy - aiy * fx;
-        b.tjdx[c] = ajy * -fz - ajz * -fy, b.tjdy[c] = ajz * -fx - ajx * -fz, b.tjdz[c] = ajx * -fy - ajy * -fx;
-    }
-    };
-    if (split) law(Choice<true>{});
-    else law(Choice<false>{});
-    // the sliding pairs, listed without a branch (and counted, for the next batch's choice); with split, their force
-    // capped at mu |f_n| and their spring reset to the capped force
-    int slid[PairBatch::B], ns = 0;
-    for (int c = 0; c < n; ++c) {
-        slid[ns] = c;
-        ns += b.slide[c] != 0;
-    }
-    b.lastSliding = ns, b.lastPairs = n;
-    if (!split) ns = 0;
-    for (int s = 0; s < ns; ++s) {
-        const int c = slid[s];
-        const double vtx = b.vtx[c], vty = b.vty[c], vtz = b.vtz[c], gt = b.gt[c], fn = b.fn[c];
-        double fx = b.ftx[c], fy = b.fty[c], fz = b.ftz[c];
-        const double ftSq = fx * fx + fy * fy + fz * fz;
-        const double cap = b.mu[c] * __builtin_fabs(fn);
-        const double scale = cap / __builtin_sqrt(ftSq);
-        fx *= scale, fy *= scale, fz *= scale;
-        double sx = b.sx[c], sy = b.sy[c], sz = b.sz[c];
-        if (b.kt[c] > 0) sx = -(fx + vtx * gt) / b.kt[c], sy = -(fy + vty * gt) / b.kt[c], sz = -(fz + vtz * gt) / b.kt[c];
-        b.eT[c] = 0.0;
-        b.eS[c] = -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * b.kt[c] * ((sx * sx + sy * sy + sz * sz) - b.oldSq[c]);
-        b.sx[c] = sx, b.sy[c] = sy, b.sz[c] = sz;
-        b.ftx[c] = fx, b.fty[c] = fy, b.ftz[c] = fz;
-        const double nx = b.nx[c], ny = b.ny[c], nz = b.nz[c], ai = b.ai[c], aj = b.aj[c];
-        const double aix = nx * ai, aiy = ny * ai, aiz = nz * ai;
-        const double ajx = nx * aj, ajy = ny * aj, ajz = nz * aj;
-        b.Fdx[c] = nx * fn + fx, b.Fdy[c] = ny * fn + fy, b.Fdz[c] = nz * fn + fz;
         b.tidx[c] = aiy * fz - aiz * fy, b.tidy[c] = aiz * fx - aix * fz, b.tidz[c] = aix * fy - aiy * fx;
         b.tjdx[c] = ajy * -fz - ajz * -fy, b.tjdy[c] = ajz * -fx - ajx * -fz, b.tjdz[c] = ajx * -fy - ajy * -fx;
     }
