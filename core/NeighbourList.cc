@@ -111,7 +111,8 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     // others stay in the cells).
     const double T50 = 50 * dt_;
     auto reach = [&](std::size_t k) { // the distance covered in 50 steps
-        return std::sqrt(p.v[k].getLengthSquared()) * T50 + 0.5 * std::sqrt(p.f[k].getLengthSquared()) * p.invM[k] * T50 * T50;
+        const double speed = std::sqrt(p.v[k].getLengthSquared()), force = std::sqrt(p.f[k].getLengthSquared());
+        return speed * T50 + 0.5 * force * p.invM[k] * T50 * T50;
     };
     const std::size_t fastRoom = std::max<std::size_t>(8, n / 20) - (useBig ? nBig : 0); // useBig: nBig <= that
     double fastReach = skin_ > 0 && dt_ > 0 ? 0.5 * skin_ : std::numeric_limits<double>::infinity();
