@@ -149,6 +149,23 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
     }
 }
 
+/// (1a) of one listed pair (i, j), given x_i and r_i: its separation into slot nt of the batch, and its spring, whose
+/// own slot is cleared (runBatch writes a touching pair's back; a separated pair's history ends). Returns whether the
+/// pair touches: the caller keeps it by advancing nt, without a branch (whether a listed pair touches is
+/// unpredictable).
+inline bool stagePair(const Kernel& k, PairBatch& b, int nt, std::uint32_t i, std::uint32_t j, const Vec3D& xi,
+                      double ri, Vec3D& spring, std::uint32_t* is, std::uint32_t* js, Vec3D** sp) {
+    const Vec3D dx = xi - k.x[j];
+    const double rs = ri + k.r[j];
+    const double d2 = dx.getLengthSquared();
+    is[nt] = i, js[nt] = j, sp[nt] = &spring;
+    b.dx[nt] = dx.X, b.dy[nt] = dx.Y, b.dz[nt] = dx.Z, b.d2[nt] = d2;
+    const Vec3D s = spring;
+    b.sx[nt] = s.X, b.sy[nt] = s.Y, b.sz[nt] = s.Z;
+    spring = Vec3D{};
+    return d2 < rs * rs;
+}
+
 /// The grain rows [begin, end) of the half list, batch by batch of touching pairs (PairBatch.h): (1a) distances, the
 /// touching pairs kept; then runBatch: (1b) their data gathered; (2) the contact law on the batch, a branch-free
 /// loop compiled per instruction set, which performs linearSpringDashpot's operations lane by lane (the same bits);
@@ -163,7 +180,7 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
     Vec3D* sp[B];
     std::uint32_t i = begin, q = begin < end ? L.rowStart[begin] : 0;
     while (i < end) {
-        // (1a) distances; the touching pairs kept without a branch (whether a listed pair touches is unpredictable)
+        // (1a) distances; the touching pairs kept
         int nt = 0;
         for (; i < end && nt < B; ++i, q = i < end ? L.rowStart[i] : q) {
             const Vec3D xi = k.x[i];
@@ -178,18 +195,7 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
                 __builtin_prefetch(&k.w[ahead]);
                 __builtin_prefetch(&k.fAcc[ahead], 1);
                 __builtin_prefetch(&k.tAcc[ahead], 1);
-                const Vec3D dx = xi - k.x[j];
-                const double rs = r + k.r[j];
-                const double d2 = dx.getLengthSquared();
-                const bool touching = d2 < rs * rs;
-                is[nt] = i, js[nt] = j, sp[nt] = springs + q;
-                b.dx[nt] = dx.X, b.dy[nt] = dx.Y, b.dz[nt] = dx.Z, b.d2[nt] = d2;
-                // the spring moves into the batch and its slot is cleared: pass 3 writes the touching pairs' back,
-                // the separated pairs' history ends
-                const Vec3D s = springs[q];
-                b.sx[nt] = s.X, b.sy[nt] = s.Y, b.sz[nt] = s.Z;
-                springs[q] = Vec3D{};
-                nt += touching;
+                nt += stagePair(k, b, nt, i, j, xi, r, springs[q], is, js, sp);
             }
             if (q < qEnd) break; // the batch is full inside row i: continue this row next batch
         }
@@ -209,15 +215,7 @@ void largeParticlePairs(const Kernel& k, std::vector<NeighbourList::BigPair>& pa
     int nt = 0;
     for (auto& p : pairs) {
         if (p.j < ownFrom || p.j >= ownTo) continue;
-        const Vec3D dx = k.x[p.i] - k.x[p.j];
-        const double rs = k.r[p.i] + k.r[p.j];
-        const double d2 = dx.getLengthSquared();
-        const bool touching = d2 < rs * rs;
-        is[nt] = p.i, js[nt] = p.j, sp[nt] = &p.spring;
-        b.dx[nt] = dx.X, b.dy[nt] = dx.Y, b.dz[nt] = dx.Z, b.d2[nt] = d2;
-        b.sx[nt] = p.spring.X, b.sy[nt] = p.spring.Y, b.sz[nt] = p.spring.Z;
-        p.spring = Vec3D{};
-        nt += touching;
+        nt += stagePair(k, b, nt, p.i, p.j, k.x[p.i], k.r[p.i], p.spring, is, js, sp);
         if (nt == B) runBatch<Record>(k, b, nt, is, js, sp, d, o, rec), nt = 0;
     }
     runBatch<Record>(k, b, nt, is, js, sp, d, o, rec);

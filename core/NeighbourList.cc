@@ -118,7 +118,8 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     double fastReach = skin_ > 0 && dt_ > 0 ? 0.5 * skin_ : std::numeric_limits<double>::infinity();
     std::vector<double> reaches;
     for (std::size_t k = 0; k < n; ++k)
-        if (!(useBig && p.r[k] > threshold) && !p.fixed[k] && reach(k) > fastReach) reaches.push_back(reach(k));
+        if (!(useBig && p.r[k] > threshold) && !p.fixed[k])
+            if (const double d = reach(k); d > fastReach) reaches.push_back(d);
     if (reaches.size() > fastRoom) { // keep those beyond the (fastRoom + 1)-th largest: at most fastRoom
         std::nth_element(reaches.begin(), reaches.begin() + fastRoom, reaches.end(), std::greater<>());
         fastReach = reaches[fastRoom];
