@@ -53,6 +53,7 @@ struct Kernel {
     FixedVec *fAcc, *tAcc;
     const ContactParameters* table;
     unsigned nsp;
+    bool perMass; ///< whether any species pair's damping uses the reduced mass (else the law needs no masses)
     double dt, invqF, invqT;
     PairLawFunction law; ///< the batch contact law for this processor (chosen outside the threaded region)
 };
@@ -96,7 +97,7 @@ inline Vec3D rollingTorque(const ContactParameters& p, double R, const Vec3D& n,
 /// springs, is/js the pairs (i, j), sp where each spring goes back.
 template <bool Record>
 void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, const std::uint32_t* js,
-              Vec3D* const* sp, FixedTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
+              Vec3D* const* sp, FixedTally& dOut, OverlapTally& oOut, std::vector<PairRecord>* rec) {
     // (1b) gather the touching pairs' data
     std::uint32_t ts[PairBatch::B];
     const std::uint32_t t0 = nt > 0 ? k.sp[is[0]] * k.nsp + k.sp[js[0]] : 0;
@@ -105,7 +106,8 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
         const std::uint32_t a = is[c], j = js[c];
         ts[c] = k.sp[a] * k.nsp + k.sp[j];
         uniform &= ts[c] == t0;
-        b.ri[c] = k.r[a], b.rj[c] = k.r[j], b.invM[c] = k.invM[a] + k.invM[j];
+        b.ri[c] = k.r[a], b.rj[c] = k.r[j];
+        if (k.perMass) b.invM[c] = k.invM[a] + k.invM[j];
         b.vix[c] = k.v[a].X, b.viy[c] = k.v[a].Y, b.viz[c] = k.v[a].Z;
         b.wix[c] = k.w[a].X, b.wiy[c] = k.w[a].Y, b.wiz[c] = k.w[a].Z;
         b.vjx[c] = k.v[j].X, b.vjy[c] = k.v[j].Y, b.vjz[c] = k.v[j].Z;
@@ -124,8 +126,10 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
             b.gt0[c] = p.gammatConstant, b.gt1[c] = p.gammatPerMass, b.mu[c] = p.mu;
         }
     // (2) the contact law
-    k.law(b, nt, PairLawConstants{k.dt, k.invqF, k.invqT});
-    // (3) write back in list order
+    k.law(b, nt, PairLawConstants{k.dt, k.invqF, k.invqT, Record});
+    // (3) write back in list order; the tallies in locals (the compiler cannot tell them apart from the sums)
+    FixedTally d = dOut;
+    OverlapTally o = oOut;
     for (int c = 0; c < nt; ++c) {
         const std::uint32_t a = is[c], j = js[c];
         *sp[c] = Vec3D(b.sx[c], b.sy[c], b.sz[c]);
@@ -147,6 +151,7 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
         if constexpr (Record)
             rec->push_back({k.id[a], k.id[j], b.fn[c], Vec3D(b.ftx[c], b.fty[c], b.ftz[c]), *sp[c]});
     }
+    dOut = d, oOut = o;
 }
 
 /// (1a) of one listed pair (i, j), given x_i and r_i: its separation into slot nt of the batch, and its spring, whose
@@ -369,6 +374,8 @@ void DPMBase::prepareContactTable() {
     nSpecies_ = speciesHandler.getNumberOfObjects();
     rollingEnabled_ = false;
     for (const auto& p : table_) rollingEnabled_ = rollingEnabled_ || p.mur > 0;
+    perMassDamping_ = false;
+    for (const auto& p : table_) perMassDamping_ = perMassDamping_ || p.gammaPerMass != 0 || p.gammatPerMass != 0;
     neighbours_.rolling = rollingEnabled_;
     if (!quantaFromRestart_) {
         // Fixed-point quanta: 2^-52 of the force scale k r_max (the force at an overlap of one radius), i.e. a range
@@ -674,7 +681,7 @@ void DPMBase::computeAllForces(bool record) {
         const auto busyFrom = clock::now();
         Kernel k{P.x.data(), P.v.data(), P.w.data(), P.r.data(), P.invM.data(), P.species.data(), P.id.data(),
                  t == 0 ? P.fAcc.data() : threadF_[t].data(), t == 0 ? P.tAcc.data() : threadT_[t].data(),
-                 table_.data(), nSpecies_, dt_, invqF_, invqT_, law};
+                 table_.data(), nSpecies_, perMassDamping_, dt_, invqF_, invqT_, law};
         FixedTally d; // thread-local: one shared cache line would bounce between the threads at every contact
         OverlapTally o;
         std::vector<PairRecord>* rec = record ? (t == 0 ? &records_ : &threadRecords_[t]) : nullptr;

@@ -287,6 +287,7 @@ private:
     double qF_ = 0, qT_ = 0, qTW_ = 0, invqF_ = 0, invqT_ = 0, invqTW_ = 0;
     std::vector<ContactParameters> table_;
     unsigned nSpecies_ = 0;
+    bool perMassDamping_ = false; ///< some species pair damps with the reduced mass (the batch law then needs masses)
     NeighbourList neighbours_;
     double maxDispSq_ = 0;
     DissipationTally dissipation_;

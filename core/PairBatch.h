@@ -20,13 +20,13 @@ struct PairBatch {
     alignas(64) double vjx[B], vjy[B], vjz[B], wjx[B], wjy[B], wjz[B];
     alignas(64) double sx[B], sy[B], sz[B]; ///< the spring, advanced in place
     alignas(64) double k[B], g0[B], g1[B], kt[B], gt0[B], gt1[B], mu[B];
-    /// All pairs of the batch share one species pair (the study's grains): its parameters are u; the grain loop then
-    /// leaves the seven per-pair arrays above to the law, which broadcasts u into them.
+    /// All pairs of the batch share one species pair (the study's grains): its parameters are u, and the seven
+    /// per-pair arrays above are not read (the law keeps u in registers).
     bool uniform = false;
     struct Parameters {
         double k, g0, g1, kt, gt0, gt1, mu;
     } u{};
-    // outputs: normal and tangential force on i, dissipated energies, overlap (the grain loop divides by the smaller
+    // outputs: normal and tangential force on i (only if PairLawConstants::record), dissipated energies, overlap (the grain loop divides by the smaller
     // radius only for a pair that may be the pass's largest: a division per pair costs the law a few per cent)
     alignas(64) double fn[B], ftx[B], fty[B], ftz[B], eN[B], eT[B], eS[B], overlap[B];
     // the total force on i and the torques on i and on j, then the same in fixed point (minus the force on j)
@@ -41,6 +41,7 @@ struct PairLawConstants {
     double dt;    ///< time step [s]
     double invqF; ///< 1 / force quantum [1/N]
     double invqT; ///< 1 / torque quantum [1/(N m)]
+    bool record = true; ///< whether the pairs' forces (fn, ftx, fty, ftz) are wanted (the .fstat steps)
 };
 
 /// The contact law on pairs [0, n) of a batch; one function per instruction set.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The batch contact law's loop (core/simd/PairLaw.inc) must vectorise in every variant. GCC gives up vectorising
+# The batch contact law's loop (core/simd/PairLaw.inc) must vectorise in every variant and every instance. GCC gives up vectorising
 # silently on a construct it does not support (a bool summed into an int64 did, for SSE2, in a version of the law
 # tried on 2026-12-17), and the law then runs scalar: the same bits, so no other test notices.
 # Usage: law_vectorised.sh CXX SOURCE_DIR SSE2_FLAGS AVX2_FLAGS AVX512_FLAGS (flags as CMake lists)
@@ -7,14 +7,18 @@ set -eu
 cxx=$1 src=$2
 shift 2
 loop=$(( $(grep -n 'const double rs = b.ri\[c\] + b.rj\[c\];' "$src/core/simd/PairLaw.inc" | cut -d: -f1) - 1 )) # its line
+# the loop is a template instantiated once per parameter kind, damping and recording (the dispatcher's calls):
+# each instance must be vectorised
+instances=$(grep -o 'lawLoop<[^>]*>(b' "$src/core/simd/PairLaw.inc" | sort -u | wc -l)
 status=0
-for variant in "Sse2:$1" "Avx2:$2" "Avx512:$3"; do
-    name=${variant%%:*} flags=${variant#*:}
+for variant in "Sse2:16:$1" "Avx2:32:$2" "Avx512:64:$3"; do
+    name=${variant%%:*} rest=${variant#*:}
+    width=${rest%%:*} flags=${rest#*:} # the variant's vector width in bytes (an epilogue may use a narrower one)
     n=$("$cxx" -std=c++20 -O3 -DNDEBUG -fno-math-errno -fno-trapping-math ${flags//;/ } -I"$src" -S -o /dev/null \
-        -fopt-info-vec-optimized "$src/core/simd/PairLaw$name.cc" 2>&1 | grep -c "PairLaw.inc:$loop:.*loop vectorized" || true)
-    echo "$name: the law's loop (PairLaw.inc:$loop) vectorised $n times"
-    if [ "$n" -lt 1 ]; then
-        echo "error: the $name contact law's loop (PairLaw.inc:$loop) is not vectorised" >&2
+        -fopt-info-vec-optimized "$src/core/simd/PairLaw$name.cc" 2>&1 | grep -c "PairLaw.inc:$loop:.*loop vectorized using $width byte vectors" || true)
+    echo "$name: the law's loop (PairLaw.inc:$loop) vectorised with $width-byte vectors $n times, $instances instances"
+    if [ "$n" -lt "$instances" ]; then
+        echo "error: the $name contact law's loop (PairLaw.inc:$loop) is vectorised $n times for $instances instances" >&2
         status=1
     fi
 done

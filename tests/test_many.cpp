@@ -263,6 +263,31 @@ TEST_CASE("the batch law gives the same bits in every SIMD variant: fixed point 
                 same &= (b.*m)[c] == (base.*m)[c];
         CHECK_MESSAGE(same, v << " with one parameter set for the batch");
     }
+    // the same with the reduced-mass damping (gamma_m != 0, so the law divides the masses): one set for the batch
+    // gives the per-pair bits, and differs from the constant damping's (the masses are used)
+    PairBatch massIn = in;
+    for (int c = 0; c < n; ++c) massIn.g1[c] = 50, massIn.gt1[c] = 20;
+    for (const char* v : {"sse2", "avx2", "avx512"}) {
+        if (!pairLawSupported(v)) continue;
+        setPairLaw(v);
+        PairBatch perPair = massIn, one = massIn;
+        pairLaw()(perPair, n, K);
+        one.uniform = true;
+        one.u = {in.k[0], in.g0[0], 50, in.kt[0], in.gt0[0], 20, in.mu[0]};
+        for (int c = 0; c < n; ++c) one.k[c] = one.g0[c] = one.g1[c] = one.kt[c] = one.gt0[c] = one.gt1[c] = one.mu[c] = -1;
+        pairLaw()(one, n, K);
+        bool same = true, massUsed = false;
+        for (int c = 0; c < n; ++c) {
+            for (auto m : {&PairBatch::Fx, &PairBatch::Fy, &PairBatch::Fz, &PairBatch::tix, &PairBatch::tjx, &PairBatch::EN,
+                           &PairBatch::ET, &PairBatch::ES})
+                same &= (one.*m)[c] == (perPair.*m)[c];
+            for (auto m : {&PairBatch::sx, &PairBatch::sy, &PairBatch::sz, &PairBatch::fn, &PairBatch::ftx})
+                same &= (one.*m)[c] == (perPair.*m)[c];
+            massUsed |= perPair.Fx[c] != base.Fx[c];
+        }
+        CHECK_MESSAGE(same, v << " with one parameter set and reduced-mass damping");
+        CHECK_MESSAGE(massUsed, v << ": the reduced-mass damping changed no force");
+    }
     setPairLaw("auto");
 }
 

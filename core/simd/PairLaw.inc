@@ -33,28 +33,32 @@ inline __m256d fixedOf4(const double* in, double q, std::int64_t* out) {
     return inRange;
 }
 #endif
-} // namespace
+/// The contact parameters of a batch's pairs: one set for all (a one-species bed, the study's) or one per pair.
+struct OneSet {
+    PairBatch::Parameters u;
+    double k(int) const { return u.k; }
+    double g0(int) const { return u.g0; }
+    double g1(int) const { return u.g1; }
+    double kt(int) const { return u.kt; }
+    double gt0(int) const { return u.gt0; }
+    double gt1(int) const { return u.gt1; }
+    double mu(int) const { return u.mu; }
+};
+struct PerPair {
+    const PairBatch& b;
+    double k(int c) const { return b.k[c]; }
+    double g0(int c) const { return b.g0[c]; }
+    double g1(int c) const { return b.g1[c]; }
+    double kt(int c) const { return b.kt[c]; }
+    double gt0(int c) const { return b.gt0[c]; }
+    double gt1(int c) const { return b.gt1[c]; }
+    double mu(int c) const { return b.mu[c]; }
+};
 
-void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
-    const double dt = K.dt;
-    if (b.uniform) {
-        // one parameter set for the batch: broadcast into the per-pair arrays (vector stores), then the one law
-        const PairBatch::Parameters u = b.u;
-        for (int c = 0; c < n; ++c) {
-            b.k[c] = u.k, b.g0[c] = u.g0, b.g1[c] = u.g1, b.kt[c] = u.kt;
-            b.gt0[c] = u.gt0, b.gt1[c] = u.gt1, b.mu[c] = u.mu;
-        }
-    }
-    // the reduced mass enters only the REDUCED_MASS damping (gamma_m = 0 else): its division only where it is used
-    bool perMass = false;
-    for (int c = 0; c < n; ++c) perMass |= (b.g1[c] != 0) | (b.gt1[c] != 0);
-    if (perMass)
-        for (int c = 0; c < n; ++c) {
-            const double meffAll = 1.0 / b.invM[c];
-            b.meff[c] = (b.g1[c] != 0) | (b.gt1[c] != 0) ? meffAll : 0.0;
-        }
-    else
-        for (int c = 0; c < n; ++c) b.meff[c] = 0.0;
+/// The law on pairs [0, n): parameters p; the reduced mass b.meff only if PerMass (else 0, and gamma_m is 0 then);
+/// the pairs' forces (fn, ft) stored only if Record (the .fstat steps).
+template <class Parameters, bool PerMass, bool Record>
+void lawLoop(PairBatch& b, int n, double dt, const Parameters p) {
     for (int c = 0; c < n; ++c) {
         const double rs = b.ri[c] + b.rj[c];
         const double ds = __builtin_sqrt(b.d2[c]);
@@ -74,11 +78,11 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
                      ujz = b.vjz[c] + (b.wjx[c] * ajy - b.wjy[c] * ajx);
         const double vrx = uix - ujx, vry = uiy - ujy, vrz = uiz - ujz;
         const double vcx = b.vix[c] - b.vjx[c], vcy = b.viy[c] - b.vjy[c], vcz = b.viz[c] - b.vjz[c];
-        const double meff = b.meff[c];
+        const double meff = PerMass ? b.meff[c] : 0.0;
         // normal part
         const double vn = vrx * nx + vry * ny + vrz * nz;
-        const double gn = b.g0[c] + b.g1[c] * meff;
-        const double fn = b.k[c] * overlap - gn * vn;
+        const double gn = p.g0(c) + p.g1(c) * meff;
+        const double fn = p.k(c) * overlap - gn * vn;
         b.eN[c] = gn * vn * vn * dt;
         // tangential spring
         const double vtx = vrx - nx * vn, vty = vry - ny * vn, vtz = vrz - nz * vn;
@@ -88,32 +92,57 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
         sx += (vtx - nx * rot) * dt;
         sy += (vty - ny * rot) * dt;
         sz += (vtz - nz * rot) * dt;
-        const double gt = b.gt0[c] + b.gt1[c] * meff;
-        const double mkt = -b.kt[c];
+        const double gt = p.gt0(c) + p.gt1(c) * meff;
+        const double mkt = -p.kt(c);
         double fx = sx * mkt - vtx * gt, fy = sy * mkt - vty * gt, fz = sz * mkt - vtz * gt;
         // Coulomb cap and spring reset
         const double ftSq = fx * fx + fy * fy + fz * fz;
-        const double cap = b.mu[c] * __builtin_fabs(fn);
+        const double cap = p.mu(c) * __builtin_fabs(fn);
         const bool sliding = ftSq > cap * cap;
         const double scale = cap / __builtin_sqrt(ftSq);
         fx = sliding ? fx * scale : fx;
         fy = sliding ? fy * scale : fy;
         fz = sliding ? fz * scale : fz;
-        const bool reset = sliding & (b.kt[c] > 0);
-        const double rx = -(fx + vtx * gt) / b.kt[c], ry = -(fy + vty * gt) / b.kt[c], rz = -(fz + vtz * gt) / b.kt[c];
+        const bool reset = sliding & (p.kt(c) > 0);
+        const double rx = -(fx + vtx * gt) / p.kt(c), ry = -(fy + vty * gt) / p.kt(c), rz = -(fz + vtz * gt) / p.kt(c);
         sx = reset ? rx : sx;
         sy = reset ? ry : sy;
         sz = reset ? rz : sz;
         const double e =
-            -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * b.kt[c] * ((sx * sx + sy * sy + sz * sz) - oldSq);
+            -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * p.kt(c) * ((sx * sx + sy * sy + sz * sz) - oldSq);
         b.eT[c] = sliding ? 0.0 : e;
         b.eS[c] = sliding ? e : 0.0;
         b.sx[c] = sx, b.sy[c] = sy, b.sz[c] = sz;
-        b.fn[c] = fn, b.ftx[c] = fx, b.fty[c] = fy, b.ftz[c] = fz;
+        if constexpr (Record) b.fn[c] = fn, b.ftx[c] = fx, b.fty[c] = fy, b.ftz[c] = fz;
         b.Fdx[c] = nx * fn + fx, b.Fdy[c] = ny * fn + fy, b.Fdz[c] = nz * fn + fz;
         // torques: arm_i x f_t and arm_j x (-f_t)
         b.tidx[c] = aiy * fz - aiz * fy, b.tidy[c] = aiz * fx - aix * fz, b.tidz[c] = aix * fy - aiy * fx;
         b.tjdx[c] = ajy * -fz - ajz * -fy, b.tjdy[c] = ajz * -fx - ajx * -fz, b.tjdz[c] = ajx * -fy - ajy * -fx;
+    }
+}
+} // namespace
+
+void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
+    const double dt = K.dt;
+    // the reduced mass enters only the REDUCED_MASS damping (gamma_m = 0 else): its division only where it is used
+    if (b.uniform) {
+        const bool perMass = (b.u.g1 != 0) | (b.u.gt1 != 0);
+        if (perMass)
+            for (int c = 0; c < n; ++c) b.meff[c] = 1.0 / b.invM[c];
+        const OneSet p{b.u};
+        if (perMass) K.record ? lawLoop<OneSet, true, true>(b, n, dt, p) : lawLoop<OneSet, true, false>(b, n, dt, p);
+        else K.record ? lawLoop<OneSet, false, true>(b, n, dt, p) : lawLoop<OneSet, false, false>(b, n, dt, p);
+    } else {
+        bool perMass = false;
+        for (int c = 0; c < n; ++c) perMass |= (b.g1[c] != 0) | (b.gt1[c] != 0);
+        if (perMass)
+            for (int c = 0; c < n; ++c) {
+                const double meffAll = 1.0 / b.invM[c];
+                b.meff[c] = (b.g1[c] != 0) | (b.gt1[c] != 0) ? meffAll : 0.0;
+            }
+        const PerPair p{b};
+        if (perMass) K.record ? lawLoop<PerPair, true, true>(b, n, dt, p) : lawLoop<PerPair, true, false>(b, n, dt, p);
+        else K.record ? lawLoop<PerPair, false, true>(b, n, dt, p) : lawLoop<PerPair, false, false>(b, n, dt, p);
     }
     // fixed point, in a loop of its own: without a packed double-to-int64 conversion (SSE2) it stays scalar and must
     // not keep the law above from vectorising; AVX2 converts four lanes at once (fixedOf4), AVX-512 has vcvttpd2qq
