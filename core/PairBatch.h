@@ -28,10 +28,12 @@ struct PairBatch {
     } u{};
     // outputs: normal and tangential force on i (only if PairLawConstants::record), dissipated energies, overlap (the grain loop divides by the smaller
     // radius only for a pair that may be the pass's largest: a division per pair costs the law a few per cent)
-    alignas(64) double fn[B], ftx[B], fty[B], ftz[B], eN[B], eT[B], eS[B], overlap[B];
+    alignas(64) double fn[B], ftx[B], fty[B], ftz[B], eN[B], eTS[B], overlap[B];
     // the total force on i and the torques on i and on j, then the same in fixed point (minus the force on j)
     alignas(64) double Fdx[B], Fdy[B], Fdz[B], tidx[B], tidy[B], tidz[B], tjdx[B], tjdy[B], tjdz[B];
     alignas(64) std::int64_t Fx[B], Fy[B], Fz[B], tix[B], tiy[B], tiz[B], tjx[B], tjy[B], tjz[B];
+    /// eTS is the tangential dissipation, which counts as sliding where slides is 1 (else 0) else as tangential
+    alignas(64) double slides[B];
     alignas(64) std::int64_t EN[B], ET[B], ES[B]; ///< the dissipated energies in fixed point (torque quantum)
     alignas(64) double meff[B]; ///< the reduced mass, where the damping uses it (else 0)
 };

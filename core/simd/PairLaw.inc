@@ -110,8 +110,8 @@ void lawLoop(PairBatch& b, int n, double dt, const Parameters p) {
         sz = reset ? rz : sz;
         const double e =
             -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * p.kt(c) * ((sx * sx + sy * sy + sz * sz) - oldSq);
-        b.eT[c] = sliding ? 0.0 : e;
-        b.eS[c] = sliding ? e : 0.0;
+        b.eTS[c] = e;
+        b.slides[c] = sliding ? 1.0 : 0.0;
         b.sx[c] = sx, b.sy[c] = sy, b.sz[c] = sz;
         if constexpr (Record) b.fn[c] = fn, b.ftx[c] = fx, b.fty[c] = fy, b.ftz[c] = fz;
         b.Fdx[c] = nx * fn + fx, b.Fdy[c] = ny * fn + fy, b.Fdz[c] = nz * fn + fz;
@@ -159,8 +159,14 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
         inRange = _mm256_and_pd(inRange, fixedOf4(b.tjdy + c, qT, b.tjy + c));
         inRange = _mm256_and_pd(inRange, fixedOf4(b.tjdz + c, qT, b.tjz + c));
         inRange = _mm256_and_pd(inRange, fixedOf4(b.eN + c, qT, b.EN + c));
-        inRange = _mm256_and_pd(inRange, fixedOf4(b.eT + c, qT, b.ET + c));
-        inRange = _mm256_and_pd(inRange, fixedOf4(b.eS + c, qT, b.ES + c));
+        // the tangential dissipation converted once, then given to the sliding or the tangential tally (fixedOf(0)
+        // is 0, so this is the conversion of each of the two)
+        inRange = _mm256_and_pd(inRange, fixedOf4(b.eTS + c, qT, b.ES + c));
+        const __m256i e = _mm256_load_si256(reinterpret_cast<const __m256i*>(b.ES + c));
+        const __m256i slides =
+            _mm256_castpd_si256(_mm256_cmp_pd(_mm256_load_pd(b.slides + c), _mm256_setzero_pd(), _CMP_NEQ_OQ));
+        _mm256_store_si256(reinterpret_cast<__m256i*>(b.ES + c), _mm256_and_si256(e, slides));
+        _mm256_store_si256(reinterpret_cast<__m256i*>(b.ET + c), _mm256_andnot_si256(slides, e));
         // a value of 2^51 quanta or more (or not finite) in these lanes: the scalar loop below, from this group on
         if (_mm256_movemask_pd(inRange) != 0xf) break;
     }
@@ -169,7 +175,8 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
         b.Fx[c] = fixedOf(b.Fdx[c] * qF), b.Fy[c] = fixedOf(b.Fdy[c] * qF), b.Fz[c] = fixedOf(b.Fdz[c] * qF);
         b.tix[c] = fixedOf(b.tidx[c] * qT), b.tiy[c] = fixedOf(b.tidy[c] * qT), b.tiz[c] = fixedOf(b.tidz[c] * qT);
         b.tjx[c] = fixedOf(b.tjdx[c] * qT), b.tjy[c] = fixedOf(b.tjdy[c] * qT), b.tjz[c] = fixedOf(b.tjdz[c] * qT);
-        b.EN[c] = fixedOf(b.eN[c] * qT), b.ET[c] = fixedOf(b.eT[c] * qT), b.ES[c] = fixedOf(b.eS[c] * qT);
+        const std::int64_t e = fixedOf(b.eTS[c] * qT);
+        b.EN[c] = fixedOf(b.eN[c] * qT), b.ET[c] = b.slides[c] != 0 ? 0 : e, b.ES[c] = b.slides[c] != 0 ? e : 0;
     }
 }
 
