@@ -54,6 +54,7 @@ struct Kernel {
     const ContactParameters* table;
     unsigned nsp;
     bool perMass; ///< whether any species pair's damping uses the reduced mass (else the law needs no masses)
+    bool grainsOfOneSpecies; ///< whether the grains (the half list's rows) are all of one species
     double dt, invqF, invqT;
     PairLawFunction law; ///< the batch contact law for this processor (chosen outside the threaded region)
 };
@@ -95,17 +96,20 @@ inline Vec3D rollingTorque(const ContactParameters& p, double R, const Vec3D& n,
 /// Passes (1b)-(3) of a batch of touching pairs (grainRows): their data gathered, the contact law, then springs,
 /// fixed-point forces and torques and records written back in list order. b holds the pairs' separations and
 /// springs, is/js the pairs (i, j), sp where each spring goes back.
-template <bool Record>
+template <bool Record, bool OneSpecies>
 void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, const std::uint32_t* js,
               Vec3D* const* sp, FixedTally& dOut, OverlapTally& oOut, std::vector<PairRecord>* rec) {
-    // (1b) gather the touching pairs' data
+    // (1b) gather the touching pairs' data (their species pairs only if the grains are not all of one species)
     std::uint32_t ts[PairBatch::B];
     const std::uint32_t t0 = nt > 0 ? k.sp[is[0]] * k.nsp + k.sp[js[0]] : 0;
+    const bool oneSpecies = OneSpecies && k.grainsOfOneSpecies;
     bool uniform = true;
     for (int c = 0; c < nt; ++c) {
         const std::uint32_t a = is[c], j = js[c];
-        ts[c] = k.sp[a] * k.nsp + k.sp[j];
-        uniform &= ts[c] == t0;
+        if (!oneSpecies) {
+            ts[c] = k.sp[a] * k.nsp + k.sp[j];
+            uniform &= ts[c] == t0;
+        }
         b.ri[c] = k.r[a], b.rj[c] = k.r[j];
         if (k.perMass) b.invM[c] = k.invM[a] + k.invM[j];
         b.vix[c] = k.v[a].X, b.viy[c] = k.v[a].Y, b.viz[c] = k.v[a].Z;
@@ -204,7 +208,7 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
             }
             if (q < qEnd) break; // the batch is full inside row i: continue this row next batch
         }
-        runBatch<Record>(k, b, nt, is, js, sp, d, o, rec);
+        runBatch<Record, true>(k, b, nt, is, js, sp, d, o, rec);
     }
 }
 
@@ -221,9 +225,9 @@ void largeParticlePairs(const Kernel& k, std::vector<NeighbourList::BigPair>& pa
     for (auto& p : pairs) {
         if (p.j < ownFrom || p.j >= ownTo) continue;
         nt += stagePair(k, b, nt, p.i, p.j, k.x[p.i], k.r[p.i], p.spring, is, js, sp);
-        if (nt == B) runBatch<Record>(k, b, nt, is, js, sp, d, o, rec), nt = 0;
+        if (nt == B) runBatch<Record, false>(k, b, nt, is, js, sp, d, o, rec), nt = 0;
     }
-    runBatch<Record>(k, b, nt, is, js, sp, d, o, rec);
+    runBatch<Record, false>(k, b, nt, is, js, sp, d, o, rec);
 }
 } // namespace
 
@@ -673,6 +677,10 @@ void DPMBase::computeAllForces(bool record) {
         }
         rowCut_[T] = rows;
     }
+    // a half list of grains of one species (the study's) gives batches of one parameter set, without a look-up
+    const std::uint32_t* species = P.species.data();
+    bool grainsOfOneSpecies = true;
+    for (std::uint32_t k = 1; k < L.nSmall; ++k) grainsOfOneSpecies &= species[k] == species[0];
     const PairLawFunction law = pairLaw(); // may throw (DPM_SIMD): not inside the threaded region
     std::chrono::steady_clock::time_point t2, t3;
 #pragma omp parallel num_threads(T) if (T > 1)
@@ -681,7 +689,7 @@ void DPMBase::computeAllForces(bool record) {
         const auto busyFrom = clock::now();
         Kernel k{P.x.data(), P.v.data(), P.w.data(), P.r.data(), P.invM.data(), P.species.data(), P.id.data(),
                  t == 0 ? P.fAcc.data() : threadF_[t].data(), t == 0 ? P.tAcc.data() : threadT_[t].data(),
-                 table_.data(), nSpecies_, perMassDamping_, dt_, invqF_, invqT_, law};
+                 table_.data(), nSpecies_, perMassDamping_, grainsOfOneSpecies, dt_, invqF_, invqT_, law};
         FixedTally d; // thread-local: one shared cache line would bounce between the threads at every contact
         OverlapTally o;
         std::vector<PairRecord>* rec = record ? (t == 0 ? &records_ : &threadRecords_[t]) : nullptr;

@@ -375,6 +375,40 @@ TEST_CASE("a bed of two identical species gives the one-species bits (per-pair c
     CHECK(two == one);
 }
 
+TEST_CASE("grains of two species take each pair's stiffness: a batch mixing species pairs reads them per pair") {
+    // Three grains in a row, at rest, without gravity or damping: 0-1 of species A, 1-2 a mixed pair A-B (4x A's
+    // stiffness for B). The end grains feel k_AA o_01 and k_AB o_12. The grain loop takes one parameter set for a
+    // batch only when all grains are of one species; a batch holding both pairs with one set is off by k_AB / k_AA.
+    // Tolerance 1e-9 relative: the fixed-point force quantum and the overlap read from the positions after one step.
+    Sim s;
+    const double r = 1e-3, o01 = 1e-6, o12 = 2e-6;
+    SphericalParticle *p0 = nullptr, *p2 = nullptr, *p1 = nullptr;
+    const LinearViscoelasticSlidingFrictionSpecies *sa = nullptr, *sb = nullptr;
+    s.setup = [&](Sim& q) {
+        LinearViscoelasticSlidingFrictionSpecies a;
+        a.setDensity(1130);
+        a.setStiffness(1e3);
+        a.setDissipation(0);
+        LinearViscoelasticSlidingFrictionSpecies b = a;
+        b.setStiffness(4e3);
+        sa = q.speciesHandler.copyAndAddObject(a);
+        sb = q.speciesHandler.copyAndAddObject(b);
+        p0 = addParticle(q, sa, r, Vec3D(0, 0, 0));
+        p1 = addParticle(q, sa, r, Vec3D(2 * r - o01, 0, 0));
+        p2 = addParticle(q, sb, r, Vec3D(4 * r - o01 - o12, 0, 0));
+    };
+    s.setGravity(Vec3D(0, 0, 0));
+    s.setTimeStep(1e-8);
+    s.setTimeMax(1e-8);
+    s.solve();
+    const double kAB = s.speciesHandler.getMixedObject(sa, sb)->getStiffness();
+    REQUIRE(kAB == doctest::Approx(1.6e3)); // the harmonic mean
+    const double ov01 = 2 * r - (p1->getPosition() - p0->getPosition()).getLength();
+    const double ov12 = 2 * r - (p2->getPosition() - p1->getPosition()).getLength();
+    CHECK(-p0->getForce().X == doctest::Approx(1e3 * ov01).epsilon(1e-9));
+    CHECK(p2->getForce().X == doctest::Approx(kAB * ov12).epsilon(1e-9));
+}
+
 TEST_CASE("trajectories are bit-identical whatever the SIMD variant of the contact law") {
     // The batch law is compiled for SSE2, AVX2 and AVX-512 (core/PairBatch.h) from one source, without fused
     // multiply-adds: each lane performs the same IEEE operations, so every variant this processor runs agrees with
