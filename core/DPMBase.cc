@@ -131,8 +131,8 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
         }
     // (2) the contact law
     k.law(b, nt, PairLawConstants{k.dt, k.invqF, k.invqT, Record});
-    // (3) write back in list order; the tallies in locals (the compiler cannot tell them apart from the sums)
-    FixedTally d = dOut;
+    // (3) write back in list order; the largest overlap in a local (the compiler cannot tell it from the sums)
+    dOut.normal += b.sumEN, dOut.tangential += b.sumET, dOut.sliding += b.sumES;
     OverlapTally o = oOut;
     for (int c = 0; c < nt; ++c) {
         const std::uint32_t a = is[c], j = js[c];
@@ -145,9 +145,6 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
         fj[0] -= b.Fx[c], fj[1] -= b.Fy[c], fj[2] -= b.Fz[c];
         ta[0] += b.tix[c], ta[1] += b.tiy[c], ta[2] += b.tiz[c];
         tj[0] += b.tjx[c], tj[1] += b.tjy[c], tj[2] += b.tjz[c];
-        d.normal += b.EN[c];
-        d.tangential += b.ET[c];
-        d.sliding += b.ES[c];
         // the overlap relative to the smaller radius, for the pairs that can exceed the largest so far (the screen
         // is looser than any rounding of overlap / r_min: no pair that would win is skipped)
         const double rmin = b.rj[c] < b.ri[c] ? b.rj[c] : b.ri[c];
@@ -155,7 +152,7 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
         if constexpr (Record)
             rec->push_back({k.id[a], k.id[j], b.fn[c], Vec3D(b.ftx[c], b.fty[c], b.ftz[c]), *sp[c]});
     }
-    dOut = d, oOut = o;
+    oOut = o;
 }
 
 /// (1a) of one listed pair (i, j), given x_i and r_i: its separation into slot nt of the batch, and its spring, whose

@@ -35,6 +35,7 @@ struct PairBatch {
     /// eTS is the tangential dissipation, which counts as sliding where slides is 1 (else 0) else as tangential
     alignas(64) double slides[B];
     alignas(64) std::int64_t EN[B], ET[B], ES[B]; ///< the dissipated energies in fixed point (torque quantum)
+    std::int64_t sumEN = 0, sumET = 0, sumES = 0;  ///< their sums over the batch
     alignas(64) double meff[B]; ///< the reduced mass, where the damping uses it (else 0)
 };
 

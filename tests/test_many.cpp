@@ -231,9 +231,12 @@ TEST_CASE("the batch law gives the same bits in every SIMD variant: fixed point 
     PairBatch base = in;
     pairLawSse2(base, n, K);
     REQUIRE(std::abs(static_cast<double>(base.Fx[5])) + std::abs(static_cast<double>(base.Fy[5])) > 0x1p51);
-    // the fixed-point results of lanes [0, n) equal the SSE2 baseline's
+    // the fixed-point results of lanes [0, n) equal the SSE2 baseline's, and the batch's energy sums are their sums
     const auto sameFixed = [&](const PairBatch& b) {
         bool same = true;
+        std::int64_t sums[3] = {0, 0, 0};
+        for (int c = 0; c < n; ++c) sums[0] += b.EN[c], sums[1] += b.ET[c], sums[2] += b.ES[c];
+        same &= b.sumEN == sums[0] && b.sumET == sums[1] && b.sumES == sums[2] && sums[0] != 0 && sums[1] != 0;
         for (int c = 0; c < n; ++c)
             for (auto m : {&PairBatch::Fx, &PairBatch::Fy, &PairBatch::Fz, &PairBatch::tix, &PairBatch::tiy, &PairBatch::tiz,
                            &PairBatch::tjx, &PairBatch::tjy, &PairBatch::tjz, &PairBatch::EN, &PairBatch::ET, &PairBatch::ES})

@@ -146,9 +146,13 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
     }
     // fixed point, in a loop of its own: without a packed double-to-int64 conversion (SSE2) it stays scalar and must
     // not keep the law above from vectorising; AVX2 converts four lanes at once (fixedOf4), AVX-512 has vcvttpd2qq
+    // The batch's dissipated energies are summed here too (integer sums: exact in any order), so that the grain
+    // loop adds three numbers per batch instead of three per pair.
     const double qF = K.invqF, qT = K.invqT;
     int c = 0;
+    std::int64_t sumN = 0, sumT = 0, sumS = 0;
 #if defined(__AVX2__) && !defined(__AVX512DQ__)
+    __m256i accN = _mm256_setzero_si256(), accT = accN, accS = accN;
     for (; c + 4 <= n; c += 4) {
         __m256d inRange = _mm256_and_pd(fixedOf4(b.Fdx + c, qF, b.Fx + c), fixedOf4(b.Fdy + c, qF, b.Fy + c));
         inRange = _mm256_and_pd(inRange, fixedOf4(b.Fdz + c, qF, b.Fz + c));
@@ -165,11 +169,20 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
         const __m256i e = _mm256_load_si256(reinterpret_cast<const __m256i*>(b.ES + c));
         const __m256i slides =
             _mm256_castpd_si256(_mm256_cmp_pd(_mm256_load_pd(b.slides + c), _mm256_setzero_pd(), _CMP_NEQ_OQ));
-        _mm256_store_si256(reinterpret_cast<__m256i*>(b.ES + c), _mm256_and_si256(e, slides));
-        _mm256_store_si256(reinterpret_cast<__m256i*>(b.ET + c), _mm256_andnot_si256(slides, e));
+        const __m256i eS = _mm256_and_si256(e, slides), eT = _mm256_andnot_si256(slides, e);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(b.ES + c), eS);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(b.ET + c), eT);
         // a value of 2^51 quanta or more (or not finite) in these lanes: the scalar loop below, from this group on
         if (_mm256_movemask_pd(inRange) != 0xf) break;
+        accN = _mm256_add_epi64(accN, _mm256_load_si256(reinterpret_cast<const __m256i*>(b.EN + c)));
+        accT = _mm256_add_epi64(accT, eT);
+        accS = _mm256_add_epi64(accS, eS);
     }
+    alignas(32) std::int64_t lanes[3][4];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(lanes[0]), accN);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(lanes[1]), accT);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(lanes[2]), accS);
+    for (int l = 0; l < 4; ++l) sumN += lanes[0][l], sumT += lanes[1][l], sumS += lanes[2][l];
 #endif
     for (; c < n; ++c) {
         b.Fx[c] = fixedOf(b.Fdx[c] * qF), b.Fy[c] = fixedOf(b.Fdy[c] * qF), b.Fz[c] = fixedOf(b.Fdz[c] * qF);
@@ -177,7 +190,9 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
         b.tjx[c] = fixedOf(b.tjdx[c] * qT), b.tjy[c] = fixedOf(b.tjdy[c] * qT), b.tjz[c] = fixedOf(b.tjdz[c] * qT);
         const std::int64_t e = fixedOf(b.eTS[c] * qT);
         b.EN[c] = fixedOf(b.eN[c] * qT), b.ET[c] = b.slides[c] != 0 ? 0 : e, b.ES[c] = b.slides[c] != 0 ? e : 0;
+        sumN += b.EN[c], sumT += b.ET[c], sumS += b.ES[c];
     }
+    b.sumEN = sumN, b.sumET = sumT, b.sumES = sumS;
 }
 
 } // namespace dpm
