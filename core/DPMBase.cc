@@ -676,8 +676,9 @@ void DPMBase::computeAllForces(bool record) {
     }
     // a half list of grains of one species (the study's) gives batches of one parameter set, without a look-up
     const std::uint32_t* species = P.species.data();
-    bool grainsOfOneSpecies = true;
-    for (std::uint32_t k = 1; k < L.nSmall; ++k) grainsOfOneSpecies &= species[k] == species[0];
+    std::uint32_t speciesDiffer = 0; // a vectorised scan
+    for (std::uint32_t k = 1; k < L.nSmall; ++k) speciesDiffer |= species[k] ^ species[0];
+    const bool grainsOfOneSpecies = speciesDiffer == 0;
     const PairLawFunction law = pairLaw(); // may throw (DPM_SIMD): not inside the threaded region
     std::chrono::steady_clock::time_point t2, t3;
 #pragma omp parallel num_threads(T) if (T > 1)
