@@ -730,8 +730,9 @@ void DPMBase::computeAllForces(bool record) {
                 const Vec3D arm = pl.normal * (P.r[j] - 0.5 * overlap);
                 const Vec3D vrel = P.v[j] + Vec3D::cross(P.w[j], arm) - pl.velocity;
                 const ContactParameters& p = table_[P.species[j] * nSpecies_ + w->getSpeciesIndex()];
-                const ContactForce c =
-                    linearSpringDashpot<true>(p, overlap, nrm, vrel, vrel, 0.0, 1.0 / P.invM[j], dt_, l.spring[q]);
+                // the grain's mass only where the damping uses it (a division per contact otherwise)
+                const double meff = perMassDamping_ ? 1.0 / P.invM[j] : 0.0;
+                const ContactForce c = linearSpringDashpot<true>(p, overlap, nrm, vrel, vrel, 0.0, meff, dt_, l.spring[q]);
                 const Vec3D F = c.fn * nrm + c.ft;
                 addFixed(k.fAcc[j], F, invqF_);
                 addFixed(k.tAcc[j], Vec3D::cross(arm, c.ft), invqT_);
@@ -741,7 +742,8 @@ void DPMBase::computeAllForces(bool record) {
                 a.compressive += toFixed(std::max(c.fn, 0.0) * invqF_);
                 l.fn[q] = c.fn;
                 l.ft[q] = c.ft;
-                o.see(overlap / P.r[j], P.id[j], static_cast<std::uint32_t>(wi), static_cast<int>(wi));
+                if (overlap > o.ratio * P.r[j] * 0.999) // the screen of runBatch: no contact that would win is skipped
+                    o.see(overlap / P.r[j], P.id[j], static_cast<std::uint32_t>(wi), static_cast<int>(wi));
                 addDissipation(d, c, invqT_);
             }
             wallAcc_[static_cast<std::size_t>(t) * nw + wi] = a;
