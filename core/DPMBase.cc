@@ -184,26 +184,22 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
     PairBatch b;
     std::uint32_t is[B], js[B];
     Vec3D* sp[B];
-    std::uint32_t i = begin, q = begin < end ? L.rowStart[begin] : 0;
-    while (i < end) {
+    // one loop over the rows' entries (whose row is L.owner): no mispredicted exit at the end of every row
+    std::uint32_t q = L.rowStart[begin];
+    const std::uint32_t qEnd = L.rowStart[end], qLast = q < qEnd ? qEnd - 1 : q;
+    while (q < qEnd) {
         // (1a) distances; the touching pairs kept
         int nt = 0;
-        for (; i < end && nt < B; ++i, q = i < end ? L.rowStart[i] : q) {
-            const Vec3D xi = k.x[i];
-            const double r = k.r[i];
-            const std::uint32_t qEnd = L.rowStart[i + 1];
-            for (; q < qEnd && nt < B; ++q) {
-                const std::uint32_t j = L.partner[q];
-                // prefetch the partner a few pairs ahead (large beds do not fit the caches)
-                const std::uint32_t ahead = L.partner[std::min<std::size_t>(q + 12, L.partner.size() - 1)];
-                __builtin_prefetch(&k.x[ahead]);
-                __builtin_prefetch(&k.v[ahead]);
-                __builtin_prefetch(&k.w[ahead]);
-                __builtin_prefetch(&k.fAcc[ahead], 1);
-                __builtin_prefetch(&k.tAcc[ahead], 1);
-                nt += stagePair(k, b, nt, i, j, xi, r, springs[q], is, js, sp);
-            }
-            if (q < qEnd) break; // the batch is full inside row i: continue this row next batch
+        for (; q < qEnd && nt < B; ++q) {
+            const std::uint32_t i = L.owner[q], j = L.partner[q];
+            // prefetch the partner a few pairs ahead (large beds do not fit the caches)
+            const std::uint32_t ahead = L.partner[std::min(q + 12, qLast)];
+            __builtin_prefetch(&k.x[ahead]);
+            __builtin_prefetch(&k.v[ahead]);
+            __builtin_prefetch(&k.w[ahead]);
+            __builtin_prefetch(&k.fAcc[ahead], 1);
+            __builtin_prefetch(&k.tAcc[ahead], 1);
+            nt += stagePair(k, b, nt, i, j, k.x[i], k.r[i], springs[q], is, js, sp);
         }
         runBatch<Record, true>(k, b, nt, is, js, sp, d, o, rec);
     }

@@ -39,6 +39,7 @@ public:
 
     // ---- grain half list (CSR over storage slots 0..nSmall-1) ----
     std::vector<std::uint32_t> rowStart, partner;
+    std::vector<std::uint32_t> owner; ///< the row of each entry (the force loop runs over the entries, not the rows)
     std::vector<Vec3D> spring;
     std::vector<Vec3D> rollSpring; ///< rolling springs beside `spring` (empty unless `rolling`)
     std::uint32_t nSmall = 0;
