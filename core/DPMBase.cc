@@ -130,7 +130,9 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
             b.gt0[c] = p.gammatConstant, b.gt1[c] = p.gammatPerMass, b.mu[c] = p.mu;
         }
     // (2) the contact law
-    k.law(b, nt, PairLawConstants{k.dt, k.invqF, k.invqT, Record});
+    // (the screen of the overlap ratio is looser than any rounding of overlap / r_min: no pair that would be the
+    // largest is left unflagged)
+    k.law(b, nt, PairLawConstants{k.dt, k.invqF, k.invqT, Record, oOut.ratio * 0.999});
     // (3) write back in list order; the largest overlap in a local (the compiler cannot tell it from the sums)
     dOut.normal += b.sumEN, dOut.tangential += b.sumET, dOut.sliding += b.sumES;
     OverlapTally o = oOut;
@@ -145,10 +147,8 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
         fj[0] -= b.Fx[c], fj[1] -= b.Fy[c], fj[2] -= b.Fz[c];
         ta[0] += b.tix[c], ta[1] += b.tiy[c], ta[2] += b.tiz[c];
         tj[0] += b.tjx[c], tj[1] += b.tjy[c], tj[2] += b.tjz[c];
-        // the overlap relative to the smaller radius, for the pairs that can exceed the largest so far (the screen
-        // is looser than any rounding of overlap / r_min: no pair that would win is skipped)
-        const double rmin = b.rj[c] < b.ri[c] ? b.rj[c] : b.ri[c];
-        if (b.overlap[c] > o.ratio * rmin * 0.999) o.see(b.overlap[c] / rmin, k.id[a], k.id[j], -1);
+        // the overlap relative to the smaller radius, for the pairs the law flagged as possibly the largest
+        if (b.deeper[c] != 0) o.see(b.overlap[c] / std::min(b.ri[c], b.rj[c]), k.id[a], k.id[j], -1);
         if constexpr (Record)
             rec->push_back({k.id[a], k.id[j], b.fn[c], Vec3D(b.ftx[c], b.fty[c], b.ftz[c]), *sp[c]});
     }

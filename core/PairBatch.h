@@ -34,6 +34,7 @@ struct PairBatch {
     alignas(64) std::int64_t Fx[B], Fy[B], Fz[B], tix[B], tiy[B], tiz[B], tjx[B], tjy[B], tjz[B];
     /// eTS is the tangential dissipation, which counts as sliding where slides is 1 (else 0) else as tangential
     alignas(64) double slides[B];
+    alignas(64) double deeper[B]; ///< 1 where overlap > deeperThan x the smaller radius, else 0
     alignas(64) std::int64_t EN[B], ET[B], ES[B]; ///< the dissipated energies in fixed point (torque quantum)
     std::int64_t sumEN = 0, sumET = 0, sumES = 0;  ///< their sums over the batch
     alignas(64) double meff[B]; ///< the reduced mass, where the damping uses it (else 0)
@@ -45,6 +46,9 @@ struct PairLawConstants {
     double invqF; ///< 1 / force quantum [1/N]
     double invqT; ///< 1 / torque quantum [1/(N m)]
     bool record = true; ///< whether the pairs' forces (fn, ftx, fty, ftz) are wanted (the .fstat steps)
+    /// A pair's overlap relative to its smaller radius can be the pass's largest only if it exceeds this: the law
+    /// flags such pairs (deeper), so that only they are divided (0: every touching pair is flagged)
+    double deeperThan = 0;
 };
 
 /// The contact law on pairs [0, n) of a batch; one function per instruction set.

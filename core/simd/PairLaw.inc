@@ -58,7 +58,8 @@ struct PerPair {
 /// The law on pairs [0, n): parameters p; the reduced mass b.meff only if PerMass (else 0, and gamma_m is 0 then);
 /// the pairs' forces (fn, ft) stored only if Record (the .fstat steps).
 template <class Parameters, bool PerMass, bool Record>
-void lawLoop(PairBatch& b, int n, double dt, const Parameters p) {
+void lawLoop(PairBatch& b, int n, const PairLawConstants& K, const Parameters p) {
+    const double dt = K.dt, deeperThan = K.deeperThan;
     for (int c = 0; c < n; ++c) {
         const double rs = b.ri[c] + b.rj[c];
         const double ds = __builtin_sqrt(b.d2[c]);
@@ -66,6 +67,8 @@ void lawLoop(PairBatch& b, int n, double dt, const Parameters p) {
         const double nx = b.dx[c] * invd, ny = b.dy[c] * invd, nz = b.dz[c] * invd;
         const double overlap = rs - ds;
         b.overlap[c] = overlap;
+        const double rmin = b.rj[c] < b.ri[c] ? b.rj[c] : b.ri[c];
+        b.deeper[c] = overlap > deeperThan * rmin ? 1.0 : 0.0;
         const double ai = -(b.ri[c] - 0.5 * overlap), aj = b.rj[c] - 0.5 * overlap;
         const double aix = nx * ai, aiy = ny * ai, aiz = nz * ai;
         const double ajx = nx * aj, ajy = ny * aj, ajz = nz * aj;
@@ -123,15 +126,14 @@ void lawLoop(PairBatch& b, int n, double dt, const Parameters p) {
 } // namespace
 
 void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
-    const double dt = K.dt;
     // the reduced mass enters only the REDUCED_MASS damping (gamma_m = 0 else): its division only where it is used
     if (b.uniform) {
         const bool perMass = (b.u.g1 != 0) | (b.u.gt1 != 0);
         if (perMass)
             for (int c = 0; c < n; ++c) b.meff[c] = 1.0 / b.invM[c];
         const OneSet p{b.u};
-        if (perMass) K.record ? lawLoop<OneSet, true, true>(b, n, dt, p) : lawLoop<OneSet, true, false>(b, n, dt, p);
-        else K.record ? lawLoop<OneSet, false, true>(b, n, dt, p) : lawLoop<OneSet, false, false>(b, n, dt, p);
+        if (perMass) K.record ? lawLoop<OneSet, true, true>(b, n, K, p) : lawLoop<OneSet, true, false>(b, n, K, p);
+        else K.record ? lawLoop<OneSet, false, true>(b, n, K, p) : lawLoop<OneSet, false, false>(b, n, K, p);
     } else {
         bool perMass = false;
         for (int c = 0; c < n; ++c) perMass |= (b.g1[c] != 0) | (b.gt1[c] != 0);
@@ -141,8 +143,8 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
                 b.meff[c] = (b.g1[c] != 0) | (b.gt1[c] != 0) ? meffAll : 0.0;
             }
         const PerPair p{b};
-        if (perMass) K.record ? lawLoop<PerPair, true, true>(b, n, dt, p) : lawLoop<PerPair, true, false>(b, n, dt, p);
-        else K.record ? lawLoop<PerPair, false, true>(b, n, dt, p) : lawLoop<PerPair, false, false>(b, n, dt, p);
+        if (perMass) K.record ? lawLoop<PerPair, true, true>(b, n, K, p) : lawLoop<PerPair, true, false>(b, n, K, p);
+        else K.record ? lawLoop<PerPair, false, true>(b, n, K, p) : lawLoop<PerPair, false, false>(b, n, K, p);
     }
     // fixed point, in a loop of its own: without a packed double-to-int64 conversion (SSE2) it stays scalar and must
     // not keep the law above from vectorising; AVX2 converts four lanes at once (fixedOf4), AVX-512 has vcvttpd2qq
