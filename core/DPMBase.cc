@@ -728,7 +728,8 @@ void DPMBase::computeAllForces(bool record) {
                 const ContactParameters& p = table_[P.species[j] * nSpecies_ + w->getSpeciesIndex()];
                 // the grain's mass only where the damping uses it (a division per contact otherwise)
                 const double meff = perMassDamping_ ? 1.0 / P.invM[j] : 0.0;
-                const ContactForce c = linearSpringDashpot<true>(p, overlap, nrm, vrel, vrel, 0.0, meff, dt_, l.spring[q]);
+                const ContactForce c =
+                    linearSpringDashpot<true>(p, overlap, nrm, vrel, vrel, 0.0, meff, dt_, l.spring[q]);
                 const Vec3D F = c.fn * nrm + c.ft;
                 addFixed(k.fAcc[j], F, invqF_);
                 addFixed(k.tAcc[j], Vec3D::cross(arm, c.ft), invqT_);

@@ -311,7 +311,8 @@ void NeighbourList::buildGrainPairs(ParticleHandler& p) {
         rowStart[nSmall] = static_cast<std::uint32_t>(size[T]);
     }
     owner.resize(partner.size());
-    for (std::uint32_t i = 0; i < nSmall; ++i) std::fill(owner.begin() + rowStart[i], owner.begin() + rowStart[i + 1], i);
+    for (std::uint32_t i = 0; i < nSmall; ++i)
+        std::fill(owner.begin() + rowStart[i], owner.begin() + rowStart[i + 1], i);
     spring.assign(partner.size(), Vec3D{});
     if (rolling) rollSpring.assign(partner.size(), Vec3D{});
     else rollSpring.clear();

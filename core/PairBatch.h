@@ -26,13 +26,14 @@ struct PairBatch {
     struct Parameters {
         double k, g0, g1, kt, gt0, gt1, mu;
     } u{};
-    // outputs: normal and tangential force on i (only if PairLawConstants::record), dissipated energies, overlap (the grain loop divides by the smaller
-    // radius only for a pair that may be the pass's largest: a division per pair costs the law a few per cent)
+    // outputs: normal and tangential force on i (only if PairLawConstants::record), dissipated energies, overlap
+    // (the grain loop divides it by the smaller radius only for the pairs flagged deeper: a division per pair costs
+    // the law a few per cent)
     alignas(64) double fn[B], ftx[B], fty[B], ftz[B], eN[B], eTS[B], overlap[B];
     // the total force on i and the torques on i and on j, then the same in fixed point (minus the force on j)
     alignas(64) double Fdx[B], Fdy[B], Fdz[B], tidx[B], tidy[B], tidz[B], tjdx[B], tjdy[B], tjdz[B];
     alignas(64) std::int64_t Fx[B], Fy[B], Fz[B], tix[B], tiy[B], tiz[B], tjx[B], tjy[B], tjz[B];
-    /// eTS is the tangential dissipation, which counts as sliding where slides is 1 (else 0) else as tangential
+    /// eTS is the tangential dissipation: sliding where slides is 1, tangential where it is 0
     alignas(64) double slides[B];
     alignas(64) double deeper[B]; ///< 1 where overlap > deeperThan x the smaller radius, else 0
     alignas(64) std::int64_t EN[B], ET[B], ES[B]; ///< the dissipated energies in fixed point (torque quantum)
