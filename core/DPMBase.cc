@@ -67,6 +67,9 @@ struct OverlapTally {
     void see(double r, std::uint32_t p, std::uint32_t i, int w) {
         if (r > ratio) ratio = r, idP = p, idI = i, wall = w;
     }
+    /// A contact can be the largest only if its overlap exceeds screen() x its radius: a multiplication screens the
+    /// contacts, and only those past it are divided (the screen is looser than any rounding of overlap / r)
+    double screen() const { return ratio * 0.999; }
 };
 
 /// Rolling resistance of one contact (MercuryDPM's FrictionInteraction with a rolling spring): the spring xi_r, kept
@@ -130,9 +133,7 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
             b.gt0[c] = p.gammatConstant, b.gt1[c] = p.gammatPerMass, b.mu[c] = p.mu;
         }
     // (2) the contact law
-    // (the screen of the overlap ratio is looser than any rounding of overlap / r_min: no pair that would be the
-    // largest is left unflagged)
-    k.law(b, nt, PairLawConstants{k.dt, k.invqF, k.invqT, Record, oOut.ratio * 0.999});
+    k.law(b, nt, PairLawConstants{k.dt, k.invqF, k.invqT, Record, oOut.screen()});
     // (3) write back in list order; the largest overlap in a local (the compiler cannot tell it from the sums)
     dOut.normal += b.sumEN, dOut.tangential += b.sumET, dOut.sliding += b.sumES;
     OverlapTally o = oOut;
@@ -739,7 +740,7 @@ void DPMBase::computeAllForces(bool record) {
                 a.compressive += toFixed(std::max(c.fn, 0.0) * invqF_);
                 l.fn[q] = c.fn;
                 l.ft[q] = c.ft;
-                if (overlap > o.ratio * P.r[j] * 0.999) // the screen of runBatch: no contact that would win is skipped
+                if (overlap > o.screen() * P.r[j])
                     o.see(overlap / P.r[j], P.id[j], static_cast<std::uint32_t>(wi), static_cast<int>(wi));
                 addDissipation(d, c, invqT_);
             }
