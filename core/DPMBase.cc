@@ -50,13 +50,27 @@ struct Kernel {
     const Vec3D *x, *v, *w;
     const double *r, *invM;
     const std::uint32_t *sp, *id;
-    FixedVec *fAcc, *tAcc;
+    FixedVec *fAcc, *tAcc; ///< the particles' accumulators, written only for the particles this thread owns
+    std::uint32_t ownTo;   ///< this thread owns the particles from its first row up to ownTo (all: the last thread)
+    ForceSpill* spill;     ///< this thread's contributions to the particles from ownTo on (unused by the last thread)
     const ContactParameters* table;
     unsigned nsp;
     bool perMass; ///< whether any species pair's damping uses the reduced mass (else the law needs no masses)
     bool grainsOfOneSpecies; ///< whether the grains (the half list's rows) are all of one species
     double dt, invqF, invqT;
     PairLawFunction law; ///< the batch contact law for this processor (chosen outside the threaded region)
+    /// Where the contact force and torque on particle j accumulate: the shared arrays if this thread owns it, else
+    /// the thread's spill (beyond the thread's rows: rare, a branch predicted well). Without Check, j is known to
+    /// be this thread's (its row, or one thread does the whole pass).
+    template <bool Check>
+    void target(std::uint32_t j, FixedVec*& f, FixedVec*& t) const {
+        if (!Check || j < ownTo) [[likely]] {
+            f = fAcc + j, t = tAcc + j;
+        } else {
+            spill->use(j);
+            f = spill->f.data() + j, t = spill->t.data() + j;
+        }
+    }
 };
 
 /// The largest overlap of a force pass relative to the smaller radius of the pair, and who has it.
@@ -98,8 +112,9 @@ inline Vec3D rollingTorque(const ContactParameters& p, double R, const Vec3D& n,
 
 /// Passes (1b)-(3) of a batch of touching pairs (grainRows): their data gathered, the contact law, then springs,
 /// fixed-point forces and torques and records written back in list order. b holds the pairs' separations and
-/// springs, is/js the pairs (i, j), sp where each spring goes back.
-template <bool Record, bool OneSpecies>
+/// springs, is/js the pairs (i, j), sp where each spring goes back. CheckI, CheckJ: whether i, j may belong to
+/// another thread (Kernel::target).
+template <bool Record, bool OneSpecies, bool CheckI, bool CheckJ>
 void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, const std::uint32_t* js,
               Vec3D* const* sp, FixedTally& dOut, OverlapTally& oOut, std::vector<PairRecord>* rec) {
     // (1b) gather the touching pairs' data (their species pairs only if the grains are not all of one species)
@@ -140,14 +155,13 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
     for (int c = 0; c < nt; ++c) {
         const std::uint32_t a = is[c], j = js[c];
         *sp[c] = Vec3D(b.sx[c], b.sy[c], b.sz[c]);
-        FixedVec& fa = k.fAcc[a];
-        FixedVec& fj = k.fAcc[j];
-        FixedVec& ta = k.tAcc[a];
-        FixedVec& tj = k.tAcc[j];
-        fa[0] += b.Fx[c], fa[1] += b.Fy[c], fa[2] += b.Fz[c];
-        fj[0] -= b.Fx[c], fj[1] -= b.Fy[c], fj[2] -= b.Fz[c];
-        ta[0] += b.tix[c], ta[1] += b.tiy[c], ta[2] += b.tiz[c];
-        tj[0] += b.tjx[c], tj[1] += b.tjy[c], tj[2] += b.tjz[c];
+        FixedVec *fa, *ta, *fj, *tj;
+        k.target<CheckI>(a, fa, ta);
+        k.target<CheckJ>(j, fj, tj);
+        (*fa)[0] += b.Fx[c], (*fa)[1] += b.Fy[c], (*fa)[2] += b.Fz[c];
+        (*fj)[0] -= b.Fx[c], (*fj)[1] -= b.Fy[c], (*fj)[2] -= b.Fz[c];
+        (*ta)[0] += b.tix[c], (*ta)[1] += b.tiy[c], (*ta)[2] += b.tiz[c];
+        (*tj)[0] += b.tjx[c], (*tj)[1] += b.tjy[c], (*tj)[2] += b.tjz[c];
         // the overlap relative to the smaller radius, for the pairs the law flagged as possibly the largest
         if (b.deeper[c] != 0) o.see(b.overlap[c] / std::min(b.ri[c], b.rj[c]), k.id[a], k.id[j], -1);
         if constexpr (Record)
@@ -177,8 +191,9 @@ inline bool stagePair(const Kernel& k, PairBatch& b, int nt, std::uint32_t i, st
 /// touching pairs kept; then runBatch: (1b) their data gathered; (2) the contact law on the batch, a branch-free
 /// loop compiled per instruction set, which performs linearSpringDashpot's operations lane by lane (the same bits);
 /// (3) springs, fixed-point forces and torques and records written back, in list order. The arithmetic is exactly
-/// antisymmetric in (i, j), so the result does not depend on which of the two the list stores first.
-template <bool Record>
+/// antisymmetric in (i, j), so the result does not depend on which of the two the list stores first. Shared: other
+/// threads share the pass (a partner may be another thread's).
+template <bool Record, bool Shared>
 void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std::uint32_t end, Vec3D* springs,
                FixedTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
     constexpr int B = PairBatch::B;
@@ -202,7 +217,7 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
             __builtin_prefetch(&k.tAcc[ahead], 1);
             nt += stagePair(k, b, nt, i, j, k.x[i], k.r[i], springs[q], is, js, sp);
         }
-        runBatch<Record, true>(k, b, nt, is, js, sp, d, o, rec);
+        runBatch<Record, true, false, Shared>(k, b, nt, is, js, sp, d, o, rec);
     }
 }
 
@@ -219,9 +234,9 @@ void largeParticlePairs(const Kernel& k, std::vector<NeighbourList::BigPair>& pa
     for (auto& p : pairs) {
         if (p.j < ownFrom || p.j >= ownTo) continue;
         nt += stagePair(k, b, nt, p.i, p.j, k.x[p.i], k.r[p.i], p.spring, is, js, sp);
-        if (nt == B) runBatch<Record, false>(k, b, nt, is, js, sp, d, o, rec), nt = 0;
+        if (nt == B) runBatch<Record, false, true, true>(k, b, nt, is, js, sp, d, o, rec), nt = 0;
     }
-    runBatch<Record, false>(k, b, nt, is, js, sp, d, o, rec);
+    runBatch<Record, false, true, true>(k, b, nt, is, js, sp, d, o, rec);
 }
 } // namespace
 
@@ -636,20 +651,19 @@ void DPMBase::computeAllForces(bool record) {
     auto t1 = clock::now();
 
     // Threads split the grain rows; the large-particle pairs and each wall's candidates go with their grain's row.
-    // Thread 0 accumulates into the particle arrays, thread t > 0 into its own buffers; the integer sums are then
-    // added up, so the result is the same bits for any number of threads.
+    // A thread owns the particles of its rows (the last thread also the large particles) and accumulates into their
+    // arrays; its contributions to other particles go to its spill, which the owners add after the barrier. The
+    // sums are integers, so the result is the same bits for any number of threads.
     const int T = std::max(1, threads_);
     const std::size_t n = P.getNumberOfObjects();
     const std::size_t nw = wallPtrs_.size();
-    if (threadF_.size() != static_cast<std::size_t>(T) || (T > 1 && threadF_[1].size() != n)) {
-        threadF_.assign(T, {});
-        threadT_.assign(T, {});
-        for (int t = 1; t < T; ++t) {
-            threadF_[t].assign(n, FixedVec{0, 0, 0});
-            threadT_[t].assign(n, FixedVec{0, 0, 0});
-        }
+    if (threadRecords_.size() != static_cast<std::size_t>(T) || (T > 1 && spill_[0].f.size() != n)) {
+        spill_.assign(T - 1, {}); // the last thread owns all the particles its pairs touch
+        for (auto& s : spill_) s.resize(n);
+        rollingT_.clear();
         threadRecords_.assign(T, {});
     }
+    if (T > 1 && rollingEnabled_ && rollingT_.size() != n) rollingT_.assign(n, FixedVec{0, 0, 0});
     threadDiss_.assign(T, FixedTally{});
     pairShares_.update(T, false);
     particleShares_.update(T, false);
@@ -682,9 +696,11 @@ void DPMBase::computeAllForces(bool record) {
     {
         const int t = threadIndex();
         const auto busyFrom = clock::now();
+        ForceSpill* spill = t < T - 1 ? &spill_[t] : nullptr;
+        if (spill) spill->list.clear(); // its entries were added and zeroed in the last pass
         Kernel k{P.x.data(), P.v.data(), P.w.data(), P.r.data(), P.invM.data(), P.species.data(), P.id.data(),
-                 t == 0 ? P.fAcc.data() : threadF_[t].data(), t == 0 ? P.tAcc.data() : threadT_[t].data(),
-                 table_.data(), nSpecies_, perMassDamping_, grainsOfOneSpecies, dt_, invqF_, invqT_, law};
+                 P.fAcc.data(), P.tAcc.data(), t == T - 1 ? static_cast<std::uint32_t>(n) : rowCut_[t + 1],
+                 spill, table_.data(), nSpecies_, perMassDamping_, grainsOfOneSpecies, dt_, invqF_, invqT_, law};
         FixedTally d; // thread-local: one shared cache line would bounce between the threads at every contact
         OverlapTally o;
         std::vector<PairRecord>* rec = record ? (t == 0 ? &records_ : &threadRecords_[t]) : nullptr;
@@ -692,7 +708,9 @@ void DPMBase::computeAllForces(bool record) {
         // particle pairs: grains from the half list, then the large-particle pairs
         auto pairs = [&](auto recordTag) {
             constexpr bool R = decltype(recordTag)::value;
-            grainRows<R>(k, L, rowCut_[t], rowCut_[t + 1], L.spring.data(), d, o, rec);
+            // (a row's own grain is always this thread's; its partners too when one thread does the whole pass)
+            if (T > 1) grainRows<R, true>(k, L, rowCut_[t], rowCut_[t + 1], L.spring.data(), d, o, rec);
+            else grainRows<R, false>(k, L, rowCut_[t], rowCut_[t + 1], L.spring.data(), d, o, rec);
             // the large-particle pairs of this thread's grains (a pair of two large particles: the last thread's)
             largeParticlePairs<R>(k, L.bigPairs, rowCut_[t], t == T - 1 ? ~0u : rowCut_[t + 1], d, o, rec);
         };
@@ -746,7 +764,8 @@ void DPMBase::computeAllForces(bool record) {
             }
             wallAcc_[static_cast<std::size_t>(t) * nw + wi] = a;
         }
-        if (rollingEnabled_ && t == 0) addRollingResistance(k.tAcc, d);
+        // the rolling torques of all contacts, by thread 0 (into their own buffer when threads share the pass)
+        if (rollingEnabled_ && t == 0) addRollingResistance(T > 1 ? rollingT_.data() : P.tAcc.data(), d);
         threadDiss_[t] = d;
         threadOverlap_[t] = {o.ratio, o.idP, o.idI, o.wall};
         double busy = std::chrono::duration<double>(clock::now() - busyFrom).count();
@@ -755,16 +774,24 @@ void DPMBase::computeAllForces(bool record) {
         // totals: the threads' integer sums, back to double, plus gravity
         const auto totalsFrom = clock::now();
         const auto [qBegin, qEnd] = threadBlock(t, T, n);
-        for (std::size_t q = qBegin; q < qEnd; ++q) {
-            // thread u wrote only to the particles from its first row on (rows list later grains, the walls' and
-            // large particles' contacts go to the thread of the grain): its buffer is zero below rowCut_[u]
-            for (int u = 1; u < T && rowCut_[u] <= q; ++u)
+        // the other threads' contributions to this block's particles (each spill lists the particles it holds)
+        for (ForceSpill& s : spill_) {
+            for (const std::uint32_t q : s.list) {
+                if (q < qBegin || q >= qEnd) continue;
                 for (int c = 0; c < 3; ++c) {
-                    P.fAcc[q][c] += threadF_[u][q][c];
-                    P.tAcc[q][c] += threadT_[u][q][c];
-                    threadF_[u][q][c] = 0;
-                    threadT_[u][q][c] = 0;
+                    P.fAcc[q][c] += s.f[q][c];
+                    P.tAcc[q][c] += s.t[q][c];
                 }
+                s.f[q] = s.t[q] = FixedVec{0, 0, 0};
+                s.listed[q] = 0;
+            }
+        }
+        const bool rolling = T > 1 && rollingEnabled_;
+        for (std::size_t q = qBegin; q < qEnd; ++q) {
+            if (rolling) {
+                for (int c = 0; c < 3; ++c) P.tAcc[q][c] += rollingT_[q][c];
+                rollingT_[q] = FixedVec{0, 0, 0};
+            }
             P.f[q] = fromFixed(P.fAcc[q], qF_);
             if (!P.fixed[q]) P.f[q] += P.m[q] * gravity_;
             P.t[q] = fromFixed(P.tAcc[q], qT_);

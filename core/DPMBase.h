@@ -79,6 +79,26 @@ struct OverlapRecord {
     int wall = -1;
 };
 
+/// One thread's fixed-point contributions to particles outside its own block of rows (a partner beyond its last row,
+/// a large particle), when threads share the force pass: the thread that owns the particle adds them after the
+/// barrier. Only the listed entries are nonzero; the list is sized once, so adding to it never allocates.
+struct ForceSpill {
+    std::vector<FixedVec> f, t;
+    std::vector<std::uint8_t> listed;
+    std::vector<std::uint32_t> list;
+    void resize(std::size_t n) {
+        f.assign(n, FixedVec{0, 0, 0});
+        t.assign(n, FixedVec{0, 0, 0});
+        listed.assign(n, 0);
+        list.clear();
+        list.reserve(n);
+    }
+    /// Particle j's entries, listed at their first use in a pass.
+    void use(std::uint32_t j) {
+        if (!listed[j]) listed[j] = 1, list.push_back(j);
+    }
+};
+
 /// A pair contact recorded in a force pass (for .fstat, .ene and restart output).
 struct PairRecord {
     std::uint32_t idP, idI;
@@ -332,7 +352,8 @@ private:
     };
     int threads_ = 1;
     std::vector<OverlapRecord> threadOverlap_;
-    std::vector<std::vector<FixedVec>> threadF_, threadT_;
+    std::vector<ForceSpill> spill_;  ///< of each thread but the last: its contributions outside its own rows
+    std::vector<FixedVec> rollingT_; ///< the rolling torques of a threaded pass (thread 0 computes all of them)
     std::vector<std::vector<PairRecord>> threadRecords_;
     std::vector<FixedTally> threadDiss_;
     // Load balance of the threaded loops: each thread's share of the work follows its measured speed (cores of one

@@ -182,12 +182,36 @@ TEST_CASE("trajectories are bit-identical whatever the Verlet skin (list history
 }
 
 TEST_CASE("trajectories are bit-identical whatever the number of threads") {
-    // Thread t > 0 sums into its own fixed-point buffers; integer sums are exact, so 1, 2 and 3 threads agree. The
+    // A thread sums into the particles it owns and spills the rest to its own buffer, added after the pass; integer
+    // sums are exact, so 1, 2 and 3 threads agree (the large particle's contacts are spilled by all but one). The
     // tiny skin rebuilds the list every few steps, so the threaded pair build (blocks of rows) is exercised too.
     const auto [one, builds] = boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(1), s.setVerletSkin(2e-5); });
     CHECK(builds > 20);
     CHECK(boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(2), s.setVerletSkin(2e-5); }).first == one);
     CHECK(boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(3), s.setVerletSkin(2e-5); }).first == one);
+}
+
+TEST_CASE("with rolling friction, trajectories are bit-identical whatever the number of threads") {
+    // Thread 0 computes every rolling torque, into a buffer of its own when threads share the pass; the other
+    // threads meanwhile add their pairs' torques to the particles they own. Rolling must change the result (else
+    // the buffer would be untested).
+    const auto rolling = [](int threads) {
+        return [threads](Sim& s) {
+            s.setNumberOfOMPThreads(threads);
+            const auto fill = s.setup;
+            s.setup = [fill](Sim& q) {
+                fill(q);
+                auto* sp = q.speciesHandler.getObject(0);
+                sp->setRollingFrictionCoefficient(0.2);
+                sp->setRollingStiffness(0.4 * sp->getStiffness());
+                sp->setRollingDissipation(0.4 * sp->getDissipation());
+            };
+        };
+    };
+    const auto one = boxRun(17, 3e-3, rolling(1)).first;
+    CHECK(one != boxRun(17, 3e-3, [](Sim&) {}).first);
+    CHECK(boxRun(17, 3e-3, rolling(2)).first == one);
+    CHECK(boxRun(17, 3e-3, rolling(3)).first == one);
 }
 
 TEST_CASE("the threaded neighbour build lists the same pairs in the same order") {
