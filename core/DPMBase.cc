@@ -67,8 +67,8 @@ struct Kernel {
         if (!Check || j < ownTo) [[likely]] {
             f = fAcc + j, t = tAcc + j;
         } else {
-            spill->use(j);
-            f = spill->f.data() + j, t = spill->t.data() + j;
+            ForceSpill::Entry& e = spill->use(j);
+            f = &e.f, t = &e.t;
         }
     }
 };
@@ -460,7 +460,8 @@ void DPMBase::solve() {
         deferKick_ = false;
         finaliseSolve();
     } catch (...) {
-        deferKick_ = kickPending_ = false;
+        deferKick_ = false;
+        setKickPending(false);
         abortOutputs();
         throw;
     }
@@ -472,16 +473,22 @@ void DPMBase::computeTimeSteps(std::uint64_t n) {
     try {
         for (std::uint64_t s = 0; s < n; ++s) computeOneTimeStep();
     } catch (...) {
-        deferKick_ = outer, kickPending_ = false;
+        deferKick_ = outer;
+        setKickPending(false);
         throw;
     }
     completePendingKick();
     deferKick_ = outer;
 }
 
+void DPMBase::setKickPending(bool pending) {
+    kickPending_ = pending;
+    particleHandler.pendingHalfKick_ = pending ? 0.5 * dt_ : 0.0;
+}
+
 void DPMBase::completePendingKick() {
     if (!kickPending_) return;
-    kickPending_ = false;
+    setKickPending(false);
     secondHalfKick();
 }
 
@@ -544,7 +551,7 @@ void DPMBase::integrateBeforeForceComputation() {
     // secondHalfKick() performs, particle by particle, before this step's
     const bool pending = kickPending_;
     const double h2 = 0.5 * dt_;
-    kickPending_ = false;
+    setKickPending(false);
     if (pending) ++fusedKicks_;
 #pragma omp parallel num_threads(T) if (T > 1) reduction(max : maxSq) reduction(& : finite)
     {
@@ -552,8 +559,8 @@ void DPMBase::integrateBeforeForceComputation() {
         const auto [begin, end] = threadBlock(threadIndex(), T, n);
         for (std::size_t k = begin; k < end; ++k) {
             if (pending) {
-                P.v[k] += P.f[k] * (P.invM[k] * h2);
-                P.w[k] += P.t[k] * (P.invI[k] * h2);
+                P.v[k] = ParticleHandler::halfKick(P.v[k], P.f[k], P.invM[k], h2);
+                P.w[k] = ParticleHandler::halfKick(P.w[k], P.t[k], P.invI[k], h2);
             }
             // half-kick, drift
             if (driftFirst) P.x[k] += P.v[k] * dt_;
@@ -580,7 +587,7 @@ void DPMBase::integrateBeforeForceComputation() {
 void DPMBase::integrateAfterForceComputation() {
     // merging: the particles' second half-kick waits for the next step's first, which performs it first (same bits)
     if (deferKick_ && integrator_ == Integrator::VELOCITY_VERLET)
-        kickPending_ = true;
+        setKickPending(true);
     else
         secondHalfKick();
     for (BaseWall* w : wallHandler) w->integrateAfterForceComputation(time_ + dt_, dt_);
@@ -596,8 +603,8 @@ void DPMBase::secondHalfKick() {
         const auto from = std::chrono::steady_clock::now();
         const auto [begin, end] = threadBlock(threadIndex(), T, n);
         for (std::size_t k = begin; k < end; ++k) {
-            P.v[k] += P.f[k] * (P.invM[k] * h);
-            P.w[k] += P.t[k] * (P.invI[k] * h);
+            P.v[k] = ParticleHandler::halfKick(P.v[k], P.f[k], P.invM[k], h);
+            P.w[k] = ParticleHandler::halfKick(P.w[k], P.t[k], P.invI[k], h);
         }
         if (T > 1) particleShares_.addBusy(threadIndex(), T, std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count());
     }
@@ -657,7 +664,7 @@ void DPMBase::computeAllForces(bool record) {
     const int T = std::max(1, threads_);
     const std::size_t n = P.getNumberOfObjects();
     const std::size_t nw = wallPtrs_.size();
-    if (threadRecords_.size() != static_cast<std::size_t>(T) || (T > 1 && spill_[0].f.size() != n)) {
+    if (threadRecords_.size() != static_cast<std::size_t>(T) || (T > 1 && spill_[0].at.size() != n)) {
         spill_.assign(T - 1, {}); // the last thread owns all the particles its pairs touch
         for (auto& s : spill_) s.resize(n);
         rollingT_.clear();
@@ -697,7 +704,7 @@ void DPMBase::computeAllForces(bool record) {
         const int t = threadIndex();
         const auto busyFrom = clock::now();
         ForceSpill* spill = t < T - 1 ? &spill_[t] : nullptr;
-        if (spill) spill->list.clear(); // its entries were added and zeroed in the last pass
+        if (spill) spill->clear(); // its entries were added to their particles in the last pass
         Kernel k{P.x.data(), P.v.data(), P.w.data(), P.r.data(), P.invM.data(), P.species.data(), P.id.data(),
                  P.fAcc.data(), P.tAcc.data(), t == T - 1 ? static_cast<std::uint32_t>(n) : rowCut_[t + 1],
                  spill, table_.data(), nSpecies_, perMassDamping_, grainsOfOneSpecies, dt_, invqF_, invqT_, law};
@@ -775,17 +782,14 @@ void DPMBase::computeAllForces(bool record) {
         const auto totalsFrom = clock::now();
         const auto [qBegin, qEnd] = threadBlock(t, T, n);
         // the other threads' contributions to this block's particles (each spill lists the particles it holds)
-        for (ForceSpill& s : spill_) {
-            for (const std::uint32_t q : s.list) {
-                if (q < qBegin || q >= qEnd) continue;
+        for (const ForceSpill& s : spill_)
+            for (const ForceSpill::Entry& e : s.entries) {
+                if (e.j < qBegin || e.j >= qEnd) continue;
                 for (int c = 0; c < 3; ++c) {
-                    P.fAcc[q][c] += s.f[q][c];
-                    P.tAcc[q][c] += s.t[q][c];
+                    P.fAcc[e.j][c] += e.f[c];
+                    P.tAcc[e.j][c] += e.t[c];
                 }
-                s.f[q] = s.t[q] = FixedVec{0, 0, 0};
-                s.listed[q] = 0;
             }
-        }
         const bool rolling = T > 1 && rollingEnabled_;
         for (std::size_t q = qBegin; q < qEnd; ++q) {
             if (rolling) {

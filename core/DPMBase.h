@@ -81,21 +81,32 @@ struct OverlapRecord {
 
 /// One thread's fixed-point contributions to particles outside its own block of rows (a partner beyond its last row,
 /// a large particle), when threads share the force pass: the thread that owns the particle adds them after the
-/// barrier. Only the listed entries are nonzero; the list is sized once, so adding to it never allocates.
+/// barrier. The entries are compact, in order of first use (the other thread reads them in one sweep); the entry
+/// array is sized once, so adding to it never allocates and the pointers into it stay valid.
 struct ForceSpill {
-    std::vector<FixedVec> f, t;
-    std::vector<std::uint8_t> listed;
-    std::vector<std::uint32_t> list;
+    struct Entry {
+        FixedVec f, t;
+        std::uint32_t j;
+    };
+    std::vector<Entry> entries;
+    std::vector<std::uint32_t> at; ///< per particle: 1 + its entry, or 0
     void resize(std::size_t n) {
-        f.assign(n, FixedVec{0, 0, 0});
-        t.assign(n, FixedVec{0, 0, 0});
-        listed.assign(n, 0);
-        list.clear();
-        list.reserve(n);
+        at.assign(n, 0);
+        entries.clear();
+        entries.reserve(n);
     }
-    /// Particle j's entries, listed at their first use in a pass.
-    void use(std::uint32_t j) {
-        if (!listed[j]) listed[j] = 1, list.push_back(j);
+    /// Particle j's entry, made at its first use in a pass.
+    Entry& use(std::uint32_t j) {
+        if (at[j] == 0) {
+            entries.push_back({{0, 0, 0}, {0, 0, 0}, j});
+            at[j] = static_cast<std::uint32_t>(entries.size());
+        }
+        return entries[at[j] - 1];
+    }
+    /// Forgets the last pass's entries (by the thread that made them, before its next pass).
+    void clear() {
+        for (const Entry& e : entries) at[e.j] = 0;
+        entries.clear();
     }
 };
 
@@ -156,11 +167,15 @@ public:
     /// pass over the particles instead of two; velocity Verlet only; default off: MercuryDPM's order exactly). The
     /// result is the same bits, and the standard outputs, the energy check, the progress line and the hooks
     /// actionsBeforeTimeStep/actionsAfterTimeStep see what they see without it (the merge is skipped before a step
-    /// that writes a file, checks the energy or prints progress). What can tell: continueSolve() and an overridden
-    /// writeOutputFiles(), called between the two halves, see the velocities before the second half-kick (as
-    /// actionsAfterTimeStep does). So switch it on only where neither reads velocities: fill, release and prepare
-    /// (their continueSolve reads a flag), not impact (its per-step log reads the projectile's velocity).
+    /// that writes a file, checks the energy or prints progress). Between the two halves (continueSolve(), an
+    /// overridden writeOutputFiles()) the particles' getters, the kinetic and rotational energies and the energy
+    /// balance still give the step's values, the pending half-kick added (ParticleHandler::getVelocity), and the
+    /// particles' setters apply it first. Only the raw arrays v and w lag by the half-kick there; a hook that reads
+    /// them calls completePendingKick() first.
     void setFusedHalfKicks(bool b) { fusedHalfKicks_ = b; }
+    /// Applies a second half-kick that was left for the next step to merge (none pending: nothing): the particle
+    /// arrays then hold the step's velocities. The particles' getters and setters do not need it (ParticleHandler).
+    void completePendingKick();
     /// How many second half-kicks were merged into the next step's first so far.
     std::uint64_t getNumberOfFusedHalfKicks() const { return fusedKicks_; }
     /// Reads a restart file written by this code; solve() then continues from it (setupInitialConditions skipped,
@@ -277,8 +292,8 @@ private:
     void integrateAfterForceComputation();
     /// The particles' second half-kick (velocity Verlet) with the forces of the last pass: v += F h / m, w += T h / I.
     void secondHalfKick();
-    /// Applies a second half-kick that was left for the next step to merge (none pending: nothing).
-    void completePendingKick();
+    /// Marks the particles' second half-kick as left for the next step (or done), here and in the particle handler.
+    void setKickPending(bool pending);
     bool fusedHalfKicks_ = false; ///< solve() merges the half-kicks
     bool deferKick_ = false;      ///< the running loop merges the half-kicks
     bool kickPending_ = false;    ///< the particles' second half-kick of the last step is still to do

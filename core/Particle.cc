@@ -66,15 +66,17 @@ Vec3D SphericalParticle::getPosition() const { return handler_ ? handler_->x[slo
 
 void SphericalParticle::setVelocity(const Vec3D& v) {
     if (!v.isFinite()) fail("particle velocity ({}, {}, {}) m/s is not finite", v.X, v.Y, v.Z);
+    if (handler_) handler_->completePendingKick();
     (handler_ ? handler_->v[slot()] : v_) = v;
 }
-Vec3D SphericalParticle::getVelocity() const { return handler_ ? handler_->v[slot()] : v_; }
+Vec3D SphericalParticle::getVelocity() const { return handler_ ? handler_->getVelocity(slot()) : v_; }
 
 void SphericalParticle::setAngularVelocity(const Vec3D& w) {
     if (!w.isFinite()) fail("particle angular velocity ({}, {}, {}) 1/s is not finite", w.X, w.Y, w.Z);
+    if (handler_) handler_->completePendingKick();
     (handler_ ? handler_->w[slot()] : w_) = w;
 }
-Vec3D SphericalParticle::getAngularVelocity() const { return handler_ ? handler_->w[slot()] : w_; }
+Vec3D SphericalParticle::getAngularVelocity() const { return handler_ ? handler_->getAngularVelocity(slot()) : w_; }
 
 void SphericalParticle::setSpecies(const LinearViscoelasticSlidingFrictionSpecies* s) {
     if (!s) fail("setSpecies: null species");
@@ -109,7 +111,9 @@ void SphericalParticle::setMass(double m) {
 }
 
 void SphericalParticle::updateMass() {
-    // Recompute mass (unless overridden) and the inverse mass and inertia from radius, species and flags.
+    // Recompute mass (unless overridden) and the inverse mass and inertia from radius, species and flags (a pending
+    // half-kick first, with the inverses it was due with).
+    if (handler_) handler_->completePendingKick();
     double r = getRadius();
     double m = m_;
     if (handler_) m = handler_->m[slot()];
@@ -168,6 +172,7 @@ Vec3D SphericalParticle::getTorque() const { return handler_ ? handler_->t[slot(
 
 void SphericalParticle::addForce(const Vec3D& f) {
     if (!handler_) fail("addForce: the particle is not in a particle handler");
+    handler_->completePendingKick();
     handler_->f[slot()] += f;
 }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "ParticleHandler.h"
 
+#include "DPMBase.h"
 #include "Error.h"
 #include "Species.h"
 
@@ -10,7 +11,12 @@
 
 namespace dpm {
 
+void ParticleHandler::completePendingKick() {
+    if (pendingHalfKick_ != 0 && owner_) owner_->completePendingKick();
+}
+
 SphericalParticle* ParticleHandler::copyAndAddObject(const SphericalParticle& p) {
+    completePendingKick(); // the new particle takes no part in the last step's kick
     if (!p.getSpecies()) fail("particle {} has no species; call setSpecies before adding it", x.size());
     if (!(p.getRadius() > 0)) fail("particle radius {} m is invalid; a radius must be > 0", p.getRadius());
     const auto newId = static_cast<std::uint32_t>(x.size());
@@ -56,6 +62,7 @@ SphericalParticle* ParticleHandler::getLastObject() const {
 }
 
 void ParticleHandler::clear() {
+    completePendingKick();
     for (auto* vec : {&x, &v, &w, &f, &t, &xRef}) vec->clear();
     fAcc.clear();
     tAcc.clear();
@@ -86,14 +93,14 @@ Vec3D ParticleHandler::getMassTimesPosition() const {
 double ParticleHandler::getKineticEnergy() const {
     double s = 0;
     for (std::size_t k = 0; k < x.size(); ++k)
-        if (!fixed[k]) s += 0.5 * m[k] * v[k].getLengthSquared();
+        if (!fixed[k]) s += 0.5 * m[k] * getVelocity(k).getLengthSquared();
     return s;
 }
 
 double ParticleHandler::getRotationalEnergy() const {
     double s = 0;
     for (std::size_t k = 0; k < x.size(); ++k)
-        if (invI[k] > 0) s += 0.5 / invI[k] * w[k].getLengthSquared();
+        if (invI[k] > 0) s += 0.5 / invI[k] * getAngularVelocity(k).getLengthSquared();
     return s;
 }
 

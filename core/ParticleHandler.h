@@ -63,6 +63,21 @@ public:
     void reorder(const std::vector<std::uint32_t>& perm, int threads = 1);
     /// Set when particles were added or moved by hand; the neighbour list is then rebuilt before the next force pass.
     bool needsRebuild = true;
+
+    /// The step h of a second half-kick left pending between two steps (DPMBase::setFusedHalfKicks), else 0. While
+    /// one is pending, the arrays v and w lag the step's velocities by f h / m and t h / I: read them through
+    /// getVelocity/getAngularVelocity below (or SphericalParticle's getters), which add it with the kick's own
+    /// operations (the same bits). The setters and copyAndAddObject apply a pending kick first.
+    double getPendingHalfKick() const { return pendingHalfKick_; }
+    /// Velocity and angular velocity of slot k at the current step.
+    Vec3D getVelocity(std::size_t k) const { return pendingHalfKick_ == 0 ? v[k] : halfKicked(v[k], f[k], invM[k]); }
+    Vec3D getAngularVelocity(std::size_t k) const {
+        return pendingHalfKick_ == 0 ? w[k] : halfKicked(w[k], t[k], invI[k]);
+    }
+    /// v + F (h / m): the half-kick's operations, for the integrator and for the getters alike.
+    static Vec3D halfKick(const Vec3D& v, const Vec3D& F, double invM, double h) { return v + F * (invM * h); }
+    /// Applies a pending half-kick (the owner's), so that the arrays hold the step's velocities.
+    void completePendingKick();
     void setSpeciesHandler(const SpeciesHandler* s) { speciesHandler_ = s; }
     const SpeciesHandler* getSpeciesHandler() const { return speciesHandler_; }
     DPMBase* getOwner() const { return owner_; }
@@ -73,6 +88,9 @@ private:
     std::vector<SphericalParticle*> ptrs_;                  ///< the same, for iteration
     const SpeciesHandler* speciesHandler_ = nullptr;
     DPMBase* owner_ = nullptr;
+    friend class DPMBase;
+    double pendingHalfKick_ = 0;
+    Vec3D halfKicked(const Vec3D& v, const Vec3D& F, double inv) const { return halfKick(v, F, inv, pendingHalfKick_); }
     template <class V> void permute(std::vector<V>& a, const std::vector<std::uint32_t>& perm);
 };
 

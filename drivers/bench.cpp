@@ -131,9 +131,8 @@ int main(int argc, char** argv) {
         b.setTimeStep(1.1e-6);
         b.setVerletSkin(skin);
         b.setTimeMax(1e9);
-        // the half-kicks merged between steps as in the fill and release drivers; not for an impact, as in the
-        // impact driver (whose per-step log reads velocities, DPMBase.h)
-        b.setFusedHalfKicks(projectile == 0);
+        // the half-kicks merged between steps, as in the drivers
+        b.setFusedHalfKicks(true);
         b.initialiseSolve();
         b.computeTimeSteps(settle + warmup);
         if (projectile > 0) {

@@ -186,6 +186,48 @@ TEST_CASE("merging the second half-kick into the next step's first changes no bi
     }
 }
 
+namespace {
+/// Between the steps (in writeOutputFiles, where a merged half-kick is still pending) records one particle's
+/// velocity and spin and the kinetic and rotational energies through the API, and at step 300 sets a velocity by hand.
+class BetweenSteps : public Sim {
+public:
+    std::vector<Vec3D> seen;
+    std::vector<double> energies;
+
+protected:
+    void writeOutputFiles() override {
+        Sim::writeOutputFiles();
+        if (particleHandler.getNumberOfObjects() < 8) return;
+        const SphericalParticle* p = particleHandler.getObject(7);
+        seen.push_back(p->getVelocity());
+        seen.push_back(p->getAngularVelocity());
+        energies.push_back(getKineticEnergy());
+        energies.push_back(getRotationalEnergy());
+        if (getNumberOfTimeSteps() == 300) particleHandler.getObject(3)->setVelocity(Vec3D(0.1, 0, 0.2));
+    }
+};
+} // namespace
+
+TEST_CASE("with merged half-kicks, the particles' getters and setters between steps act on the step's velocities") {
+    // While the second half-kick waits for the next step, the arrays hold the velocities before it; the getters and
+    // the energies add it, and a setter applies it first, so a run that reads and sets velocities between the steps
+    // gives the same bits with and without the merge.
+    auto run = [](bool fused) {
+        auto s = std::make_unique<BetweenSteps>();
+        s->setup = pour;
+        configure(*s, 1e-3); // 500 steps
+        s->setFusedHalfKicks(fused);
+        s->solve();
+        return s;
+    };
+    const auto plain = run(false), fused = run(true);
+    CHECK(fused->getNumberOfFusedHalfKicks() > 400);
+    REQUIRE(plain->seen.size() > 900);
+    CHECK(fused->seen == plain->seen);
+    CHECK(fused->energies == plain->energies);
+    CHECK(stateOf(*fused) == stateOf(*plain));
+}
+
 TEST_CASE("bad particle and species values are refused with a message naming the value") {
     SphericalParticle p;
     CHECK_THROWS_WITH_AS(p.setRadius(-1e-3), "particle radius -0.001 m is invalid; a radius must be > 0", Error);
