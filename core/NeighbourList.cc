@@ -126,7 +126,10 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     }
     auto isFast = [&](std::size_t k) { return !p.fixed[k] && reach(k) > fastReach; };
     const bool useFast = !reaches.empty() && fastRoom > 0;
-    auto big = [&](std::size_t k) { return (useBig && p.r[k] > threshold) || (useFast && isFast(k)); };
+    // decided once per particle (the speed criterion takes two square roots)
+    ownList_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) ownList_[k] = (useBig && p.r[k] > threshold) || (useFast && isFast(k));
+    auto big = [&](std::size_t k) { return ownList_[k] != 0; };
 
     // Grain extent and cell size.
     rSmallMax_ = 0;
@@ -205,7 +208,10 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     nSmall = static_cast<std::uint32_t>(ns);
     isBig_.assign(n, 0);
     for (std::size_t k = ns; k < n; ++k) isBig_[k] = 1;
-    for (std::size_t k = 0; k < ns; ++k) cellOf_[k] = cellOfPosition(p.x[k]);
+    // the grains' cells follow them to their new slots (the positions did not change)
+    cellScratch_.swap(cellOf_);
+    cellOf_.resize(n);
+    for (std::size_t k = 0; k < ns; ++k) cellOf_[k] = cellScratch_[perm[k]];
     for (std::size_t k = 0; k < n; ++k) p.xRef[k] = p.x[k];
 
     buildGrainPairs(p);
@@ -323,6 +329,33 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p) {
     bigPairs.clear();
     const std::size_t n = p.getNumberOfObjects();
     bigRef_.assign(n - nSmall, Vec3D{});
+    // Pairs of two listed particles (b, b2 > b), sorted: a particle larger than the grains against every other, two
+    // fast grains only when their x differ by less than 2 r_max + skin (sweep along x: the fast grains of an impact
+    // are hundreds, and all pairs of them would cost more than the rest of the build)
+    auto& bb = bigBigScratch_;
+    bb.clear();
+    auto maybe = [&](std::size_t a, std::size_t c) {
+        const std::size_t lo = std::min(a, c), hi = std::max(a, c);
+        const double rr = p.r[lo] + p.r[hi] + bigSkin_;
+        if ((p.x[lo] - p.x[hi]).getLengthSquared() < rr * rr && !(p.fixed[lo] && p.fixed[hi]))
+            bb.push_back({static_cast<std::uint32_t>(lo), static_cast<std::uint32_t>(hi)});
+    };
+    auto& byX = bigByX_;
+    byX.clear();
+    for (std::size_t b = nSmall; b < n; ++b) {
+        if (p.r[b] > rSmallMax_) {
+            for (std::size_t b2 = nSmall; b2 < n; ++b2) // each pair once: with the later one if both are large
+                if (b2 != b && (p.r[b2] <= rSmallMax_ || b2 > b)) maybe(b, b2);
+        } else {
+            byX.push_back(static_cast<std::uint32_t>(b));
+        }
+    }
+    std::sort(byX.begin(), byX.end(), [&](std::uint32_t a, std::uint32_t c) { return p.x[a].X < p.x[c].X || (p.x[a].X == p.x[c].X && a < c); });
+    const double window = 2 * rSmallMax_ + bigSkin_;
+    for (std::size_t q = 0; q < byX.size(); ++q)
+        for (std::size_t q2 = q + 1; q2 < byX.size() && p.x[byX[q2]].X - p.x[byX[q]].X < window; ++q2) maybe(byX[q], byX[q2]);
+    std::sort(bb.begin(), bb.end());
+    std::size_t next = 0;
     for (std::size_t b = nSmall; b < n; ++b) {
         bigRef_[b - nSmall] = p.x[b];
         const double rb = p.r[b];
@@ -346,11 +379,7 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p) {
                             bigPairs.push_back({static_cast<std::uint32_t>(b), j, Vec3D{}});
                     }
                 }
-        for (std::size_t b2 = b + 1; b2 < n; ++b2) {
-            const double rr = rb + p.r[b2] + bigSkin_;
-            if ((p.x[b] - p.x[b2]).getLengthSquared() < rr * rr && !(p.fixed[b] && p.fixed[b2]))
-                bigPairs.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(b2), Vec3D{}});
-        }
+        for (; next < bb.size() && bb[next].first == b; ++next) bigPairs.push_back({bb[next].first, bb[next].second, Vec3D{}});
     }
 }
 

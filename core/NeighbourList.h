@@ -92,6 +92,10 @@ private:
     std::vector<std::uint32_t> rankOf_; ///< place of each cell (linear index) on the Morton curve
     int rankDims_[3] = {0, 0, 0};       ///< grid dimensions rankOf_ was made for
     std::vector<std::uint8_t> isBig_;  ///< per slot
+    std::vector<std::uint8_t> ownList_; ///< scratch of build(): per particle, whether it gets its own list
+    std::vector<std::uint32_t> cellScratch_; ///< scratch of build(): the cells in the order before re-ordering
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> bigBigScratch_; ///< scratch: pairs of two listed particles
+    std::vector<std::uint32_t> bigByX_;      ///< scratch: the listed grains in order of x
     std::vector<Vec3D> bigRef_;        ///< position of each large particle at its last list build
     std::vector<std::uint32_t> bigFrom_; ///< where each large particle's pairs start in bigPairs (history restore)
     double smallDispAtBigBuild_ = 0;
