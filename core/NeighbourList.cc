@@ -350,10 +350,13 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p) {
             byX.push_back(static_cast<std::uint32_t>(b));
         }
     }
-    std::sort(byX.begin(), byX.end(), [&](std::uint32_t a, std::uint32_t c) { return p.x[a].X < p.x[c].X || (p.x[a].X == p.x[c].X && a < c); });
+    std::sort(byX.begin(), byX.end(), [&](std::uint32_t a, std::uint32_t c) {
+        return p.x[a].X < p.x[c].X || (p.x[a].X == p.x[c].X && a < c);
+    });
     const double window = 2 * rSmallMax_ + bigSkin_;
     for (std::size_t q = 0; q < byX.size(); ++q)
-        for (std::size_t q2 = q + 1; q2 < byX.size() && p.x[byX[q2]].X - p.x[byX[q]].X < window; ++q2) maybe(byX[q], byX[q2]);
+        for (std::size_t q2 = q + 1; q2 < byX.size() && p.x[byX[q2]].X - p.x[byX[q]].X < window; ++q2)
+            maybe(byX[q], byX[q2]);
     std::sort(bb.begin(), bb.end());
     std::size_t next = 0;
     for (std::size_t b = nSmall; b < n; ++b) {
@@ -379,7 +382,8 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p) {
                             bigPairs.push_back({static_cast<std::uint32_t>(b), j, Vec3D{}});
                     }
                 }
-        for (; next < bb.size() && bb[next].first == b; ++next) bigPairs.push_back({bb[next].first, bb[next].second, Vec3D{}});
+        for (; next < bb.size() && bb[next].first == b; ++next)
+            bigPairs.push_back({bb[next].first, bb[next].second, Vec3D{}});
     }
 }
 

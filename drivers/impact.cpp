@@ -296,8 +296,8 @@ int main(int argc, char** argv) {
         sim.log.setSaveCount(1);
         const auto t0 = std::chrono::steady_clock::now();
         const auto step0 = sim.getNumberOfTimeSteps();
-        // the half-kicks merged between steps: the per-step log reads the projectile's velocity through its getter, which
-        // adds a pending half-kick (DPMBase.h)
+        // the half-kicks merged between steps: the per-step log reads the projectile's velocity through its getter,
+        // which adds a pending half-kick (DPMBase.h)
         sim.setFusedHalfKicks(true);
         sim.solve();
         sim.log.commit();
