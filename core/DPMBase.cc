@@ -271,6 +271,7 @@ void DPMBase::setName(const std::string& name) {
 
 void DPMBase::setTimeStep(double dt) {
     if (!(dt > 0) || !std::isfinite(dt)) fail("time step {} s is invalid; it must be > 0", dt);
+    completePendingKick(); // a kick left pending is due with the step it belongs to
     dt_ = dt;
 }
 
@@ -482,12 +483,11 @@ void DPMBase::computeTimeSteps(std::uint64_t n) {
 }
 
 void DPMBase::setKickPending(bool pending) {
-    kickPending_ = pending;
     particleHandler.pendingHalfKick_ = pending ? 0.5 * dt_ : 0.0;
 }
 
 void DPMBase::completePendingKick() {
-    if (!kickPending_) return;
+    if (!kickPending()) return;
     setKickPending(false);
     secondHalfKick();
 }
@@ -506,7 +506,7 @@ void DPMBase::computeOneTimeStep() {
     using clock = std::chrono::steady_clock;
     auto t0 = clock::now();
     // the outputs see the state of step by step: no kick is left pending when one is written
-    if (kickPending_ && (dataFile.isDue(step_) || outputsDueAt(step_))) completePendingKick();
+    if (kickPending() && (dataFile.isDue(step_) || outputsDueAt(step_))) completePendingKick();
     writeOutputFiles();
     auto t1 = clock::now();
     integrateBeforeForceComputation();
@@ -549,7 +549,7 @@ void DPMBase::integrateBeforeForceComputation() {
     const int T = std::max(1, threads_);
     // the last step's second half-kick, if it was left for this pass (velocity Verlet): the same operations
     // secondHalfKick() performs, particle by particle, before this step's
-    const bool pending = kickPending_;
+    const bool pending = kickPending();
     const double h2 = 0.5 * dt_;
     setKickPending(false);
     if (pending) ++fusedKicks_;

@@ -292,11 +292,12 @@ private:
     void integrateAfterForceComputation();
     /// The particles' second half-kick (velocity Verlet) with the forces of the last pass: v += F h / m, w += T h / I.
     void secondHalfKick();
-    /// Marks the particles' second half-kick as left for the next step (or done), here and in the particle handler.
+    /// Marks the particles' second half-kick as left for the next step (or done), in the particle handler.
     void setKickPending(bool pending);
     bool fusedHalfKicks_ = false; ///< solve() merges the half-kicks
     bool deferKick_ = false;      ///< the running loop merges the half-kicks
-    bool kickPending_ = false;    ///< the particles' second half-kick of the last step is still to do
+    /// Whether the particles' second half-kick of the last step is still to do (the particle handler holds its h).
+    bool kickPending() const { return particleHandler.getPendingHalfKick() != 0; }
     std::uint64_t fusedKicks_ = 0;
     void writeDataFrame();
     void writeVtkFrame();

@@ -70,9 +70,11 @@ public:
     /// operations (the same bits). The setters and copyAndAddObject apply a pending kick first.
     double getPendingHalfKick() const { return pendingHalfKick_; }
     /// Velocity and angular velocity of slot k at the current step.
-    Vec3D getVelocity(std::size_t k) const { return pendingHalfKick_ == 0 ? v[k] : halfKicked(v[k], f[k], invM[k]); }
+    Vec3D getVelocity(std::size_t k) const {
+        return pendingHalfKick_ == 0 ? v[k] : halfKick(v[k], f[k], invM[k], pendingHalfKick_);
+    }
     Vec3D getAngularVelocity(std::size_t k) const {
-        return pendingHalfKick_ == 0 ? w[k] : halfKicked(w[k], t[k], invI[k]);
+        return pendingHalfKick_ == 0 ? w[k] : halfKick(w[k], t[k], invI[k], pendingHalfKick_);
     }
     /// v + F (h / m): the half-kick's operations, for the integrator and for the getters alike.
     static Vec3D halfKick(const Vec3D& v, const Vec3D& F, double invM, double h) { return v + F * (invM * h); }
@@ -90,7 +92,6 @@ private:
     DPMBase* owner_ = nullptr;
     friend class DPMBase;
     double pendingHalfKick_ = 0;
-    Vec3D halfKicked(const Vec3D& v, const Vec3D& F, double inv) const { return halfKick(v, F, inv, pendingHalfKick_); }
     template <class V> void permute(std::vector<V>& a, const std::vector<std::uint32_t>& perm);
 };
 
