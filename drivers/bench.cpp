@@ -147,12 +147,19 @@ int main(int argc, char** argv) {
         b.setTiming(true);
         const auto buildsBefore = b.getNeighbourList().getNumberOfBuilds();
         const auto bigBefore = b.getNeighbourList().getNumberOfLargeParticleBuilds();
-        const auto t0 = std::chrono::steady_clock::now();
-        b.computeTimeSteps(steps);
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        // timed in 20 chunks: between two, untimed, the contacts are counted (their number swings by a factor of
+        // several within a few hundred steps of a bed this lightly loaded, so the last step alone says little)
+        const unsigned chunks = std::min(20u, steps);
+        double wall = 0, contactSum = 0;
+        for (unsigned c = 0; c < chunks; ++c) {
+            const auto t0 = std::chrono::steady_clock::now();
+            b.computeTimeSteps(steps * (c + 1) / chunks - steps * c / chunks);
+            wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            contactSum += b.interactionHandler.getNumberOfObjects();
+        }
         const unsigned n = b.particleHandler.getNumberOfObjects();
         const auto& T = b.getTimers();
-        const double contacts = b.interactionHandler.getNumberOfObjects();
+        const double contacts = b.interactionHandler.getNumberOfObjects(), contactsMean = contactSum / chunks;
         const double rate = double(n) * steps / wall;
         const auto builds = b.getNeighbourList().getNumberOfBuilds() - buildsBefore;
         const auto bigBuilds = b.getNeighbourList().getNumberOfLargeParticleBuilds() - bigBefore - builds;
@@ -162,9 +169,9 @@ int main(int argc, char** argv) {
                    "projectile-list rebuilds in {} steps\n",
                    b.bedFile, b.tileX, b.tileY, n, b.getVerletSkin(), b.getNeighbourList().getCellSize(),
                    b.getNeighbourList().getNumberOfPairs(), builds, bigBuilds, steps);
-        fmt::print("contacts per particle {:.3f} (pairs counted once, walls included); peak memory {:.0f} bytes per "
-                   "particle\n",
-                   contacts / n, memory / n);
+        fmt::print("contacts per particle {:.3f} at the end, {:.3f} on average over the timed steps (pairs counted "
+                   "once, walls included); peak memory {:.0f} bytes per particle\n",
+                   contacts / n, contactsMean / n, memory / n);
         fmt::print("base force {:.4f} N, weight {:.4f} N, kinetic energy {:.3g} J\n",
                    b.wallHandler.getObject(scene::BASE)->getNormalForce(), b.particleHandler.getMass() * b.scene.gravity,
                    b.getKineticEnergy());
@@ -188,12 +195,12 @@ int main(int argc, char** argv) {
             if (header)
                 out << "N,threads,tile_x,tile_y,projectile_m,steps,particle_steps_per_s,ratio_liggghts,forces_pct,"
                        "neighbours_pct,integration_pct,walls_pct,output_pct,contacts_per_particle,rebuilds,"
-                       "projectile_rebuilds,bytes_per_particle,simd\n";
-            out << fmt::format("{},{},{},{},{},{},{:.4e},{},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.3f},{},{},{:.0f},{}\n", n,
+                       "projectile_rebuilds,bytes_per_particle,simd,contacts_mean_per_particle\n";
+            out << fmt::format("{},{},{},{},{},{},{:.4e},{},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.3f},{},{},{:.0f},{},{:.3f}\n", n,
                                threads, b.tileX, b.tileY, projectile, steps, rate,
                                liggghts > 0 ? fmt::format("{:.3f}", rate / liggghts) : "", share(T.forces),
                                share(T.neighbours), share(T.integration), share(T.walls), share(T.output), contacts / n,
-                               builds, bigBuilds, memory / n, pairLawName());
+                               builds, bigBuilds, memory / n, pairLawName(), contactsMean / n);
         }
         fmt::print("bench: N={} steps={} threads={} -> {:.3e} particle-timesteps/s\n", n, steps, threads, rate);
         return 0;

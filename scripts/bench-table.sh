@@ -2,8 +2,10 @@
 # The performance table of docs/performance.md: throughput against the number of grains (the shared bed, and boxes
 # 10x and 100x wider holding mirrored copies of it), threads, and during an impact (5 mm and 40 mm projectiles), for
 # the default build and the opt-in -march=native benchmark build, beside LIGGGHTS measured in the same sitting.
-# Each configuration runs ROUNDS times (default 3); the CSV keeps every run, the Markdown table the medians.
-# Writes docs/bench.csv, docs/bench-table.md and docs/throughput.png (gnuplot). About 35 minutes on 2 cores.
+# Each configuration runs ROUNDS times (default 3), interleaved round by round; the CSV keeps every run, the Markdown
+# table the medians and the goals of the performance issue (scripts/bench-goals.py).
+# Writes docs/bench.csv, docs/bench-liggghts.csv, docs/bench-table.md and docs/throughput.png (gnuplot). About 35
+# minutes on 2 cores.
 # Usage: scripts/bench-table.sh [ROUNDS]
 set -eu
 cd "$(dirname "$0")/.."
@@ -14,37 +16,40 @@ scripts/build.sh >/dev/null
 cmake -S . -B build-native -DCMAKE_BUILD_TYPE=Release -DDPM_NATIVE=ON -DDPM_BUILD_TESTS=OFF >/dev/null
 cmake --build build-native -j"$(nproc)" --target bench >/dev/null
 csv=docs/bench.csv
+lig=docs/bench-liggghts.csv
 rm -f "$csv.tmp"
+echo "round,processes,particle_steps_per_s" > "$lig.tmp"
 median() { sort -g | awk '{a[NR]=$1} END{print (NR%2)?a[(NR+1)/2]:(a[NR/2]+a[NR/2+1])/2}'; }
-lig1=() lig2=()
-for r in $(seq "$rounds"); do
-  lig1+=("$("$shared/bench/liggghts/run" 1 5000 | awk '{print $(NF-1)}')")
-  lig2+=("$("$shared/bench/liggghts/run" 2 5000 | awk '{print $(NF-1)}')")
-done
-L1=$(printf '%s\n' "${lig1[@]}" | median) L2=$(printf '%s\n' "${lig2[@]}" | median)
-echo "LIGGGHTS medians: 1 process $L1, 2 processes $L2"
-run() { # build label threads liggghts-figure bench-args... (DPM_SIMD from the environment)
-  local build=$1 label=$2 t=$3 lig=$4; shift 4
-  for r in $(seq "$rounds"); do
-    "$build/bench" --bed "$bed" --threads "$t" --liggghts "$lig" --csv "$csv.tmp" "$@" > /dev/null
-    sed -i "\$s/\$/,$label/" "$csv.tmp"
-  done
+one() { # build label threads liggghts-figure round bench-args... (DPM_SIMD from the environment)
+  local build=$1 label=$2 t=$3 l=$4 r=$5; shift 5
+  "$build/bench" --bed "$bed" --threads "$t" --liggghts "$l" --csv "$csv.tmp" "$@" > /dev/null
+  sed -i "\$s/\$/,$label,$r/" "$csv.tmp"
 }
-# label:build:law -- default: the contact law for the widest instruction set this processor has; sse2: the same
-# build held to the x86-64 baseline, what a processor without AVX gets; native: -march=native
-for cfg in default:build:auto sse2:build:sse2 native:build-native:auto; do
-  IFS=: read -r label b DPM_SIMD <<< "$cfg"
-  export DPM_SIMD
-  for t in 1 2; do
-    lig=$L1; [ "$t" = 2 ] && lig=$L2
-    run "$b" "$label" "$t" "$lig" --steps 5000
-    run "$b" "$label" "$t" "$lig" --steps 600 --tile 5 2 --settle 200 --warmup 50
-    run "$b" "$label" "$t" "$lig" --steps 150 --tile 10 10 --settle 100 --warmup 20
-    run "$b" "$label" "$t" "$lig" --steps 3000 --projectile 0.005
-    run "$b" "$label" "$t" "$lig" --steps 3000 --projectile 0.04
+# Rounds outermost: each round runs LIGGGHTS and every configuration once, so that a slow spell of the shared
+# machine touches all configurations alike instead of all the runs of one (ratios are formed within a round).
+for r in $(seq "$rounds"); do
+  l1=$("$shared/bench/liggghts/run" 1 5000 | awk '{print $(NF-1)}')
+  l2=$("$shared/bench/liggghts/run" 2 5000 | awk '{print $(NF-1)}')
+  printf '%s,1,%s\n%s,2,%s\n' "$r" "$l1" "$r" "$l2" >> "$lig.tmp"
+  # label:build:law -- default: the contact law for the widest instruction set this processor has; sse2: the same
+  # build held to the x86-64 baseline, what a processor without AVX gets; native: -march=native
+  for cfg in default:build:auto sse2:build:sse2 native:build-native:auto; do
+    IFS=: read -r label b DPM_SIMD <<< "$cfg"
+    export DPM_SIMD
+    for t in 1 2; do
+      l=$l1; [ "$t" = 2 ] && l=$l2
+      one "$b" "$label" "$t" "$l" "$r" --steps 5000
+      one "$b" "$label" "$t" "$l" "$r" --steps 600 --tile 5 2 --settle 200 --warmup 50
+      one "$b" "$label" "$t" "$l" "$r" --steps 150 --tile 10 10 --settle 100 --warmup 20
+      one "$b" "$label" "$t" "$l" "$r" --steps 3000 --projectile 0.005
+      one "$b" "$label" "$t" "$l" "$r" --steps 3000 --projectile 0.04
+    done
   done
 done
-{ head -1 "$csv.tmp" | sed 's/$/,build/'; grep -v '^N,' "$csv.tmp"; } > "$csv"
+L1=$(grep ',1,' "$lig.tmp" | cut -d, -f3 | median) L2=$(grep ',2,' "$lig.tmp" | cut -d, -f3 | median)
+echo "LIGGGHTS medians: 1 process $L1, 2 processes $L2"
+{ head -1 "$csv.tmp" | sed 's/$/,build,round/'; grep -v '^N,' "$csv.tmp"; } > "$csv"
+mv "$lig.tmp" "$lig"
 rm -f "$csv.tmp"
 # medians per configuration, as Markdown
 python3 - "$csv" > docs/bench-table.md <<'PY'
@@ -74,4 +79,6 @@ PY
 # the plot: throughput against N for each build and thread count, LIGGGHTS as reference lines
 command -v gnuplot >/dev/null && python3 scripts/plot-bench.py "$csv" docs/throughput.png "$L1" "$L2"
 echo "LIGGGHTS medians of $rounds runs: 1 process $L1, 2 processes $L2" >> docs/bench-table.md
+# the issue's goals, evaluated on these runs
+{ echo; python3 scripts/bench-goals.py "$csv" "$lig"; } >> docs/bench-table.md
 cat docs/bench-table.md

@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""The performance issue's goals, evaluated on the runs of scripts/bench-table.sh (default build, the contact law of
+this processor), as Markdown. Ratios are formed within each round (one sitting, interleaved runs) and their median
+is quoted beside the ratio of the medians.
+Usage: bench-goals.py BENCH_CSV LIGGGHTS_CSV"""
+import csv, statistics, sys
+
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r['build'] == 'default']
+lig = {(r['round'], r['processes']): float(r['particle_steps_per_s']) for r in csv.DictReader(open(sys.argv[2]))}
+med = statistics.median
+BED = 12568
+
+
+def case(threads, n=BED, projectile=0.0):
+    """The runs of one configuration, by round."""
+    return {r['round']: r for r in rows
+            if int(r['threads']) == threads and int(r['N']) in (n, n + 1) and float(r['projectile_m']) == projectile}
+
+
+def rate(r):
+    return float(r['particle_steps_per_s'])
+
+
+def ratios(a, b):
+    """Per-round ratios a/b and the ratio of the medians."""
+    per = [rate(a[k]) / rate(b[k]) for k in a if k in b]
+    return med(per), med(rate(x) for x in a.values()) / med(rate(x) for x in b.values()), per
+
+
+def fmt(per):
+    return ", ".join(f"{x:.2f}" for x in per)
+
+
+out = ["| goal | measured (median of per-round ratios; ratio of medians; each round) | met? |", "|---|---|---|"]
+bed1, bed2 = case(1), case(2)
+# one core against LIGGGHTS
+per = [rate(bed1[k]) / lig[(k, '1')] for k in bed1 if (k, '1') in lig]
+out.append(f"| one core >= 2x LIGGGHTS (one process) | {med(per):.2f}x; "
+           f"{med(rate(r) for r in bed1.values()) / med(v for (k, p), v in lig.items() if p == '1'):.2f}x; {fmt(per)} "
+           f"| {'yes' if med(per) >= 2 else 'no'} |")
+m, mm, per = ratios(bed2, bed1)
+out.append(f"| two threads >= 1.8x one | {m:.2f}x; {mm:.2f}x; {fmt(per)} | {'yes' if m >= 1.8 else 'no'} |")
+# impacts against the bed at rest
+cells, ok = [], True
+for t, bed in ((1, bed1), (2, bed2)):
+    for proj in (0.005, 0.04):
+        m, mm, per = ratios(case(t, projectile=proj), bed)
+        ok &= m >= 0.8
+        cells.append(f"{t} thread{'s' if t > 1 else ''}, {proj * 1000:.0f} mm: {100 * m:.0f} % ({fmt(per)})")
+out.append(f"| impact >= 80 % of the bed at rest | {'; '.join(cells)} | {'yes' if ok else 'no'} |")
+# 40 mm against 5 mm beyond the extra contacts: cost per particle-step c = a + b C with C the contacts per particle
+# averaged over the timed steps; a and b from the bed at rest and the 5 mm impact of the same round
+cells, verdicts = [], []
+for t, bed in ((1, bed1), (2, bed2)):
+    p5, p40 = case(t, projectile=0.005), case(t, projectile=0.04)
+    excess, plain = [], []
+    for k in p40:
+        if k not in p5 or k not in bed:
+            continue
+        c = {n: (1e9 / rate(x[k]), float(x[k]['contacts_mean_per_particle'])) for n, x in
+             (('bed', bed), ('5', p5), ('40', p40))}
+        b = (c['bed'][0] - c['5'][0]) / (c['bed'][1] - c['5'][1])
+        predicted = c['5'][0] + max(b, 0.0) * (c['40'][1] - c['5'][1])
+        excess.append(c['40'][0] / predicted - 1)
+        plain.append(c['40'][0] / c['5'][0] - 1)
+    verdicts.append(0 if med(excess) <= 0 else 1 if med(excess) <= 0.05 else 2)
+    cells.append(f"{t} thread{'s' if t > 1 else ''}: {100 * med(excess):+.1f} % beyond the contacts "
+                 f"({', '.join(f'{100 * x:+.1f}' for x in excess)}), {100 * med(plain):+.1f} % in all")
+out.append("| 40 mm no dearer than 5 mm beyond its extra contacts | "
+           f"{'; '.join(cells)} | {['yes', 'within the noise of a round (5 %)', 'no'][max(verdicts)]} |")
+# linear in N
+cells, ok = [], True
+for t, bed in ((1, bed1), (2, bed2)):
+    for f in (10, 100):
+        wide = case(t, n=BED * f)
+        if not wide:
+            continue
+        m, mm, per = ratios(wide, bed)
+        ok &= abs(m - 1) <= 0.2
+        mem = med(float(r['bytes_per_particle']) for r in wide.values())
+        cells.append(f"{t} thread{'s' if t > 1 else ''}, {f}x: {100 * m:.0f} % ({fmt(per)}), {mem:.0f} B/grain")
+out.append(f"| cost linear in N: within 20 % of the bed at 10x and 100x | {'; '.join(cells)} | "
+           f"{'yes' if ok else 'no'} |")
+print("\n".join(out))
