@@ -87,6 +87,9 @@ cli_error(prepare_not_restart "is not a restart file of fill"
 # The sweep runner end to end on a reduced sweep (two wall masses, one velocity): results table, resume, analysis.
 add_test(NAME sweep_reduced COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_reduced.sh ${PROJECT_BINARY_DIR} ${T}/sweep_reduced)
 
+# The performance goals' evaluation (scripts/bench-goals.py) on synthetic runs whose goals are known.
+add_test(NAME bench_goals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_goals_test.sh ${PROJECT_SOURCE_DIR}/scripts/bench-goals.py
+         ${T}/bench_goals)
 # The report generator (scripts/report.py) on a tiny synthetic sweep: figures, fitted alpha, trend checks.
 add_test(NAME report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh ${PROJECT_SOURCE_DIR}/scripts/report.py
          $<TARGET_FILE:analyse> ${T}/report)

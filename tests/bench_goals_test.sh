@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# scripts/bench-goals.py on synthetic runs whose goals are known. Two rounds; the second round's machine is 20 %
+# slower for every configuration, which ratios formed within a round must not see. One thread: the bed at rest costs
+# 200 ns per particle-step with 2.5 contacts per grain (time-averaged), the 5 mm impact 180 ns with 1.5, so a contact
+# costs 20 ns on a base of 150 ns, and the 40 mm impact with 2.0 contacts would cost 190 ns: it is given 209 ns,
+# 10 % beyond its contacts (goal not met). Two threads: everything at 1/1.9 of that cost, but the 40 mm impact at
+# 99 % of its prediction (met). LIGGGHTS runs 2e6 particle-timesteps/s on one process (round 1), so one core is at
+# 1e9 / 200 ns = 5e6, 2.5x. The 10x bed runs at 85 % of the bed, the 100x bed at 75 % on two threads (not met).
+# Usage: bench_goals_test.sh BENCH_GOALS_PY WORKDIR
+set -eu
+goals=$1 work=$2
+mkdir -p "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+python3 - "$work/bench.csv" "$work/lig.csv" <<'PY'
+import sys
+rows = ["N,threads,projectile_m,particle_steps_per_s,contacts_mean_per_particle,bytes_per_particle,build,round"]
+for rnd, slow in ((1, 1.0), (2, 0.8)):
+    for t, speed in ((1, 1.0), (2, 1.9)):
+        cases = [(12568, 0, 200, 2.5), (12569, 0.005, 180, 1.5), (12569, 0.04, 209 if t == 1 else 190 * 0.99, 2.0),
+                 (125680, 0, 200 / 0.85, 2.4), (1256800, 0, 200 / (0.9 if t == 1 else 0.75), 2.3)]
+        for n, p, ns, c in cases:
+            rows.append(f"{n},{t},{p},{1e9 / ns * speed * slow:.6e},{c},1000,default,{rnd}")
+            rows.append(f"{n},{t},{p},1,{c},1000,sse2,{rnd}")  # other builds are not evaluated
+open(sys.argv[1], "w").write("\n".join(rows) + "\n")
+open(sys.argv[2], "w").write("round,processes,particle_steps_per_s\n1,1,2e6\n1,2,3.8e6\n2,1,1.6e6\n2,2,3.04e6\n")
+PY
+out=$(python3 "$goals" "$work/bench.csv" "$work/lig.csv") || fail "bench-goals.py exited with status $?"
+echo "$out"
+line() { echo "$out" | grep -F -- "$1" || fail "no line for: $1"; }
+line "one core >= 2x LIGGGHTS" | grep -qF "| 2.50x; 2.50x; 2.50, 2.50 | yes |" || fail "one core: 2.50x, met"
+line "two threads >= 1.8x one" | grep -qF "| 1.90x; 1.90x; 1.90, 1.90 | yes |" || fail "two threads: 1.90x, met"
+line "impact >= 80 %" | grep -qF "1 thread, 40 mm: 96 % (0.96, 0.96)" || fail "40 mm impact at 200/209 of the bed"
+forty=$(line "40 mm no dearer")
+echo "$forty" | grep -qF "1 thread: +10.0 % beyond the contacts (+10.0, +10.0), +16.1 % in all" ||
+  fail "one thread: 209 ns against 190 predicted, 180 for 5 mm"
+echo "$forty" | grep -qF "2 threads: -1.0 % beyond the contacts" || fail "two threads: 99 % of the prediction"
+echo "$forty" | grep -qF "| no |" || fail "the 40 mm goal is not met on one thread"
+linear=$(line "cost linear in N")
+echo "$linear" | grep -qF "2 threads, 100x: 75 %" || fail "two threads, 100x at 75 %"
+echo "$linear" | grep -qF "| no |" || fail "75 % is outside 20 %"
+echo "ok: every goal evaluated as constructed"
