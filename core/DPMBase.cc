@@ -543,20 +543,22 @@ void DPMBase::integrateBeforeForceComputation() {
     // the drift; explicit Euler: the drift with the old velocity, then the whole kick
     const double h = integrator_ == Integrator::VELOCITY_VERLET ? 0.5 * dt_ : dt_;
     const bool driftFirst = integrator_ == Integrator::EXPLICIT_EULER;
-    double maxSq = 0;
     int finite = 1;
     const std::size_t nSmall = neighbours_.nSmall;
     const int T = std::max(1, threads_);
+    // each thread's two largest grain displacements since the last build (NeighbourList::update's criterion)
+    threadDisp_.assign(T, Displacements{});
     // the last step's second half-kick, if it was left for this pass (velocity Verlet): the same operations
     // secondHalfKick() performs, particle by particle, before this step's
     const bool pending = kickPending();
     const double h2 = 0.5 * dt_;
     setKickPending(false);
     if (pending) ++fusedKicks_;
-#pragma omp parallel num_threads(T) if (T > 1) reduction(max : maxSq) reduction(& : finite)
+#pragma omp parallel num_threads(T) if (T > 1) reduction(& : finite)
     {
         const auto from = std::chrono::steady_clock::now();
         const auto [begin, end] = threadBlock(threadIndex(), T, n);
+        Displacements disp;
         for (std::size_t k = begin; k < end; ++k) {
             if (pending) {
                 P.v[k] = ParticleHandler::halfKick(P.v[k], P.f[k], P.invM[k], h2);
@@ -569,11 +571,13 @@ void DPMBase::integrateBeforeForceComputation() {
             P.w[k] += P.t[k] * (P.invI[k] * h);
             const double d2 = (P.x[k] - P.xRef[k]).getLengthSquared();
             finite &= d2 < std::numeric_limits<double>::max();
-            if (k < nSmall) maxSq = std::max(maxSq, d2);
+            if (k < nSmall) disp.see(d2);
         }
+        threadDisp_[threadIndex()] = disp;
         if (T > 1) particleShares_.addBusy(threadIndex(), T, std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count());
     }
-    maxDispSq_ = maxSq;
+    disp_ = Displacements{};
+    for (const Displacements& d : threadDisp_) disp_.see(d.firstSq), disp_.see(d.secondSq);
     if (!finite) {
         for (std::size_t k = 0; k < n; ++k)
             if (!P.x[k].isFinite() || !P.v[k].isFinite())
@@ -654,7 +658,7 @@ void DPMBase::computeAllForces(bool record) {
     auto t0 = clock::now();
     neighbours_.setTimeStep(dt_);
     neighbours_.setThreads(std::max(1, threads_));
-    if (neighbours_.update(P, wallPtrs_, maxDispSq_)) maxDispSq_ = 0;
+    if (neighbours_.update(P, wallPtrs_, disp_)) disp_ = Displacements{};
     auto t1 = clock::now();
 
     // Threads split the grain rows; the large-particle pairs and each wall's candidates go with their grain's row.

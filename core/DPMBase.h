@@ -325,7 +325,8 @@ private:
     unsigned nSpecies_ = 0;
     bool perMassDamping_ = false; ///< some species pair damps with the reduced mass (the batch law then needs masses)
     NeighbourList neighbours_;
-    double maxDispSq_ = 0;
+    Displacements disp_;                    ///< the grains' two largest displacements since the last build
+    std::vector<Displacements> threadDisp_; ///< each thread's, in the integration pass
     DissipationTally dissipation_;
     std::uint64_t stateStep_ = 0; ///< the step whose state positions and forces represent
     mutable std::vector<PairRecord> records_;

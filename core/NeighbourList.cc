@@ -215,7 +215,7 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     for (std::size_t k = 0; k < n; ++k) p.xRef[k] = p.x[k];
 
     buildGrainPairs(p);
-    buildBigPairs(p);
+    buildBigPairs(p, 0);
     buildWallLists(p, walls);
     restorePairHistory(p);
     restoreWallHistory(p, walls);
@@ -324,7 +324,7 @@ void NeighbourList::buildGrainPairs(ParticleHandler& p) {
     else rollSpring.clear();
 }
 
-void NeighbourList::buildBigPairs(const ParticleHandler& p) {
+void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplacement) {
     ++bigBuilds_;
     bigPairs.clear();
     const std::size_t n = p.getNumberOfObjects();
@@ -362,8 +362,8 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p) {
     for (std::size_t b = nSmall; b < n; ++b) {
         bigRef_[b - nSmall] = p.x[b];
         const double rb = p.r[b];
-        // grains are binned where they were at the last full build, at most skin/2 away from where they are now
-        const double reach = rb + rSmallMax_ + bigSkin_ + 0.5 * skin_;
+        // grains are binned where they were at the last full build, at most grainDisplacement from where they are now
+        const double reach = rb + rSmallMax_ + bigSkin_ + grainDisplacement;
         int c0[3], c1[3];
         for (int d = 0; d < 3; ++d) {
             c0[d] = std::clamp(static_cast<int>(std::floor((p.x[b][d] - reach - lo_[d]) / cell_)), 0, n_[d] - 1);
@@ -464,14 +464,14 @@ void NeighbourList::restoreWallHistory(const ParticleHandler& p, const std::vect
     }
 }
 
-bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& walls, double maxSmallDispSq) {
+bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& walls, const Displacements& grains) {
     if (p.needsRebuild || rowStart.size() != nSmall + 1u || isBig_.size() != p.getNumberOfObjects() ||
         rollSpring.size() != (rolling ? partner.size() : 0)) {
         build(p, walls);
         return true;
     }
-    const double D = std::sqrt(maxSmallDispSq);
-    bool full = 2 * D >= skin_;
+    const double D = std::sqrt(grains.firstSq); // the largest grain displacement
+    bool full = D + std::sqrt(grains.secondSq) >= skin_;
     for (const BaseWall* w : walls)
         if (w->list.slot.size() != w->list.spring.size() || (w->getPosition() - w->list.builtAt).getLength() + D >= skin_)
             full = true;
@@ -486,7 +486,7 @@ bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& wal
     for (std::size_t b = nSmall; b < n; ++b) maxBig = std::max(maxBig, (p.x[b] - bigRef_[b - nSmall]).getLength());
     if (n > nSmall && maxBig + std::max(D + smallDispAtBigBuild_, maxBig) >= bigSkin_) {
         saveBigHistory(p);
-        buildBigPairs(p);
+        buildBigPairs(p, D);
         savedPairs_.clear();
         restorePairHistory(p);
         smallDispAtBigBuild_ = D;

@@ -4,8 +4,9 @@
 /// Contact detection: linked cells plus a Verlet list with a skin.
 ///
 /// - Grains ("small" particles) are binned into cells of edge >= 2 r_max,small + skin; the half list holds every pair
-///   closer than r_i + r_j + skin. It is rebuilt only when some particle has moved more than half the skin since the
-///   last build (or a wall has moved more than the skin minus the largest grain displacement). At each rebuild the
+///   closer than r_i + r_j + skin. It is rebuilt only when the two grains that have moved most since the last build
+///   have together moved the skin (which bounds what any pair has: twice the largest displacement, the textbook
+///   criterion, is looser), or a wall has moved more than the skin minus the largest grain displacement. At each rebuild the
 ///   particles are re-ordered by cell along a Morton (space-filling) curve, so neighbours sit close in memory.
 /// - Particles much larger than the grains (radius > 1.5 x the median; the projectile), and grains that would cross
 ///   half the skin within 50 steps at their speed and acceleration of the last step (ejecta, and the grains a
@@ -23,6 +24,19 @@
 
 namespace dpm {
 
+/// The two largest squared displacements of grains since the last build. A grain pair missing from the list was at
+/// least the skin beyond contact at the build, so it can only be within reach once its two grains have moved the skin
+/// together: the sum of the two largest displacements bounds every pair's.
+struct Displacements {
+    double firstSq = 0, secondSq = 0;
+    void see(double d2) {
+        if (d2 > secondSq) [[unlikely]] {
+            if (d2 > firstSq) secondSq = firstSq, firstSq = d2;
+            else secondSq = d2;
+        }
+    }
+};
+
 class NeighbourList {
 public:
     /// Verlet skin [m]; 0 = choose at the first build (0.1 x the mean grain diameter).
@@ -34,8 +48,8 @@ public:
     double getSkin() const { return skin_; }
     /// Full rebuild: re-orders the particles, rebuilds grain pairs, large-particle pairs and wall lists.
     void build(ParticleHandler& p, const std::vector<BaseWall*>& walls);
-    /// Rebuilds what the displacements since the last build require; returns true if anything was rebuilt.
-    bool update(ParticleHandler& p, const std::vector<BaseWall*>& walls, double maxSmallDisplacementSq);
+    /// Rebuilds what the grains' displacements since the last build require; returns true if anything was rebuilt.
+    bool update(ParticleHandler& p, const std::vector<BaseWall*>& walls, const Displacements& grains);
 
     // ---- grain half list (CSR over storage slots 0..nSmall-1) ----
     std::vector<std::uint32_t> rowStart, partner;
@@ -80,7 +94,7 @@ private:
     void restorePairHistory(const ParticleHandler& p);
     void restoreWallHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
     void buildGrainPairs(ParticleHandler& p);
-    void buildBigPairs(const ParticleHandler& p);
+    void buildBigPairs(const ParticleHandler& p, double grainDisplacement);
     void buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
     void saveBigHistory(const ParticleHandler& p);
 

@@ -59,7 +59,7 @@ groups = {}
 for r in rows:
     key = (f"{r['build']} ({r['simd']})", int(r['threads']), int(r['N']), float(r['projectile_m']))
     groups.setdefault(key, []).append(r)
-print("| build (law) | threads | grains | projectile | particle-timesteps/s | ratio to LIGGGHTS | vs 12 568 at rest | forces / neighbours / integration / walls % | contacts per particle | rebuilds per 1000 steps | bytes per grain |")
+print("| build (law) | threads | grains | projectile | particle-timesteps/s | ratio to LIGGGHTS | vs 12 568 at rest | forces / neighbours / integration / walls % | contacts per particle (mean over the timed steps) | rebuilds per 1000 steps | bytes per grain |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
 base = {}
 for key in sorted(groups):
@@ -74,7 +74,7 @@ for key in sorted(groups, key=lambda k: (k[0], k[1], k[3], k[2])):
     rel = rate / base[(key[0], key[1])]
     steps = med('steps')
     proj = "none" if key[3] == 0 else f"{key[3]*1000:.0f} mm"
-    print(f"| {key[0]} | {key[1]} | {key[2]} | {proj} | {rate:.3e} | {ratio:.2f} | {rel:.2f} | {med('forces_pct'):.0f} / {med('neighbours_pct'):.0f} / {med('integration_pct'):.0f} / {med('walls_pct'):.0f} | {med('contacts_per_particle'):.2f} | {1000*med('rebuilds')/steps:.1f} | {med('bytes_per_particle'):.0f} |")
+    print(f"| {key[0]} | {key[1]} | {key[2]} | {proj} | {rate:.3e} | {ratio:.2f} | {rel:.2f} | {med('forces_pct'):.0f} / {med('neighbours_pct'):.0f} / {med('integration_pct'):.0f} / {med('walls_pct'):.0f} | {med('contacts_mean_per_particle'):.2f} | {1000*med('rebuilds')/steps:.1f} | {med('bytes_per_particle'):.0f} |")
 PY
 # the plot: throughput against N for each build and thread count, LIGGGHTS as reference lines
 command -v gnuplot >/dev/null && python3 scripts/plot-bench.py "$csv" docs/throughput.png "$L1" "$L2"

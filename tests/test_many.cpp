@@ -147,6 +147,57 @@ TEST_CASE("the neighbour list finds exactly the brute-force contacts, with one l
     }
 }
 
+TEST_CASE("a grain crossing still grains: the list is rebuilt once per skin of its travel, and no contact is missed") {
+    // 216 grains of radius 1 mm at rest on a cubic lattice of spacing 3 mm (no gravity, no walls) and one more flying
+    // obliquely into it at 0.8 m/s: 1.6 um per step, half the 0.2 mm skin in 62 steps, too slow to get a list of its
+    // own (50 steps). While it flies alone, the rebuild criterion (the two largest grain displacements together
+    // reach the skin) rebuilds once per skin of its travel: twice the largest displacement, the textbook criterion,
+    // would rebuild twice as often (46 builds instead of 23: fails), and 1.5 x the skin 16 times (fails). Then it
+    // ploughs into the lattice and sets grains moving, and at every step the engine's contacts equal the brute-force
+    // ones.
+    const double tc = 1e-4, r = 1e-3, v = 0.8, dt = tc / 50;
+    const Vec3D dir = Vec3D(1, 0.13, 0.07) / Vec3D(1, 0.13, 0.07).getLength();
+    const Vec3D start(-6e-3, 4.1e-3, 5.3e-3);
+    Sim s;
+    s.setup = [&](Sim& q) {
+        auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(tc, 0.9, sphereMass(r), 0.3));
+        for (int i = 0; i < 6; ++i)
+            for (int j = 0; j < 6; ++j)
+                for (int k = 0; k < 6; ++k) addParticle(q, sp, r, Vec3D(3e-3 * i, 3e-3 * j, 3e-3 * k), Vec3D{});
+        addParticle(q, sp, r, start, v * dir);
+    };
+    s.setTimeStep(dt);
+    s.setTimeMax(8000 * dt);
+    s.setRecordContactForces(true);
+    std::uint64_t firstContactStep = 0, buildsBeforeContact = 0;
+    bool allEqual = true;
+    PairSet touched; // every pair that touched at some step
+    s.afterStep = [&](Sim& q) {
+        // every step from the first contact on (every 10th in the flight before, which has none)
+        if (firstContactStep == 0 && q.getNumberOfTimeSteps() % 10 != 0 && q.interactionHandler.getNumberOfObjects() == 0)
+            return;
+        const auto a = engineContacts(q), b = bruteForceContacts(q.particleHandler);
+        allEqual = allEqual && a == b;
+        touched.insert(b.begin(), b.end());
+        if (!b.empty() && firstContactStep == 0) {
+            firstContactStep = q.getNumberOfTimeSteps();
+            buildsBeforeContact = q.getNeighbourList().getNumberOfBuilds();
+        }
+    };
+    s.solve();
+    CHECK(allEqual);
+    REQUIRE(firstContactStep > 0);
+    MESSAGE(touched.size() << " pairs touched");
+    CHECK(touched.size() >= 5); // it does plough into the lattice and set grains moving
+    // the flight before the first contact: one build at the start, then one per skin (the bullet alone moves)
+    const double skin = s.getVerletSkin(), flown = v * dt * static_cast<double>(firstContactStep - 1);
+    const double expected = 1 + std::floor(flown / skin);
+    MESSAGE("flew " << flown / skin << " skins in " << firstContactStep << " steps, " << buildsBeforeContact
+                    << " builds; " << s.getNeighbourList().getNumberOfBuilds() << " in all");
+    CHECK(static_cast<double>(buildsBeforeContact) >= expected - 1);
+    CHECK(static_cast<double>(buildsBeforeContact) <= expected + 1);
+}
+
 namespace {
 /// 300 frictional grains and a 1 cm particle in the closed box under gravity; returns every particle's position,
 /// velocity and spin, and every wall's force, after `steps` steps, and the number of list builds.
