@@ -88,6 +88,20 @@ double peakMemory() {
     }
     return 0;
 }
+
+/// The machine's CPU time stolen by the hypervisor and its total CPU time so far, in ticks (/proc/stat; zeros where
+/// there is none).
+std::pair<double, double> cpuSteal() {
+    std::ifstream in("/proc/stat");
+    std::string cpu;
+    double steal = 0, total = 0, v = 0;
+    in >> cpu;
+    for (int field = 0; field < 8 && in >> v; ++field) {
+        total += v;
+        if (field == 7) steal = v;
+    }
+    return {steal, total};
+}
 } // namespace
 
 int main(int argc, char** argv) {
@@ -151,12 +165,18 @@ int main(int argc, char** argv) {
         // several within a few hundred steps of a bed this lightly loaded, so the last step alone says little)
         const unsigned chunks = std::min(20u, steps);
         double wall = 0, contactSum = 0;
+        const auto stealBefore = cpuSteal();
         for (unsigned c = 0; c < chunks; ++c) {
             const auto t0 = std::chrono::steady_clock::now();
             b.computeTimeSteps(steps * (c + 1) / chunks - steps * c / chunks);
             wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             contactSum += b.interactionHandler.getNumberOfObjects();
         }
+        const auto stealAfter = cpuSteal();
+        // the share of the machine's CPU time the hypervisor gave to others meanwhile: a shared host slows the run
+        const double stealPct = stealAfter.second > stealBefore.second
+                                    ? 100 * (stealAfter.first - stealBefore.first) / (stealAfter.second - stealBefore.second)
+                                    : 0;
         const unsigned n = b.particleHandler.getNumberOfObjects();
         const auto& T = b.getTimers();
         const double contacts = b.interactionHandler.getNumberOfObjects(), contactsMean = contactSum / chunks;
@@ -178,6 +198,7 @@ int main(int argc, char** argv) {
         fmt::print("time share: forces {:.1f} %, neighbour search {:.1f} %, integration {:.1f} %, walls {:.1f} %, output "
                    "{:.1f} %\n",
                    share(T.forces), share(T.neighbours), share(T.integration), share(T.walls), share(T.output));
+        fmt::print("CPU time stolen by the hypervisor during the timed steps: {:.1f} % of the machine's\n", stealPct);
         // fingerprint of the final state (positions, velocities, spins by id): equal bits, equal physics
         std::uint64_t h = 1469598103934665603ULL;
         for (const auto* q : b.particleHandler)
@@ -195,12 +216,14 @@ int main(int argc, char** argv) {
             if (header)
                 out << "N,threads,tile_x,tile_y,projectile_m,steps,particle_steps_per_s,ratio_liggghts,forces_pct,"
                        "neighbours_pct,integration_pct,walls_pct,output_pct,contacts_per_particle,rebuilds,"
-                       "projectile_rebuilds,bytes_per_particle,simd,contacts_mean_per_particle\n";
-            out << fmt::format("{},{},{},{},{},{},{:.4e},{},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.3f},{},{},{:.0f},{},{:.3f}\n", n,
+                       "projectile_rebuilds,bytes_per_particle,simd,contacts_mean_per_particle,steal_pct\n";
+            out << fmt::format("{},{},{},{},{},{},{:.4e},{},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.3f},{},{},{:.0f},{},"
+                               "{:.3f},{:.1f}\n",
+                               n,
                                threads, b.tileX, b.tileY, projectile, steps, rate,
                                liggghts > 0 ? fmt::format("{:.3f}", rate / liggghts) : "", share(T.forces),
                                share(T.neighbours), share(T.integration), share(T.walls), share(T.output), contacts / n,
-                               builds, bigBuilds, memory / n, pairLawName(), contactsMean / n);
+                               builds, bigBuilds, memory / n, pairLawName(), contactsMean / n, stealPct);
         }
         fmt::print("bench: N={} steps={} threads={} -> {:.3e} particle-timesteps/s\n", n, steps, threads, rate);
         return 0;

@@ -81,4 +81,10 @@ for t, bed in ((1, bed1), (2, bed2)):
         cells.append(f"{t} thread{'s' if t > 1 else ''}, {f}x: {100 * m:.0f} % ({fmt(per)}), {mem:.0f} B/grain")
 out.append(f"| cost linear in N: within 20 % of the bed at 10x and 100x | {'; '.join(cells)} | "
            f"{'yes' if ok else 'no'} |")
+steal = [float(r['steal_pct']) for r in rows if r.get('steal_pct')]
+if steal:
+    out.append("")
+    out.append(f"CPU time stolen by the hypervisor during these runs (bench's steal_pct): median {med(steal):.1f} %, "
+               f"largest {max(steal):.1f} %. Other guests of a shared host also slow a run without stealing (caches, "
+               "memory bandwidth), so a quiet steal figure does not prove a quiet sitting.")
 print("\n".join(out))

@@ -6,15 +6,19 @@
 # table the medians and the goals of the performance issue (scripts/bench-goals.py).
 # Writes docs/bench.csv, docs/bench-liggghts.csv, docs/bench-table.md and docs/throughput.png (gnuplot). About 35
 # minutes on 2 cores.
-# Usage: scripts/bench-table.sh [ROUNDS]
+# Usage: scripts/bench-table.sh [ROUNDS] [BUILDS]   (BUILDS: a subset of "default sse2 native", the default all
+# three; "default" alone takes about a sixth of the time)
 set -eu
 cd "$(dirname "$0")/.."
 rounds=${1:-3}
+builds=${2:-default sse2 native}
 shared=${DPM_SHARED:-../shared}
 bed=$shared/bench/bed-12568.txt
 scripts/build.sh >/dev/null
-cmake -S . -B build-native -DCMAKE_BUILD_TYPE=Release -DDPM_NATIVE=ON -DDPM_BUILD_TESTS=OFF >/dev/null
-cmake --build build-native -j"$(nproc)" --target bench >/dev/null
+if [[ " $builds " == *" native "* ]]; then
+  cmake -S . -B build-native -DCMAKE_BUILD_TYPE=Release -DDPM_NATIVE=ON -DDPM_BUILD_TESTS=OFF >/dev/null
+  cmake --build build-native -j"$(nproc)" --target bench >/dev/null
+fi
 csv=docs/bench.csv
 lig=docs/bench-liggghts.csv
 rm -f "$csv.tmp"
@@ -35,6 +39,7 @@ for r in $(seq "$rounds"); do
   # build held to the x86-64 baseline, what a processor without AVX gets; native: -march=native
   for cfg in default:build:auto sse2:build:sse2 native:build-native:auto; do
     IFS=: read -r label b DPM_SIMD <<< "$cfg"
+    [[ " $builds " == *" $label "* ]] || continue
     export DPM_SIMD
     for t in 1 2; do
       l=$l1; [ "$t" = 2 ] && l=$l2
