@@ -6,8 +6,9 @@
 /// - Grains ("small" particles) are binned into cells of edge >= 2 r_max,small + skin; the half list holds every pair
 ///   closer than r_i + r_j + skin. It is rebuilt only when the two grains that have moved most since the last build
 ///   have together moved the skin (which bounds what any pair has: twice the largest displacement, the textbook
-///   criterion, is looser), or a wall has moved more than the skin minus the largest grain displacement. At each rebuild the
-///   particles are re-ordered by cell along a Morton (space-filling) curve, so neighbours sit close in memory.
+///   criterion, is looser), or a wall has moved more than the skin minus the largest grain displacement. At each
+///   rebuild the particles are re-ordered by cell along a Morton (space-filling) curve, so neighbours sit close in
+///   memory.
 /// - Particles much larger than the grains (radius > 1.5 x the median; the projectile), and grains that would cross
 ///   half the skin within 50 steps at their speed and acceleration of the last step (ejecta, and the grains a
 ///   projectile is about to throw), are kept out of the cells: each gets its own list from the cells its reach

@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
         const auto stealBefore = cpuSteal();
         for (unsigned c = 0; c < chunks; ++c) {
             const auto t0 = std::chrono::steady_clock::now();
-            b.computeTimeSteps(steps * (c + 1) / chunks - steps * c / chunks);
+            b.computeTimeSteps(std::uint64_t(steps) * (c + 1) / chunks - std::uint64_t(steps) * c / chunks);
             wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             contactSum += b.interactionHandler.getNumberOfObjects();
         }
