@@ -554,6 +554,7 @@ void DPMBase::integrateBeforeForceComputation() {
     const double h2 = 0.5 * dt_;
     setKickPending(false);
     if (pending) ++fusedKicks_;
+    const auto passFrom = std::chrono::steady_clock::now();
 #pragma omp parallel num_threads(T) if (T > 1) reduction(& : finite)
     {
         const auto from = std::chrono::steady_clock::now();
@@ -576,6 +577,7 @@ void DPMBase::integrateBeforeForceComputation() {
         threadDisp_[threadIndex()] = disp;
         if (T > 1) particleShares_.addBusy(threadIndex(), T, std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count());
     }
+    if (T > 1) timePass(particleShares_, std::chrono::duration<double>(std::chrono::steady_clock::now() - passFrom).count());
     disp_ = Displacements{};
     for (const Displacements& d : threadDisp_) disp_.see(d.firstSq), disp_.see(d.secondSq);
     if (!finite) {
@@ -602,6 +604,7 @@ void DPMBase::secondHalfKick() {
     const std::size_t n = P.getNumberOfObjects();
     const double h = integrator_ == Integrator::VELOCITY_VERLET ? 0.5 * dt_ : 0.0;
     const int T = std::max(1, threads_);
+    const auto passFrom = std::chrono::steady_clock::now();
 #pragma omp parallel num_threads(T) if (T > 1)
     {
         const auto from = std::chrono::steady_clock::now();
@@ -612,16 +615,18 @@ void DPMBase::secondHalfKick() {
         }
         if (T > 1) particleShares_.addBusy(threadIndex(), T, std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count());
     }
+    if (T > 1) timePass(particleShares_, std::chrono::duration<double>(std::chrono::steady_clock::now() - passFrom).count());
 }
 
 void DPMBase::LoadShares::update(int T, bool measured) {
     if (T <= 1) {
-        speed.clear(), cut.clear(), busy.clear();
+        speed.clear(), cut.clear(), busy.clear(), pass.clear();
         return;
     }
     if (static_cast<int>(speed.size()) != T) {
         speed.assign(T, 1.0);
         busy.assign(T, 0.0);
+        pass.assign(T, 0.0);
         cut.clear();
         measured = false;
     }
@@ -703,6 +708,7 @@ void DPMBase::computeAllForces(bool record) {
     const bool grainsOfOneSpecies = speciesDiffer == 0;
     const PairLawFunction law = pairLaw(); // may throw (DPM_SIMD): not inside the threaded region
     std::chrono::steady_clock::time_point t2, t3;
+    const auto passFrom = clock::now();
 #pragma omp parallel num_threads(T) if (T > 1)
     {
         const int t = threadIndex();
@@ -811,6 +817,11 @@ void DPMBase::computeAllForces(bool record) {
             pairShares_.addBusy(t, T, busy);
             particleShares_.addBusy(t, T, std::chrono::duration<double>(clock::now() - totalsFrom).count());
         }
+    }
+    if (T > 1) {
+        auto s = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+        timePass(pairShares_, s(passFrom, t3));
+        timePass(particleShares_, s(t3, clock::now()));
     }
     // a recording pass split its rows equally, not by the shares: its times are not a measurement of them (the
     // particle passes always follow their shares)

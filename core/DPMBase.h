@@ -201,6 +201,10 @@ public:
     /// Wall-clock seconds spent in force computation, neighbour search, integration, walls, output.
     struct Timers {
         double forces = 0, neighbours = 0, integration = 0, walls = 0, output = 0, total = 0;
+        /// Of the threaded passes (part of the shares above): the mean time a thread waited at the end of a pass
+        /// for the slowest one (load imbalance), and the time of a pass beyond its slowest thread's work (starting
+        /// and ending the threads) [s].
+        double waits = 0, overhead = 0;
     };
     const Timers& getTimers() const { return timers_; }
     void setTiming(bool b) { timing_ = b; }
@@ -387,9 +391,18 @@ private:
         void update(int T, bool measured);
         /// Adds thread t's working time, when the shares are sized for T threads.
         void addBusy(int t, int T, double seconds) {
-            if (busy.size() == static_cast<std::size_t>(T)) busy[t] += seconds;
+            if (busy.size() == static_cast<std::size_t>(T)) busy[t] += seconds, pass[t] = seconds;
         }
+        std::vector<double> pass; ///< each thread's working time in the last threaded pass [s]
     };
+    /// Adds a threaded pass's waits and overhead to the timers (`wall`: the pass's time) [s].
+    void timePass(const LoadShares& s, double wall) {
+        if (!timing_ || s.pass.empty()) return;
+        double most = 0, mean = 0;
+        for (double x : s.pass) most = std::max(most, x), mean += x / static_cast<double>(s.pass.size());
+        timers_.waits += most - mean;
+        timers_.overhead += std::max(0.0, wall - most);
+    }
     LoadShares pairShares_;     ///< of the listed grain pairs
     LoadShares particleShares_; ///< of the particles
     /// The grain rows each thread handled in the last force pass, [rowCut_[t], rowCut_[t+1]) (its share of the

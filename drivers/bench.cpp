@@ -198,6 +198,9 @@ int main(int argc, char** argv) {
         fmt::print("time share: forces {:.1f} %, neighbour search {:.1f} %, integration {:.1f} %, walls {:.1f} %, output "
                    "{:.1f} %\n",
                    share(T.forces), share(T.neighbours), share(T.integration), share(T.walls), share(T.output));
+        if (threads > 1)
+            fmt::print("of which waiting for the slowest thread {:.1f} %, starting and ending threaded passes {:.1f} %\n",
+                       share(T.waits), share(T.overhead));
         fmt::print("CPU time stolen by the hypervisor during the timed steps: {:.1f} % of the machine's\n", stealPct);
         // fingerprint of the final state (positions, velocities, spins by id): equal bits, equal physics
         std::uint64_t h = 1469598103934665603ULL;
@@ -216,14 +219,15 @@ int main(int argc, char** argv) {
             if (header)
                 out << "N,threads,tile_x,tile_y,projectile_m,steps,particle_steps_per_s,ratio_liggghts,forces_pct,"
                        "neighbours_pct,integration_pct,walls_pct,output_pct,contacts_per_particle,rebuilds,"
-                       "projectile_rebuilds,bytes_per_particle,simd,contacts_mean_per_particle,steal_pct\n";
+                       "projectile_rebuilds,bytes_per_particle,simd,contacts_mean_per_particle,steal_pct,waits_pct,overhead_pct\n";
             out << fmt::format("{},{},{},{},{},{},{:.4e},{},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.3f},{},{},{:.0f},{},"
-                               "{:.3f},{:.1f}\n",
+                               "{:.3f},{:.1f},{:.1f},{:.1f}\n",
                                n,
                                threads, b.tileX, b.tileY, projectile, steps, rate,
                                liggghts > 0 ? fmt::format("{:.3f}", rate / liggghts) : "", share(T.forces),
                                share(T.neighbours), share(T.integration), share(T.walls), share(T.output), contacts / n,
-                               builds, bigBuilds, memory / n, pairLawName(), contactsMean / n, stealPct);
+                               builds, bigBuilds, memory / n, pairLawName(), contactsMean / n, stealPct,
+                               share(T.waits), share(T.overhead));
         }
         fmt::print("bench: N={} steps={} threads={} -> {:.3e} particle-timesteps/s\n", n, steps, threads, rate);
         return 0;
