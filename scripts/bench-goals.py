@@ -50,24 +50,50 @@ for t, bed in ((1, bed1), (2, bed2)):
 out.append(f"| impact >= 80 % of the bed at rest | {'; '.join(cells)} | {'yes' if ok else 'no'} |")
 # 40 mm against 5 mm beyond the extra contacts: cost per particle-step c = a + b C with C the contacts per particle
 # averaged over the timed steps; a and b from the bed at rest and the 5 mm impact of the same round
-cells, verdicts = [], []
-for t, bed in ((1, bed1), (2, bed2)):
+def beyond(t, bed, share=lambda r: 1.0):
+    """Per round: the 40 mm impact's cost beyond the fit, and against the 5 mm impact's; the cost of each run taken
+    as its cost per particle-step x share(run)."""
     p5, p40 = case(t, projectile=0.005), case(t, projectile=0.04)
     excess, plain = [], []
     for k in p40:
         if k not in p5 or k not in bed:
             continue
-        c = {n: (1e9 / rate(x[k]), float(x[k]['contacts_mean_per_particle'])) for n, x in
+        c = {n: (1e9 / rate(x[k]) * share(x[k]), float(x[k]['contacts_mean_per_particle'])) for n, x in
              (('bed', bed), ('5', p5), ('40', p40))}
         b = (c['bed'][0] - c['5'][0]) / (c['bed'][1] - c['5'][1])
         predicted = c['5'][0] + max(b, 0.0) * (c['40'][1] - c['5'][1])
         excess.append(c['40'][0] / predicted - 1)
         plain.append(c['40'][0] / c['5'][0] - 1)
+    return excess, plain
+
+
+def signed(xs):
+    return ', '.join(f'{100 * x:+.1f}' for x in xs)
+
+
+cells, verdicts = [], []
+for t, bed in ((1, bed1), (2, bed2)):
+    excess, plain = beyond(t, bed)
     verdicts.append(0 if med(excess) <= 0 else 1 if med(excess) <= 0.05 else 2)
     cells.append(f"{t} thread{'s' if t > 1 else ''}: {100 * med(excess):+.1f} % beyond the contacts "
-                 f"({', '.join(f'{100 * x:+.1f}' for x in excess)}), {100 * med(plain):+.1f} % in all")
+                 f"({signed(excess)}), {100 * med(plain):+.1f} % in all")
 out.append("| 40 mm no dearer than 5 mm beyond its extra contacts | "
            f"{'; '.join(cells)} | {['yes', 'within the noise of a round (5 %)', 'no'][max(verdicts)]} |")
+# where the 40 mm impact's excess lies: the same fit without the neighbour search, and that search's cost
+decomposed = []
+if all(r.get('neighbours_pct') and r.get('rebuilds') for r in rows):
+    def search(r):
+        return float(r['neighbours_pct']) / 100
+
+    for t, bed in ((1, bed1), (2, bed2)):
+        excess, _ = beyond(t, bed, lambda r: 1 - search(r))
+        ns = {p: med(1e9 / rate(r) * search(r) for r in case(t, projectile=p).values()) for p in (0.005, 0.04)}
+        builds = {p: med(1000 * int(r['rebuilds']) / int(r['steps']) for r in case(t, projectile=p).values())
+                  for p in (0.005, 0.04)}
+        decomposed.append(f"{t} thread{'s' if t > 1 else ''}: {100 * med(excess):+.1f} % beyond the contacts "
+                          f"({signed(excess)}) without the neighbour search, which costs {ns[0.04]:.1f} ns per "
+                          f"particle-step for 40 mm against {ns[0.005]:.1f} for 5 mm ({builds[0.04]:.1f} against "
+                          f"{builds[0.005]:.1f} full rebuilds per 1000 steps)")
 # linear in N
 cells, ok = [], True
 for t, bed in ((1, bed1), (2, bed2)):
@@ -81,6 +107,10 @@ for t, bed in ((1, bed1), (2, bed2)):
         cells.append(f"{t} thread{'s' if t > 1 else ''}, {f}x: {100 * m:.0f} % ({fmt(per)}), {mem:.0f} B/grain")
 out.append(f"| cost linear in N: within 20 % of the bed at 10x and 100x | {'; '.join(cells)} | "
            f"{'yes' if ok else 'no'} |")
+if decomposed:
+    out.append("")
+    out.append("The 40 mm goal's fit applied to the cost without the neighbour search (bench's neighbours_pct "
+               "removed from every run), medians of the rounds: " + "; ".join(decomposed) + ".")
 steal = [float(r['steal_pct']) for r in rows if r.get('steal_pct')]
 if steal:
     out.append("")

@@ -6,6 +6,7 @@
 # 10 % beyond its contacts (goal not met). Two threads: everything at 1/1.9 of that cost, but the 40 mm impact at
 # 99 % of its prediction (met). LIGGGHTS runs 2e6 particle-timesteps/s on one process (round 1), so one core is at
 # 1e9 / 200 ns = 5e6, 2.5x. The 10x bed runs at 85 % of the bed, the 100x bed at 75 % on two threads (not met).
+# The impacts' neighbour search shares give a known decomposition of the 40 mm excess (below).
 # Usage: bench_goals_test.sh BENCH_GOALS_PY WORKDIR
 set -eu
 goals=$1 work=$2
@@ -13,14 +14,17 @@ mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 python3 - "$work/bench.csv" "$work/lig.csv" <<'PY'
 import sys
-rows = ["N,threads,projectile_m,particle_steps_per_s,contacts_mean_per_particle,bytes_per_particle,build,round"]
+rows = ["N,threads,projectile_m,steps,particle_steps_per_s,contacts_mean_per_particle,bytes_per_particle,"
+        "neighbours_pct,rebuilds,build,round"]
 for rnd, slow in ((1, 1.0), (2, 0.8)):
     for t, speed in ((1, 1.0), (2, 1.9)):
-        cases = [(12568, 0, 200, 2.5), (12569, 0.005, 180, 1.5), (12569, 0.04, 209 if t == 1 else 190 * 0.99, 2.0),
-                 (125680, 0, 200 / 0.85, 2.4), (1256800, 0, 200 / (0.9 if t == 1 else 0.75), 2.3)]
-        for n, p, ns, c in cases:
-            rows.append(f"{n},{t},{p},{1e9 / ns * speed * slow:.6e},{c},1000,default,{rnd}")
-            rows.append(f"{n},{t},{p},1,{c},1000,sse2,{rnd}")  # other builds are not evaluated
+        # (N, projectile, ns per particle-step, contacts, neighbour search %, full rebuilds per 1000 steps)
+        cases = [(12568, 0, 200, 2.5, 0, 0), (12569, 0.005, 180, 1.5, 10, 16),
+                 (12569, 0.04, 209 if t == 1 else 190 * 0.99, 2.0, 100 * 9.9 / 209, 27),
+                 (125680, 0, 200 / 0.85, 2.4, 0, 0), (1256800, 0, 200 / (0.9 if t == 1 else 0.75), 2.3, 0, 0)]
+        for n, p, ns, c, search, builds in cases:
+            rows.append(f"{n},{t},{p},1000,{1e9 / ns * speed * slow:.6e},{c},1000,{search!r},{builds},default,{rnd}")
+            rows.append(f"{n},{t},{p},1000,1,{c},1000,0,0,sse2,{rnd}")  # other builds are not evaluated
 open(sys.argv[1], "w").write("\n".join(rows) + "\n")
 open(sys.argv[2], "w").write("round,processes,particle_steps_per_s\n1,1,2e6\n1,2,3.8e6\n2,1,1.6e6\n2,2,3.04e6\n")
 PY
@@ -35,6 +39,15 @@ echo "$forty" | grep -qF "1 thread: +10.0 % beyond the contacts (+10.0, +10.0), 
   fail "one thread: 209 ns against 190 predicted, 180 for 5 mm"
 echo "$forty" | grep -qF "2 threads: -1.0 % beyond the contacts" || fail "two threads: 99 % of the prediction"
 echo "$forty" | grep -qF "| no |" || fail "the 40 mm goal is not met on one thread"
+# without the neighbour search (10 % of the 5 mm impact's cost, 9.9 of the 209 ns of the 40 mm one's), one thread:
+# the bed 200 ns, 5 mm 162, so a contact costs 38 ns and 40 mm would cost 181; it costs 199.1 (+10.0 %). Two threads:
+# 188.1 x (1 - 9.9 / 209) = 179.2 against 181 (-1.0 %)
+search=$(line "without the neighbour search")
+echo "$search" | grep -qF "1 thread: +10.0 % beyond the contacts (+10.0, +10.0) without the neighbour search" ||
+  fail "one thread without the neighbour search: 199.1 ns against 181"
+echo "$search" | grep -qF "2 threads: -1.0 % beyond the contacts (-1.0, -1.0) without the neighbour search" ||
+  fail "two threads without the neighbour search: 179.2 ns against 181"
+echo "$search" | grep -qF "(27.0 against 16.0 full rebuilds per 1000 steps)" || fail "rebuilds per 1000 steps"
 linear=$(line "cost linear in N")
 echo "$linear" | grep -qF "2 threads, 100x: 75 %" || fail "two threads, 100x at 75 %"
 echo "$linear" | grep -qF "| no |" || fail "75 % is outside 20 %"
