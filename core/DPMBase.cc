@@ -965,32 +965,36 @@ Vec3D DPMBase::pairRollingSpring(const PairRecord& r) const {
     };
     if (const Vec3D* x = find(a, b)) return *x;
     if (const Vec3D* x = find(b, a)) return *x;
+    for (const auto& bp : L.bigPairs)
+        if ((bp.i == a && bp.j == b) || (bp.i == b && bp.j == a)) return bp.rollSpring;
     return r.rolling;
 }
 
 void DPMBase::addRollingResistance(FixedVec* tAcc, FixedTally& d) {
     const auto& P = particleHandler;
     auto& L = neighbours_;
-    for (std::uint32_t i = 0; i < L.nSmall; ++i)
-        for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q) {
-            const std::uint32_t j = L.partner[q];
-            const Vec3D dx = P.x[i] - P.x[j];
-            const double rs = P.r[i] + P.r[j];
-            const double d2 = dx.getLengthSquared();
-            if (d2 >= rs * rs) {
-                L.rollSpring[q] = Vec3D{};
-                continue;
-            }
-            const ContactParameters& p = table_[P.species[i] * nSpecies_ + P.species[j]];
-            if (!(p.mur > 0)) continue;
-            const double dist = std::sqrt(d2);
-            const Vec3D n = dx / dist;
-            const double meff = reducedMass(P.invM[i], P.invM[j]);
-            const double fn = p.k * (rs - dist) - (p.gammaConstant + p.gammaPerMass * meff) * Vec3D::dot(P.v[i] - P.v[j], n);
-            const Vec3D T = rollingTorque(p, P.r[i] * P.r[j] / rs, n, P.w[i] - P.w[j], fn, meff, dt_, L.rollSpring[q], d, invqT_);
-            addFixed(tAcc[i], T, invqT_);
-            subFixed(tAcc[j], T, invqT_);
+    auto pair = [&](std::uint32_t i, std::uint32_t j, Vec3D& xi) {
+        const Vec3D dx = P.x[i] - P.x[j];
+        const double rs = P.r[i] + P.r[j];
+        const double d2 = dx.getLengthSquared();
+        if (d2 >= rs * rs) {
+            xi = Vec3D{};
+            return;
         }
+        const ContactParameters& p = table_[P.species[i] * nSpecies_ + P.species[j]];
+        if (!(p.mur > 0)) return;
+        const double dist = std::sqrt(d2);
+        const Vec3D n = dx / dist;
+        const double meff = reducedMass(P.invM[i], P.invM[j]);
+        const double fn = p.k * (rs - dist) - (p.gammaConstant + p.gammaPerMass * meff) * Vec3D::dot(P.v[i] - P.v[j], n);
+        const Vec3D T = rollingTorque(p, P.r[i] * P.r[j] / rs, n, P.w[i] - P.w[j], fn, meff, dt_, xi, d, invqT_);
+        addFixed(tAcc[i], T, invqT_);
+        subFixed(tAcc[j], T, invqT_);
+    };
+    for (std::uint32_t i = 0; i < L.nSmall; ++i)
+        for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q) pair(i, L.partner[q], L.rollSpring[q]);
+    // the large particles' and the fast grains' pairs (their own lists)
+    for (auto& b : L.bigPairs) pair(b.i, b.j, b.rollSpring);
     for (BaseWall* w : wallPtrs_) {
         auto& l = w->list;
         if (l.rollSpring.size() != l.slot.size()) continue;
@@ -1040,7 +1044,7 @@ void DPMBase::evaluatePairRecords() const {
         for (std::uint32_t i = 0; i < L.nSmall; ++i)
             for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q)
                 one(i, L.partner[q], L.spring[q], L.rollSpring.empty() ? Vec3D{} : L.rollSpring[q]);
-    for (const auto& b : L.bigPairs) one(b.i, b.j, b.spring, Vec3D{});
+    for (const auto& b : L.bigPairs) one(b.i, b.j, b.spring, b.rollSpring);
     recordsStep_ = stateStep_;
 }
 

@@ -148,6 +148,8 @@ public:
     const Vec3D& getMax() const { return max_; }
     void setVerletSkin(double s) { neighbours_.setSkin(s); }
     double getVerletSkin() const { return neighbours_.getSkin(); }
+    /// The outer neighbour list's skin, in skins (NeighbourList::setOuterSkinFactor; 1: full rebuilds only).
+    void setVerletOuterSkinFactor(double f) { neighbours_.setOuterSkinFactor(f); }
     /// Print a progress line at most every `seconds` of wall-clock time (0 = never).
     void setProgressInterval(double seconds) { progressInterval_ = seconds; }
     /// Record particle-pair contact forces in every force pass (otherwise only when an output needs them).

@@ -86,11 +86,13 @@ void NeighbourList::saveHistory(const ParticleHandler& p, const std::vector<Base
 void NeighbourList::saveBigHistory(const ParticleHandler& p) {
     savedBig_.clear();
     for (const auto& b : bigPairs)
-        if (b.spring != Vec3D{}) savedBig_.push_back({p.id[b.i], p.id[b.j], b.spring, 0, {}, {}});
+        if (b.spring != Vec3D{} || b.rollSpring != Vec3D{})
+            savedBig_.push_back({p.id[b.i], p.id[b.j], b.spring, 0, {}, b.rollSpring});
 }
 
 void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& walls) {
     ++builds_;
+    ++fullBuilds_;
     const std::size_t n = p.getNumberOfObjects();
     saveHistory(p, walls);
 
@@ -150,8 +152,9 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     }
     if (skin_ <= 0) skin_ = ns ? 0.2 * rSum / ns : 1e-3; // 0.1 x mean diameter
     bigSkin_ = 2 * skin_;
+    outerSkin_ = std::max(1.0, outerFactor_) * skin_;
     if (ns == 0) lo = hi = Vec3D{};
-    cell_ = 2 * rSmallMax_ + skin_;
+    cell_ = 2 * rSmallMax_ + outerSkin_;
     for (;;) {
         std::size_t total = 1;
         for (int d = 0; d < 3; ++d) {
@@ -215,6 +218,8 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     for (std::size_t k = 0; k < n; ++k) p.xRef[k] = p.x[k];
 
     buildGrainPairs(p);
+    filterGrainPairs(p, false);
+    travelledPair_ = travelledGrain_ = 0;
     buildBigPairs(p, 0);
     buildWallLists(p, walls);
     restorePairHistory(p);
@@ -288,8 +293,10 @@ struct RowBuilder {
 } // namespace
 
 void NeighbourList::buildGrainPairs(ParticleHandler& p) {
+    auto& rowStart = outerStart_;
+    auto& partner = outerPartner_;
     rowStart.assign(nSmall + 1, 0);
-    const RowBuilder rows{p.x, p.r, p.fixed, cellOf_, cellStart_, rankOf_, n_, skin_};
+    const RowBuilder rows{p.x, p.r, p.fixed, cellOf_, cellStart_, rankOf_, n_, outerSkin_};
     // Threads take contiguous blocks of rows (at least 64 each); thread 0 writes into `partner`, the others into
     // their own buffers, appended in block order: the same list, in the same order, as one thread builds.
     const int T = rowThreads(threads_, nSmall);
@@ -316,12 +323,46 @@ void NeighbourList::buildGrainPairs(ParticleHandler& p) {
         }
         rowStart[nSmall] = static_cast<std::uint32_t>(size[T]);
     }
-    owner.resize(partner.size());
-    for (std::uint32_t i = 0; i < nSmall; ++i)
-        std::fill(owner.begin() + rowStart[i], owner.begin() + rowStart[i + 1], i);
-    spring.assign(partner.size(), Vec3D{});
-    if (rolling) rollSpring.assign(partner.size(), Vec3D{});
+}
+
+void NeighbourList::filterGrainPairs(ParticleHandler& p, bool carry) {
+    const std::size_t outer = outerPartner_.size();
+    // the previous list's springs, by outer entry (ascending), ended by a sentinel
+    oldInnerOf_.swap(innerOf_);
+    oldSpring_.swap(spring);
+    if (rolling) oldRoll_.swap(rollSpring);
+    if (!carry) oldInnerOf_.clear();
+    oldInnerOf_.push_back(~0u);
+    rowStart.resize(nSmall + 1);
+    partner.resize(outer), owner.resize(outer), innerOf_.resize(outer), spring.resize(outer);
+    if (rolling) rollSpring.resize(outer);
     else rollSpring.clear();
+    const Vec3D* x = p.x.data();
+    const double* r = p.r.data();
+    const std::uint8_t* fixed = p.fixed.data();
+    std::size_t m = 0, old = 0;
+    // without a branch per pair: whether a pair is kept is unpredictable
+    for (std::uint32_t i = 0; i < nSmall; ++i) {
+        rowStart[i] = static_cast<std::uint32_t>(m);
+        const Vec3D xi = x[i];
+        const double ri = r[i];
+        const bool fi = fixed[i] != 0;
+        for (std::uint32_t e = outerStart_[i]; e < outerStart_[i + 1]; ++e) {
+            const std::uint32_t j = outerPartner_[e];
+            const double reach = ri + r[j] + skin_;
+            const bool keep = ((xi - x[j]).getLengthSquared() < reach * reach) & !(fi & (fixed[j] != 0));
+            const bool had = oldInnerOf_[old] == e; // listed before: its spring comes along
+            partner[m] = j, owner[m] = i, innerOf_[m] = e;
+            spring[m] = had ? oldSpring_[old] : Vec3D{};
+            if (rolling) rollSpring[m] = had ? oldRoll_[old] : Vec3D{};
+            m += keep;
+            old += had;
+        }
+    }
+    rowStart[nSmall] = static_cast<std::uint32_t>(m);
+    partner.resize(m), owner.resize(m), innerOf_.resize(m), spring.resize(m);
+    if (rolling) rollSpring.resize(m);
+    p.needsRebuild = false;
 }
 
 void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplacement) {
@@ -379,11 +420,11 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
                     for (std::uint32_t j = cellStart_[rc]; j < cellStart_[rc + 1]; ++j) {
                         const double rr = rb + p.r[j] + bigSkin_;
                         if ((p.x[b] - p.x[j]).getLengthSquared() < rr * rr && !(p.fixed[b] && p.fixed[j]))
-                            bigPairs.push_back({static_cast<std::uint32_t>(b), j, Vec3D{}});
+                            bigPairs.push_back({static_cast<std::uint32_t>(b), j, Vec3D{}, Vec3D{}});
                     }
                 }
         for (; next < bb.size() && bb[next].first == b; ++next)
-            bigPairs.push_back({bb[next].first, bb[next].second, Vec3D{}});
+            bigPairs.push_back({bb[next].first, bb[next].second, Vec3D{}, Vec3D{}});
     }
 }
 
@@ -400,7 +441,7 @@ void NeighbourList::buildWallLists(const ParticleHandler& p, const std::vector<B
         for (std::size_t k = 0; k < n; ++k) {
             if (p.fixed[k]) continue;
             const double dist = Vec3D::dot(pl.point - p.x[k], pl.normal);
-            if (k >= nSmall || dist < p.r[k] + skin_) l.slot.push_back(static_cast<std::uint32_t>(k));
+            if (k >= nSmall || dist < p.r[k] + outerSkin_) l.slot.push_back(static_cast<std::uint32_t>(k));
         }
         l.spring.assign(l.slot.size(), Vec3D{});
         if (rolling) l.rollSpring.assign(l.slot.size(), Vec3D{});
@@ -427,18 +468,18 @@ void NeighbourList::restorePairHistory(const ParticleHandler& p) {
     bigFrom_.assign(n - nSmall + 1, 0);
     for (const auto& bp : bigPairs) ++bigFrom_[bp.i - nSmall + 1];
     for (std::size_t b = 0; b < n - nSmall; ++b) bigFrom_[b + 1] += bigFrom_[b];
-    auto inBig = [&](std::uint32_t a, std::uint32_t b) -> Vec3D* {
+    auto inBig = [&](std::uint32_t a, std::uint32_t b) -> BigPair* {
         if (a < nSmall) return nullptr;
         for (std::uint32_t k = bigFrom_[a - nSmall]; k < bigFrom_[a - nSmall + 1]; ++k)
-            if (bigPairs[k].j == b) return &bigPairs[k].spring;
+            if (bigPairs[k].j == b) return &bigPairs[k];
         return nullptr;
     };
     auto restore = [&](const Saved& s) {
         const std::uint32_t a = p.slotOfId[s.idA], b = p.slotOfId[s.idB];
         if (Vec3D* q = inRow(a, b)) *q = s.spring, setRolling(q, s.rolling);
         else if (Vec3D* q2 = inRow(b, a)) *q2 = -s.spring, setRolling(q2, s.rolling);
-        else if (Vec3D* q3 = inBig(a, b)) *q3 = s.spring;
-        else if (Vec3D* q4 = inBig(b, a)) *q4 = -s.spring;
+        else if (BigPair* q3 = inBig(a, b)) q3->spring = s.spring, q3->rollSpring = rolling ? s.rolling : Vec3D{};
+        else if (BigPair* q4 = inBig(b, a)) q4->spring = -s.spring, q4->rollSpring = rolling ? s.rolling : Vec3D{};
         // else: the pair is no longer within reach (cannot happen for a pair in contact)
     };
     // each saved pair has its own slot: the threads restore them in any order
@@ -470,17 +511,29 @@ bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& wal
         build(p, walls);
         return true;
     }
-    const double D = std::sqrt(grains.firstSq); // the largest grain displacement
-    bool full = D + std::sqrt(grains.secondSq) >= skin_;
+    // since the last filtering: the largest grain displacement, and the largest two together
+    const double D1 = std::sqrt(grains.firstSq), D12 = D1 + std::sqrt(grains.secondSq);
+    const double D = travelledGrain_ + D1; // bounds any grain's displacement since the full build
+    bool full = travelledPair_ + D12 >= outerSkin_;
     for (const BaseWall* w : walls)
-        if (w->list.slot.size() != w->list.spring.size() || (w->getPosition() - w->list.builtAt).getLength() + D >= skin_)
+        if (w->list.slot.size() != w->list.spring.size() ||
+            (w->getPosition() - w->list.builtAt).getLength() + D >= outerSkin_)
             full = true;
     if (full) {
         build(p, walls);
         return true;
     }
+    const bool filtered = D12 >= skin_;
+    if (filtered) { // the force loop's list from the outer one; the grains' displacements count from here
+        ++builds_;
+        filterGrainPairs(p, true);
+        travelledPair_ += D12, travelledGrain_ += D1;
+        for (std::uint32_t k = 0; k < nSmall; ++k) p.xRef[k] = p.x[k];
+    }
     // Large particles: a pair (large, grain) or (large, large) can only have come into reach when the sum of both
-    // partners' displacements since the large-particle build exceeds the large-particle skin.
+    // partners' displacements since the large-particle build exceeds the large-particle skin. A grain has moved at
+    // most D + smallDispAtBigBuild_ since then: its displacement from its reference position at that build (at most
+    // the largest then), the largest of each filtering's interval since, and the largest since the last filtering.
     const std::size_t n = p.getNumberOfObjects();
     double maxBig = 0;
     for (std::size_t b = nSmall; b < n; ++b) maxBig = std::max(maxBig, (p.x[b] - bigRef_[b - nSmall]).getLength());
@@ -489,10 +542,10 @@ bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& wal
         buildBigPairs(p, D);
         savedPairs_.clear();
         restorePairHistory(p);
-        smallDispAtBigBuild_ = D;
+        smallDispAtBigBuild_ = (filtered ? 0.0 : D1) - travelledGrain_;
         return true;
     }
-    return false;
+    return filtered;
 }
 
 } // namespace dpm

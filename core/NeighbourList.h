@@ -42,6 +42,12 @@ class NeighbourList {
 public:
     /// Verlet skin [m]; 0 = choose at the first build (0.1 x the mean grain diameter).
     void setSkin(double s) { skin_ = s; }
+    /// The outer list's skin in units of the skin (>= 1). The cells hold an outer list with this larger skin, rebuilt
+    /// (with re-ordering, cell search and the contact history carried by particle id) only when the grains may
+    /// have moved it; in between, the force loop's list is re-made by filtering the outer list with the skin, its
+    /// springs carried by position in the outer list. 1: every rebuild is a full one.
+    void setOuterSkinFactor(double f) { outerFactor_ = f; }
+    double getOuterSkinFactor() const { return outerFactor_; }
     /// The time step, which sets the speed above which a grain counts as fast.
     void setTimeStep(double dt) { dt_ = dt; }
     /// Threads of the rebuild (pair build, spring history, re-ordering, wall lists); the list is the same for any number.
@@ -58,13 +64,13 @@ public:
     std::vector<Vec3D> spring;
     std::vector<Vec3D> rollSpring; ///< rolling springs beside `spring` (empty unless `rolling`)
     std::uint32_t nSmall = 0;
-    /// Keep rolling springs for grain pairs and wall contacts (set by the engine when a species has rolling friction;
-    /// the projectile's pairs have none).
+    /// Keep rolling springs for every pair and wall contact (set by the engine when a species has rolling friction).
     bool rolling = false;
     // ---- large-particle pairs ----
     struct BigPair {
         std::uint32_t i, j; ///< storage slots, i is the large particle
         Vec3D spring;
+        Vec3D rollSpring; ///< rolling spring (zero unless `rolling`)
     };
     std::vector<BigPair> bigPairs;
     std::vector<std::uint32_t> bigSlots() const;
@@ -78,7 +84,10 @@ public:
                         const Vec3D& rolling = {}) {
         pendingWall_.push_back({id, wall, spring, fn, ft, rolling});
     }
+    /// Rebuilds of the grain list (full ones and filterings of the outer list).
     std::uint64_t getNumberOfBuilds() const { return builds_; }
+    /// Full rebuilds (the outer list, the cells, the wall lists and the large particles' lists).
+    std::uint64_t getNumberOfFullBuilds() const { return fullBuilds_; }
     std::uint64_t getNumberOfLargeParticleBuilds() const { return bigBuilds_; }
     double getCellSize() const { return cell_; }
     std::size_t getNumberOfPairs() const { return partner.size() + bigPairs.size(); }
@@ -95,11 +104,21 @@ private:
     void restorePairHistory(const ParticleHandler& p);
     void restoreWallHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
     void buildGrainPairs(ParticleHandler& p);
+    /// The force loop's list from the outer list: the pairs within r_i + r_j + skin; carry: their springs from the
+    /// previous filtering of the same outer list (else zero).
+    void filterGrainPairs(ParticleHandler& p, bool carry);
     void buildBigPairs(const ParticleHandler& p, double grainDisplacement);
     void buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
     void saveBigHistory(const ParticleHandler& p);
 
     double skin_ = 0, bigSkin_ = 0, cell_ = 0, dt_ = 0;
+    double outerFactor_ = 3, outerSkin_ = 0;
+    // the outer list (CSR over the grain slots, as the list), and the outer entry of each entry of the list
+    std::vector<std::uint32_t> outerStart_, outerPartner_, innerOf_, oldInnerOf_;
+    std::vector<Vec3D> oldSpring_, oldRoll_; ///< scratch of filterGrainPairs
+    // Since the last full build, summed over the filterings: the two largest grain displacements of each interval
+    // (bounds what any pair has moved) and the largest (bounds any grain's displacement) [m]
+    double travelledPair_ = 0, travelledGrain_ = 0;
     double rSmallMax_ = 0;
     Vec3D lo_;
     int n_[3] = {1, 1, 1};
@@ -115,7 +134,7 @@ private:
     std::vector<std::uint32_t> bigFrom_; ///< where each large particle's pairs start in bigPairs (history restore)
     double smallDispAtBigBuild_ = 0;
     std::vector<Saved> savedPairs_, savedBig_, savedWall_, pending_, pendingWall_;
-    std::uint64_t builds_ = 0, bigBuilds_ = 0;
+    std::uint64_t builds_ = 0, bigBuilds_ = 0, fullBuilds_ = 0;
     int threads_ = 1;
     std::vector<std::vector<std::uint32_t>> blockBuffers_; ///< partners of the row blocks of threads 1..T-1
     std::vector<std::vector<Saved>> savedParts_;          ///< springs saved by each thread's block of rows

@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
         Bench b;
         unsigned steps = 5000, warmup = 200, settle = 0;
         int threads = 1;
-        double skin = 0, projectile = 0, v0 = 10, liggghts = 0;
+        double skin = 0, projectile = 0, v0 = 10, liggghts = 0, outer = 3;
         std::vector<unsigned> tile;
         std::string csv;
         po::options_description opts("bench: particle-timesteps per second on a settled bed");
@@ -120,6 +120,7 @@ int main(int argc, char** argv) {
             "warmup", po::value(&warmup)->default_value(warmup), "untimed steps before (after --settle)")(
             "threads", po::value(&threads)->default_value(1), "threads of the force loop")(
             "skin", po::value(&skin)->default_value(0), "Verlet skin [m] (0: 0.1 x mean diameter)")(
+            "outer-skin", po::value(&outer)->default_value(3), "the outer neighbour list's skin, in skins (1: full rebuilds only)")(
             "reduced-mass-damping", po::bool_switch(&b.scene.reducedMassDamping), "damping per pair, Eq. 4 (as LIGGGHTS)")(
             "tile", po::value(&tile)->multitoken(), "NX NY: a box NX x NY times wider with as many copies of the bed")(
             "settle", po::value(&settle)->default_value(0), "untimed steps to settle a tiled bed [default 0]")(
@@ -137,6 +138,7 @@ int main(int argc, char** argv) {
             b.tileY = tile[1];
         }
         driver::requireInRange("projectile", projectile, 0, 0.045, "m");
+        driver::requireInRange("outer-skin", outer, 1, 10, "skins");
         b.setName("/tmp/dpm-bench");
         for (File* f : {&b.dataFile, &b.fStatFile, &b.eneFile, &b.restartFile}) f->setFileType(FileType::NO_FILE);
         b.setGravity(Vec3D(0, 0, -b.scene.gravity));
@@ -144,6 +146,7 @@ int main(int argc, char** argv) {
         b.setMax(b.scene.X0, b.scene.Y0, b.scene.Z0);
         b.setTimeStep(1.1e-6);
         b.setVerletSkin(skin);
+        b.setVerletOuterSkinFactor(outer);
         b.setTimeMax(1e9);
         // the half-kicks merged between steps, as in the drivers
         b.setFusedHalfKicks(true);
@@ -161,6 +164,7 @@ int main(int argc, char** argv) {
         b.setTiming(true);
         const auto buildsBefore = b.getNeighbourList().getNumberOfBuilds();
         const auto bigBefore = b.getNeighbourList().getNumberOfLargeParticleBuilds();
+        const auto fullBefore = b.getNeighbourList().getNumberOfFullBuilds();
         // timed in 20 chunks: between two, untimed, the contacts are counted (their number swings by a factor of
         // several within a few hundred steps of a bed this lightly loaded, so the last step alone says little)
         const unsigned chunks = std::min(20u, steps);
@@ -182,13 +186,14 @@ int main(int argc, char** argv) {
         const double contacts = b.interactionHandler.getNumberOfObjects(), contactsMean = contactSum / chunks;
         const double rate = double(n) * steps / wall;
         const auto builds = b.getNeighbourList().getNumberOfBuilds() - buildsBefore;
-        const auto bigBuilds = b.getNeighbourList().getNumberOfLargeParticleBuilds() - bigBefore - builds;
+        const auto fullBuilds = b.getNeighbourList().getNumberOfFullBuilds() - fullBefore;
+        const auto bigBuilds = b.getNeighbourList().getNumberOfLargeParticleBuilds() - bigBefore - fullBuilds;
         const double memory = peakMemory();
         auto share = [&](double x) { return 100.0 * x / T.total; };
-        fmt::print("bed {} x {}x{}: {} particles, skin {:.3g} m, cell {:.3g} m, {} neighbour pairs; {} rebuilds and {} "
-                   "projectile-list rebuilds in {} steps\n",
-                   b.bedFile, b.tileX, b.tileY, n, b.getVerletSkin(), b.getNeighbourList().getCellSize(),
-                   b.getNeighbourList().getNumberOfPairs(), builds, bigBuilds, steps);
+        fmt::print("bed {} x {}x{}: {} particles, skin {:.3g} m (outer {:g} skins), cell {:.3g} m, {} neighbour pairs; {} "
+                   "rebuilds ({} full) and {} projectile-list rebuilds in {} steps\n",
+                   b.bedFile, b.tileX, b.tileY, n, b.getVerletSkin(), outer, b.getNeighbourList().getCellSize(),
+                   b.getNeighbourList().getNumberOfPairs(), builds, fullBuilds, bigBuilds, steps);
         fmt::print("contacts per particle {:.3f} at the end, {:.3f} on average over the timed steps (pairs counted "
                    "once, walls included); peak memory {:.0f} bytes per particle\n",
                    contacts / n, contactsMean / n, memory / n);

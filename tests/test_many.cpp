@@ -232,6 +232,45 @@ TEST_CASE("trajectories are bit-identical whatever the Verlet skin (list history
     CHECK(a == b);
 }
 
+TEST_CASE("trajectories are bit-identical with and without the outer list (filterings carry the springs)") {
+    // With an outer list of 3 skins, most rebuilds filter it instead of rebuilding the cells (no re-ordering; the
+    // springs follow their outer entries); with 1 skin every rebuild is a full one (history carried by id). The
+    // same bits, with and without rolling springs, and on two threads.
+    const auto counted = [](double factor, bool rolling, int threads, std::uint64_t* builds, std::uint64_t* full) {
+        return [=](Sim& s) {
+            s.setVerletSkin(1e-4);
+            s.setVerletOuterSkinFactor(factor);
+            s.setNumberOfOMPThreads(threads);
+            s.afterStep = [=](Sim& q) {
+                *builds = q.getNeighbourList().getNumberOfBuilds();
+                *full = q.getNeighbourList().getNumberOfFullBuilds();
+            };
+            if (!rolling) return;
+            const auto fill = s.setup;
+            s.setup = [fill](Sim& q) {
+                fill(q);
+                auto* sp = q.speciesHandler.getObject(0);
+                sp->setRollingFrictionCoefficient(0.2);
+                sp->setRollingStiffness(0.4 * sp->getStiffness());
+                sp->setRollingDissipation(0.4 * sp->getDissipation());
+            };
+        };
+    };
+    for (bool rolling : {false, true}) {
+        CAPTURE(rolling);
+        std::uint64_t b1 = 0, f1 = 0, b3 = 0, f3 = 0, b3t = 0, f3t = 0;
+        const auto one = boxRun(19, 3e-3, counted(1, rolling, 1, &b1, &f1)).first;
+        const auto three = boxRun(19, 3e-3, counted(3, rolling, 1, &b3, &f3)).first;
+        const auto threads = boxRun(19, 3e-3, counted(3, rolling, 2, &b3t, &f3t)).first;
+        MESSAGE("outer 1 skin: " << b1 << " rebuilds, " << f1 << " full; 3 skins: " << b3 << ", " << f3 << " full");
+        CHECK(f1 == b1);      // no filterings with one skin
+        CHECK(b3 > 2 * f3);   // most rebuilds are filterings
+        CHECK(f3 > 1);        // and the outer list is rebuilt too
+        CHECK(three == one);
+        CHECK(threads == one);
+    }
+}
+
 TEST_CASE("trajectories are bit-identical whatever the number of threads") {
     // A thread sums into the particles it owns and spills the rest to its own buffer, added after the pass; integer
     // sums are exact, so 1, 2 and 3 threads agree (the large particle's contacts are spilled by all but one). The
