@@ -11,7 +11,18 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 data=$here/data
 rm -rf "$work"; mkdir -p "$work"
 num() { sed -n "s/.*\"$2\": \([-0-9.eE+]*\).*/\1/p" "$1"; }
-state() { grep -E '^(BaseParticle|LinearViscoelasticSlidingFrictionInteraction|MovableWall|InfiniteWall)' "$1" | sort; }
+# The state lines, sorted; a pair contact written as (B, A) is turned into (A, B) with A < B, its spring and tangential
+# force negated (exactly: the contact law is antisymmetric), since which of the two a file names first follows the
+# particles' order in memory at the last full neighbour-list build, not the physics.
+state() {
+  grep -E '^(BaseParticle|LinearViscoelasticSlidingFrictionInteraction|MovableWall|InfiniteWall)' "$1" |
+    awk 'function neg(x) { return substr(x, 1, 1) == "-" ? substr(x, 2) : "-" x }
+         $2 == "particleIds" && $3 + 0 > $4 + 0 {
+           t = $3; $3 = $4; $4 = t
+           for (k = 6; k <= 8; ++k) $k = neg($k)
+           for (k = 12; k <= 14; ++k) $k = neg($k)
+         } { print }' | sort
+}
 status=0
 # 1. the fill (data/README.md: fill --seed 1)
 "$build/fill" --seed 1 --out "$work/fill" > "$work/fill.log" 2>&1 || { echo "FAIL: fill exited $?"; tail "$work/fill.log"; exit 1; }
