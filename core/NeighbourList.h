@@ -3,11 +3,14 @@
 /// \file NeighbourList.h
 /// Contact detection: linked cells plus a Verlet list with a skin.
 ///
-/// - Grains ("small" particles) are binned into cells of edge >= 2 r_max,small + skin; the half list holds every pair
-///   closer than r_i + r_j + skin. It is rebuilt only when the two grains that have moved most since the last build
-///   have together moved the skin (which bounds what any pair has: twice the largest displacement, the textbook
-///   criterion, is looser), or a wall has moved more than the skin minus the largest grain displacement. At each
-///   rebuild the particles are re-ordered by cell along a Morton (space-filling) curve, so neighbours sit close in
+/// - Grains ("small" particles) are binned into cells of edge >= 2 r_max,small + outer skin (3 skins by default); the
+///   cells give an outer half list of every pair closer than r_i + r_j + outer skin, and the force loop's half list
+///   holds those closer than r_i + r_j + skin. The latter is re-made, by filtering the outer list (springs carried by
+///   outer entry), when the two grains that have moved most since it was made have together moved the skin (which
+///   bounds what any pair has: twice the largest displacement, the textbook criterion, is looser). Everything is
+///   rebuilt from the cells (a full build) when those two displacements, summed over the filterings since, reach the
+///   outer skin, or a wall has moved more than the outer skin minus the largest grain displacement. At each full
+///   build the particles are re-ordered by cell along a Morton (space-filling) curve, so neighbours sit close in
 ///   memory.
 /// - Particles much larger than the grains (radius > 1.5 x the median; the projectile), and grains that would cross
 ///   half the skin within 50 steps at their speed and acceleration of the last step (ejecta, and the grains a
@@ -15,7 +18,8 @@
 ///   covers, rebuilt on its own displacement criterion with twice the skin, so a large or fast projectile and its
 ///   ejecta neither inflate the cells nor force rebuilds of the whole grain list. At most max(8, N / 20) particles
 ///   are listed so: the large ones (while they are few) and the fastest grains.
-/// - Every wall keeps the list of particles within radius + skin of its plane; large particles are always listed.
+/// - Every wall keeps the list of particles within radius + outer skin of its plane (rebuilt at full builds); large
+///   particles are always listed.
 /// - Tangential springs live beside the list entries and are carried over, by particle id, at every rebuild.
 #include "../walls/BaseWall.h"
 #include "ParticleHandler.h"
