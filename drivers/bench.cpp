@@ -224,15 +224,15 @@ int main(int argc, char** argv) {
             if (header)
                 out << "N,threads,tile_x,tile_y,projectile_m,steps,particle_steps_per_s,ratio_liggghts,forces_pct,"
                        "neighbours_pct,integration_pct,walls_pct,output_pct,contacts_per_particle,rebuilds,"
-                       "projectile_rebuilds,bytes_per_particle,simd,contacts_mean_per_particle,steal_pct,waits_pct,overhead_pct\n";
+                       "projectile_rebuilds,bytes_per_particle,simd,contacts_mean_per_particle,steal_pct,waits_pct,overhead_pct,full_rebuilds\n";
             out << fmt::format("{},{},{},{},{},{},{:.4e},{},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.3f},{},{},{:.0f},{},"
-                               "{:.3f},{:.1f},{:.1f},{:.1f}\n",
+                               "{:.3f},{:.1f},{:.1f},{:.1f},{}\n",
                                n,
                                threads, b.tileX, b.tileY, projectile, steps, rate,
                                liggghts > 0 ? fmt::format("{:.3f}", rate / liggghts) : "", share(T.forces),
                                share(T.neighbours), share(T.integration), share(T.walls), share(T.output), contacts / n,
                                builds, bigBuilds, memory / n, pairLawName(), contactsMean / n, stealPct,
-                               share(T.waits), share(T.overhead));
+                               share(T.waits), share(T.overhead), fullBuilds);
         }
         fmt::print("bench: N={} steps={} threads={} -> {:.3e} particle-timesteps/s\n", n, steps, threads, rate);
         return 0;

@@ -93,7 +93,7 @@ if all(r.get('neighbours_pct') and r.get('rebuilds') for r in rows):
         decomposed.append(f"{t} thread{'s' if t > 1 else ''}: {100 * med(excess):+.1f} % beyond the contacts "
                           f"({signed(excess)}) without the neighbour search, which costs {ns[0.04]:.1f} ns per "
                           f"particle-step for 40 mm against {ns[0.005]:.1f} for 5 mm ({builds[0.04]:.1f} against "
-                          f"{builds[0.005]:.1f} full rebuilds per 1000 steps)")
+                          f"{builds[0.005]:.1f} rebuilds per 1000 steps, full ones and filterings)")
 # linear in N
 cells, ok = [], True
 for t, bed in ((1, bed1), (2, bed2)):

@@ -18,7 +18,7 @@ rows = ["N,threads,projectile_m,steps,particle_steps_per_s,contacts_mean_per_par
         "neighbours_pct,rebuilds,build,round"]
 for rnd, slow in ((1, 1.0), (2, 0.8)):
     for t, speed in ((1, 1.0), (2, 1.9)):
-        # (N, projectile, ns per particle-step, contacts, neighbour search %, full rebuilds per 1000 steps)
+        # (N, projectile, ns per particle-step, contacts, neighbour search %, rebuilds per 1000 steps)
         cases = [(12568, 0, 200, 2.5, 0, 0), (12569, 0.005, 180, 1.5, 10, 16),
                  (12569, 0.04, 209 if t == 1 else 190 * 0.99, 2.0, 100 * 9.9 / 209, 27),
                  (125680, 0, 200 / 0.85, 2.4, 0, 0), (1256800, 0, 200 / (0.9 if t == 1 else 0.75), 2.3, 0, 0)]
@@ -47,7 +47,7 @@ echo "$search" | grep -qF "1 thread: +10.0 % beyond the contacts (+10.0, +10.0) 
   fail "one thread without the neighbour search: 199.1 ns against 181"
 echo "$search" | grep -qF "2 threads: -1.0 % beyond the contacts (-1.0, -1.0) without the neighbour search" ||
   fail "two threads without the neighbour search: 179.2 ns against 181"
-echo "$search" | grep -qF "(27.0 against 16.0 full rebuilds per 1000 steps)" || fail "rebuilds per 1000 steps"
+echo "$search" | grep -qF "(27.0 against 16.0 rebuilds per 1000 steps, full ones and filterings)" || fail "rebuilds per 1000 steps"
 linear=$(line "cost linear in N")
 echo "$linear" | grep -qF "2 threads, 100x: 75 %" || fail "two threads, 100x at 75 %"
 echo "$linear" | grep -qF "| no |" || fail "75 % is outside 20 %"
