@@ -572,7 +572,7 @@ TEST_CASE("trajectories are bit-identical whatever the SIMD variant of the conta
     const auto base = boxRun(17, 3e-3, [](Sim&) { setPairLaw("sse2"); }).first;
     for (const char* v : {"avx2", "avx512"}) {
         if (!pairLawSupported(v)) {
-            MESSAGE("this processor has no " << v << ": not compared");
+            MESSAGE("this processor has no " << std::string(v) << ": not compared");
             continue;
         }
         CHECK_MESSAGE(boxRun(17, 3e-3, [&](Sim&) { setPairLaw(v); }).first == base, v);
