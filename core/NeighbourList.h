@@ -20,7 +20,8 @@
 ///   are listed so: the large ones (while they are few) and the fastest grains.
 /// - Every wall keeps the list of particles within radius + outer skin of its plane (rebuilt at full builds); large
 ///   particles are always listed.
-/// - Tangential springs live beside the list entries and are carried over, by particle id, at every rebuild.
+/// - Tangential springs live beside the list entries and are carried over, by particle id at full builds and by
+///   outer entry at filterings.
 #include "../walls/BaseWall.h"
 #include "ParticleHandler.h"
 
