@@ -325,7 +325,7 @@ void NeighbourList::buildGrainPairs(ParticleHandler& p) {
     }
 }
 
-void NeighbourList::filterGrainPairs(ParticleHandler& p, bool carry) {
+void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
     const std::size_t outer = outerPartner_.size();
     // the previous list's springs, by outer entry (ascending), ended by a sentinel
     oldInnerOf_.swap(innerOf_);
@@ -362,7 +362,6 @@ void NeighbourList::filterGrainPairs(ParticleHandler& p, bool carry) {
     rowStart[nSmall] = static_cast<std::uint32_t>(m);
     partner.resize(m), owner.resize(m), innerOf_.resize(m), spring.resize(m);
     if (rolling) rollSpring.resize(m);
-    p.needsRebuild = false;
 }
 
 void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplacement) {

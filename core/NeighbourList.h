@@ -111,7 +111,7 @@ private:
     void buildGrainPairs(ParticleHandler& p);
     /// The force loop's list from the outer list: the pairs within r_i + r_j + skin; carry: their springs from the
     /// previous filtering of the same outer list (else zero).
-    void filterGrainPairs(ParticleHandler& p, bool carry);
+    void filterGrainPairs(const ParticleHandler& p, bool carry);
     void buildBigPairs(const ParticleHandler& p, double grainDisplacement);
     void buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
     void saveBigHistory(const ParticleHandler& p);

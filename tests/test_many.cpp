@@ -221,6 +221,17 @@ std::pair<std::vector<Vec3D>, std::uint64_t> boxRun(std::uint64_t seed, double t
     out.push_back(Vec3D(d.normal, d.tangential, d.sliding));
     return {out, s.getNeighbourList().getNumberOfBuilds()};
 }
+/// Gives boxRun's grains rolling friction (mu_r 0.2, rolling spring and damping 0.4 x the normal ones).
+void withRollingFriction(Sim& s) {
+    const auto fill = s.setup;
+    s.setup = [fill](Sim& q) {
+        fill(q);
+        auto* sp = q.speciesHandler.getObject(0);
+        sp->setRollingFrictionCoefficient(0.2);
+        sp->setRollingStiffness(0.4 * sp->getStiffness());
+        sp->setRollingDissipation(0.4 * sp->getDissipation());
+    };
+}
 } // namespace
 
 TEST_CASE("trajectories are bit-identical whatever the Verlet skin (list history and particle ordering)") {
@@ -245,15 +256,7 @@ TEST_CASE("trajectories are bit-identical with and without the outer list (filte
                 *builds = q.getNeighbourList().getNumberOfBuilds();
                 *full = q.getNeighbourList().getNumberOfFullBuilds();
             };
-            if (!rolling) return;
-            const auto fill = s.setup;
-            s.setup = [fill](Sim& q) {
-                fill(q);
-                auto* sp = q.speciesHandler.getObject(0);
-                sp->setRollingFrictionCoefficient(0.2);
-                sp->setRollingStiffness(0.4 * sp->getStiffness());
-                sp->setRollingDissipation(0.4 * sp->getDissipation());
-            };
+            if (rolling) withRollingFriction(s);
         };
     };
     for (bool rolling : {false, true}) {
@@ -288,14 +291,7 @@ TEST_CASE("with rolling friction, trajectories are bit-identical whatever the nu
     const auto rolling = [](int threads) {
         return [threads](Sim& s) {
             s.setNumberOfOMPThreads(threads);
-            const auto fill = s.setup;
-            s.setup = [fill](Sim& q) {
-                fill(q);
-                auto* sp = q.speciesHandler.getObject(0);
-                sp->setRollingFrictionCoefficient(0.2);
-                sp->setRollingStiffness(0.4 * sp->getStiffness());
-                sp->setRollingDissipation(0.4 * sp->getDissipation());
-            };
+            withRollingFriction(s);
         };
     };
     const auto one = boxRun(17, 3e-3, rolling(1)).first;
