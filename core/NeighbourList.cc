@@ -219,12 +219,13 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
 
     buildGrainPairs(p);
     filterGrainPairs(p, false);
-    travelledPair_ = travelledGrain_ = 0;
+    travelledPair_ = travelledGrain_ = travelledSinceBig_ = 0;
+    xFull_.assign(p.x.begin(), p.x.begin() + nSmall);
+    xBig_ = xFull_;
     buildBigPairs(p, 0);
     buildWallLists(p, walls);
     restorePairHistory(p);
     restoreWallHistory(p, walls);
-    smallDispAtBigBuild_ = 0;
     p.needsRebuild = false;
 }
 
@@ -512,11 +513,12 @@ bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& wal
     }
     // since the last filtering: the largest grain displacement, and the largest two together
     const double D1 = std::sqrt(grains.firstSq), D12 = D1 + std::sqrt(grains.secondSq);
-    const double D = travelledGrain_ + D1; // bounds any grain's displacement since the full build
+    // bounds of what any pair and any grain have moved since the full build: the exact displacements as of the last
+    // filtering plus those since (for grains i, j: |x_i - xFull_i| <= |xRef_i - xFull_i| + |x_i - xRef_i|)
     bool full = travelledPair_ + D12 >= outerSkin_;
     for (const BaseWall* w : walls)
         if (w->list.slot.size() != w->list.spring.size() ||
-            (w->getPosition() - w->list.builtAt).getLength() + D >= outerSkin_)
+            (w->getPosition() - w->list.builtAt).getLength() + travelledGrain_ + D1 >= outerSkin_)
             full = true;
     if (full) {
         build(p, walls);
@@ -526,22 +528,31 @@ bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& wal
     if (filtered) { // the force loop's list from the outer one; the grains' displacements count from here
         ++builds_;
         filterGrainPairs(p, true);
-        travelledPair_ += D12, travelledGrain_ += D1;
-        for (std::uint32_t k = 0; k < nSmall; ++k) p.xRef[k] = p.x[k];
+        Displacements sinceFull;
+        double sinceBigSq = 0;
+        for (std::uint32_t k = 0; k < nSmall; ++k) {
+            p.xRef[k] = p.x[k];
+            sinceFull.see((p.x[k] - xFull_[k]).getLengthSquared());
+            sinceBigSq = std::max(sinceBigSq, (p.x[k] - xBig_[k]).getLengthSquared());
+        }
+        travelledGrain_ = std::sqrt(sinceFull.firstSq);
+        travelledPair_ = travelledGrain_ + std::sqrt(sinceFull.secondSq);
+        travelledSinceBig_ = std::sqrt(sinceBigSq);
     }
+    const double sinceRef = filtered ? 0.0 : D1; // the largest grain displacement since xRef
     // Large particles: a pair (large, grain) or (large, large) can only have come into reach when the sum of both
     // partners' displacements since the large-particle build exceeds the large-particle skin. A grain has moved at
-    // most D + smallDispAtBigBuild_ since then: its displacement from its reference position at that build (at most
-    // the largest then), the largest of each filtering's interval since, and the largest since the last filtering.
+    // most travelledSinceBig_ + sinceRef since then.
     const std::size_t n = p.getNumberOfObjects();
     double maxBig = 0;
     for (std::size_t b = nSmall; b < n; ++b) maxBig = std::max(maxBig, (p.x[b] - bigRef_[b - nSmall]).getLength());
-    if (n > nSmall && maxBig + std::max(D + smallDispAtBigBuild_, maxBig) >= bigSkin_) {
+    if (n > nSmall && maxBig + std::max(travelledSinceBig_ + sinceRef, maxBig) >= bigSkin_) {
         saveBigHistory(p);
-        buildBigPairs(p, D);
+        buildBigPairs(p, travelledGrain_ + sinceRef); // the grains' cells are those of the full build
         savedPairs_.clear();
         restorePairHistory(p);
-        smallDispAtBigBuild_ = (filtered ? 0.0 : D1) - travelledGrain_;
+        std::copy_n(p.x.begin(), nSmall, xBig_.begin());
+        travelledSinceBig_ = sinceRef; // |xRef - xBig| <= sinceRef
         return true;
     }
     return filtered;

@@ -8,8 +8,9 @@
 ///   holds those closer than r_i + r_j + skin. The latter is re-made, by filtering the outer list (springs carried by
 ///   outer entry), when the two grains that have moved most since it was made have together moved the skin (which
 ///   bounds what any pair has: twice the largest displacement, the textbook criterion, is looser). Everything is
-///   rebuilt from the cells (a full build) when those two displacements, summed over the filterings since, reach the
-///   outer skin, or a wall has moved more than the outer skin minus the largest grain displacement. At each full
+///   rebuilt from the cells (a full build) when the two largest displacements since the full build, measured at the
+///   last filtering, plus the two since, reach the outer skin, or a wall has moved more than the outer skin minus
+///   the largest grain displacement. At each full
 ///   build the particles are re-ordered by cell along a Morton (space-filling) curve, so neighbours sit close in
 ///   memory.
 /// - Particles much larger than the grains (radius > 1.5 x the median; the projectile), and grains that would cross
@@ -121,9 +122,12 @@ private:
     // the outer list (CSR over the grain slots, as the list), and the outer entry of each entry of the list
     std::vector<std::uint32_t> outerStart_, outerPartner_, innerOf_, oldInnerOf_;
     std::vector<Vec3D> oldSpring_, oldRoll_; ///< scratch of filterGrainPairs
-    // Since the last full build, summed over the filterings: the two largest grain displacements of each interval
-    // (bounds what any pair has moved) and the largest (bounds any grain's displacement) [m]
-    double travelledPair_ = 0, travelledGrain_ = 0;
+    // The grains' positions at the last full build and at the large particles' last list build (by slot), and, as of
+    // the last filtering: the two largest grain displacements since the full build summed (with those since the
+    // filtering, this bounds what any pair has moved), the largest (bounds any grain's), and the largest since the
+    // large particles' build [m]
+    std::vector<Vec3D> xFull_, xBig_;
+    double travelledPair_ = 0, travelledGrain_ = 0, travelledSinceBig_ = 0;
     double rSmallMax_ = 0;
     Vec3D lo_;
     int n_[3] = {1, 1, 1};
@@ -137,7 +141,6 @@ private:
     std::vector<std::uint32_t> bigByX_;      ///< scratch: the listed grains in order of x
     std::vector<Vec3D> bigRef_;        ///< position of each large particle at its last list build
     std::vector<std::uint32_t> bigFrom_; ///< where each large particle's pairs start in bigPairs (history restore)
-    double smallDispAtBigBuild_ = 0;
     std::vector<Saved> savedPairs_, savedBig_, savedWall_, pending_, pendingWall_;
     std::uint64_t builds_ = 0, bigBuilds_ = 0, fullBuilds_ = 0;
     int threads_ = 1;

@@ -198,6 +198,44 @@ TEST_CASE("a grain crossing still grains: the list is rebuilt once per skin of i
     CHECK(static_cast<double>(buildsBeforeContact) <= expected + 1);
 }
 
+TEST_CASE("a grain moving to and fro forces no full rebuild: the bound since the full build is its displacement, not its path") {
+    // 27 still grains of radius 1 mm on a lattice, a still 5 mm particle (it gets its own list), and one grain that
+    // flies to and fro, far from both, 1.44 skins each way (1/125 skin per step: too slow for a list of its own),
+    // 20 legs. Its displacement since the last filtering reaches the skin about once per leg: about 20 filterings.
+    // The full build's criterion bounds what the grains have moved since by their displacements at the last
+    // filtering, at most 1.44 skins, plus those since, under 1 skin: never the 3 skins of the outer list, so no
+    // full build follows the first (a sum over the filterings' intervals reaches 3 skins every third filtering:
+    // fails). The large particle's list likewise: the grain is never 2 skins from where it was at its first build.
+    const double tc = 1e-4, r = 1e-3, skin = 2e-4, dt = tc / 50, v = skin / 125 / dt;
+    const int leg = 180, legs = 20;
+    Sim s;
+    SphericalParticle* mover = nullptr;
+    s.setup = [&](Sim& q) {
+        auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(tc, 0.9, sphereMass(r), 0.3));
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                for (int k = 0; k < 3; ++k) addParticle(q, sp, r, Vec3D(3e-3 * i, 3e-3 * j, 3e-3 * k), Vec3D{});
+        addParticle(q, sp, 5 * r, Vec3D(3e-3, 3e-3, 20e-3), Vec3D{});
+        mover = addParticle(q, sp, r, Vec3D(20e-3, 3e-3, 3e-3), Vec3D(v, 0, 0));
+    };
+    s.setVerletSkin(skin);
+    s.setTimeStep(dt);
+    s.setTimeMax(leg * legs * dt);
+    s.afterStep = [&](Sim& q) {
+        if (q.getNumberOfTimeSteps() % leg == 0) mover->setVelocity(-mover->getVelocity());
+    };
+    s.solve();
+    const auto& L = s.getNeighbourList();
+    const double path = v * dt * leg * legs / skin;
+    MESSAGE(path << " skins of path: " << L.getNumberOfBuilds() << " rebuilds, " << L.getNumberOfFullBuilds()
+                 << " full, " << L.getNumberOfLargeParticleBuilds() << " of the large particle's list");
+    CHECK(s.getNumberOfTimeSteps() == static_cast<unsigned>(leg * legs));
+    CHECK(L.getNumberOfBuilds() >= 15);           // about one filtering per leg (20 legs)
+    CHECK(L.getNumberOfFullBuilds() == 1);        // the first only
+    CHECK(L.getNumberOfLargeParticleBuilds() == 1); // the first (at the full build) only
+    CHECK(L.bigSlots().size() == 1);              // the large particle alone has its own list
+}
+
 namespace {
 /// 300 frictional grains and a 1 cm particle in the closed box under gravity; returns every particle's position,
 /// velocity and spin, and every wall's force, after `steps` steps, and the number of list builds.
