@@ -327,13 +327,13 @@ void NeighbourList::buildGrainPairs(ParticleHandler& p) {
 }
 
 void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
-    const std::size_t outer = outerPartner_.size();
     // the previous list's springs, by outer entry (ascending), ended by a sentinel
     oldInnerOf_.swap(innerOf_);
     oldSpring_.swap(spring);
     if (rolling) oldRoll_.swap(rollSpring);
     if (!carry) oldInnerOf_.clear();
     oldInnerOf_.push_back(~0u);
+    const std::size_t outer = outerPartner_.size();
     rowStart.resize(nSmall + 1);
     partner.resize(outer), owner.resize(outer), innerOf_.resize(outer), spring.resize(outer);
     if (rolling) rollSpring.resize(outer);
@@ -341,25 +341,59 @@ void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
     const Vec3D* x = p.x.data();
     const double* r = p.r.data();
     const std::uint8_t* fixed = p.fixed.data();
-    std::size_t m = 0, old = 0;
-    // without a branch per pair: whether a pair is kept is unpredictable
-    for (std::uint32_t i = 0; i < nSmall; ++i) {
-        rowStart[i] = static_cast<std::uint32_t>(m);
-        const Vec3D xi = x[i];
-        const double ri = r[i];
-        const bool fi = fixed[i] != 0;
-        for (std::uint32_t e = outerStart_[i]; e < outerStart_[i + 1]; ++e) {
-            const std::uint32_t j = outerPartner_[e];
-            const double reach = ri + r[j] + skin_;
-            const bool keep = ((xi - x[j]).getLengthSquared() < reach * reach) & !(fi & (fixed[j] != 0));
-            const bool had = oldInnerOf_[old] == e; // listed before: its spring comes along
-            partner[m] = j, owner[m] = i, innerOf_[m] = e;
-            spring[m] = had ? oldSpring_[old] : Vec3D{};
-            if (rolling) rollSpring[m] = had ? oldRoll_[old] : Vec3D{};
-            m += keep;
-            old += had;
+    // A block of rows [b, e): the entries kept, with their springs, compacted from the block's first outer entry on
+    // (never past the block's own entries); returns their number. Without a branch per pair: whether a pair is kept
+    // is unpredictable.
+    auto select = [&](std::uint32_t b, std::uint32_t e) {
+        const std::uint32_t base = outerStart_[b];
+        std::size_t m = base;
+        // the previous list's first entry of the block (its entries are in ascending outer order)
+        std::size_t old = std::lower_bound(oldInnerOf_.begin(), oldInnerOf_.end() - 1, base) - oldInnerOf_.begin();
+        for (std::uint32_t i = b; i < e; ++i) {
+            rowStart[i] = static_cast<std::uint32_t>(m);
+            const Vec3D xi = x[i];
+            const double ri = r[i];
+            const bool fi = fixed[i] != 0;
+            for (std::uint32_t q = outerStart_[i]; q < outerStart_[i + 1]; ++q) {
+                const std::uint32_t j = outerPartner_[q];
+                const double reach = ri + r[j] + skin_;
+                const bool keep = ((xi - x[j]).getLengthSquared() < reach * reach) & !(fi & (fixed[j] != 0));
+                const bool had = oldInnerOf_[old] == q; // listed before: its spring comes along
+                partner[m] = j, owner[m] = i, innerOf_[m] = q;
+                spring[m] = had ? oldSpring_[old] : Vec3D{};
+                if (rolling) rollSpring[m] = had ? oldRoll_[old] : Vec3D{};
+                m += keep;
+                old += had;
+            }
+        }
+        return m - base;
+    };
+    // Threads take contiguous blocks of rows; each block's entries then move down to follow the previous block's,
+    // in block order: the same list, in the same order, as one thread makes.
+    const int T = rowThreads(threads_, nSmall);
+    std::vector<std::size_t>& count = filterCounts_;
+    count.assign(T + 1, 0);
+    if (T == 1) {
+        count[1] = select(0, nSmall);
+    } else {
+#pragma omp parallel num_threads(T)
+        count[omp_get_thread_num() + 1] = select(blockStart(nSmall, omp_get_thread_num(), T),
+                                                 blockStart(nSmall, omp_get_thread_num() + 1, T));
+        for (int u = 1; u <= T; ++u) {
+            const std::uint32_t b = blockStart(nSmall, u - 1, T), e = blockStart(nSmall, u, T);
+            const std::size_t src = outerStart_[b], dst = count[u - 1], k = count[u];
+            count[u] += count[u - 1];
+            if (src == dst) continue;
+            // dst < src: a forward copy is safe
+            std::copy_n(partner.begin() + src, k, partner.begin() + dst);
+            std::copy_n(owner.begin() + src, k, owner.begin() + dst);
+            std::copy_n(innerOf_.begin() + src, k, innerOf_.begin() + dst);
+            std::copy_n(spring.begin() + src, k, spring.begin() + dst);
+            if (rolling) std::copy_n(rollSpring.begin() + src, k, rollSpring.begin() + dst);
+            for (std::uint32_t i = b; i < e; ++i) rowStart[i] -= static_cast<std::uint32_t>(src - dst);
         }
     }
+    const std::size_t m = count[T];
     rowStart[nSmall] = static_cast<std::uint32_t>(m);
     partner.resize(m), owner.resize(m), innerOf_.resize(m), spring.resize(m);
     if (rolling) rollSpring.resize(m);

@@ -56,7 +56,8 @@ public:
     double getOuterSkinFactor() const { return outerFactor_; }
     /// The time step, which sets the speed above which a grain counts as fast.
     void setTimeStep(double dt) { dt_ = dt; }
-    /// Threads of the rebuild (pair build, spring history, re-ordering, wall lists); the list is the same for any number.
+    /// Threads of the rebuild (pair build, filtering, spring history, re-ordering, wall lists); the list is the same
+    /// for any number.
     void setThreads(int t) { threads_ = t; }
     double getSkin() const { return skin_; }
     /// Full rebuild: re-orders the particles, rebuilds grain pairs, large-particle pairs and wall lists.
@@ -122,6 +123,7 @@ private:
     // the outer list (CSR over the grain slots, as the list), and the outer entry of each entry of the list
     std::vector<std::uint32_t> outerStart_, outerPartner_, innerOf_, oldInnerOf_;
     std::vector<Vec3D> oldSpring_, oldRoll_; ///< scratch of filterGrainPairs
+    std::vector<std::size_t> filterCounts_;  ///< scratch of filterGrainPairs: entries kept per block of rows
     // The grains' positions at the last full build and at the large particles' last list build (by slot), and, as of
     // the last filtering: the two largest grain displacements since the full build summed (with those since the
     // filtering, this bounds what any pair has moved), the largest (bounds any grain's), and the largest since the

@@ -8,6 +8,7 @@
 
 #include <doctest/doctest.h>
 #include <cstring>
+#include <map>
 #include <set>
 
 using namespace dpm;
@@ -338,7 +339,7 @@ TEST_CASE("with rolling friction, trajectories are bit-identical whatever the nu
     CHECK(boxRun(17, 3e-3, rolling(3)).first == one);
 }
 
-TEST_CASE("the threaded neighbour build lists the same pairs in the same order") {
+TEST_CASE("the threaded neighbour build and filtering list the same pairs in the same order, with the same springs") {
     Sim s;
     s.setup = [&](Sim& q) { fillBox(q, makeSpecies(1e-4, 0.8, sphereMass(2e-3), 0.4), 300, 1e-3, 3e-3, 0.04, 0.5, 0.01, 5); };
     s.setGravity(Vec3D(0, 0, -9.8));
@@ -357,6 +358,44 @@ TEST_CASE("the threaded neighbour build lists the same pairs in the same order")
     REQUIRE(one.partner.size() > 1000); // 300 grains, about four partners each: a real list
     CHECK(three.rowStart == one.rowStart);
     CHECK(three.partner == one.partner);
+    // A filtering of the outer list (no full build) after the grains moved up to 1.4 mm (a third of the skin), on
+    // 1 and 3 threads: the same entries, rows and carried springs (each spring marked with its entry's number).
+    for (std::size_t k = 0; k < one.spring.size(); ++k) one.spring[k] = Vec3D(static_cast<double>(k + 1), 0, 0);
+    auto& P = s.particleHandler;
+    for (std::size_t k = 0; k < P.x.size(); ++k)
+        P.x[k] += 1e-3 * Vec3D(std::sin(static_cast<double>(k)), std::cos(3.0 * static_cast<double>(k)), 0);
+    three = one;
+    three.setThreads(3);
+    const std::vector<std::uint32_t> ownerBefore = one.owner, partnerBefore = one.partner;
+    const auto fullBefore = one.getNumberOfFullBuilds();
+    Displacements moved;
+    moved.see(std::pow(0.6 * 4e-3, 2)), moved.see(std::pow(0.5 * 4e-3, 2)); // together more than the skin
+    one.update(P, walls, moved);
+    three.update(P, walls, moved);
+    REQUIRE(one.getNumberOfFullBuilds() == fullBefore); // filtered, not rebuilt
+    REQUIRE(one.getNumberOfBuilds() == three.getNumberOfBuilds());
+    CHECK(three.rowStart == one.rowStart);
+    CHECK(three.partner == one.partner);
+    CHECK(three.owner == one.owner);
+    CHECK(three.spring == one.spring);
+    // pairs left and joined, and every pair that stayed kept its spring: the marked one of the same pair before
+    std::map<std::pair<std::uint32_t, std::uint32_t>, double> mark;
+    for (std::size_t k = 0; k < ownerBefore.size(); ++k) mark[{ownerBefore[k], partnerBefore[k]}] = static_cast<double>(k + 1);
+    std::size_t stayed = 0, joined = 0, right = 0;
+    for (std::size_t k = 0; k < one.partner.size(); ++k) {
+        const auto it = mark.find({one.owner[k], one.partner[k]});
+        if (it == mark.end()) {
+            ++joined;
+            right += one.spring[k] == Vec3D{};
+        } else {
+            ++stayed;
+            right += one.spring[k] == Vec3D(it->second, 0, 0);
+        }
+    }
+    MESSAGE(stayed << " pairs stayed, " << joined << " joined, " << partnerBefore.size() - stayed << " left");
+    CHECK(joined > 0);
+    CHECK(stayed < partnerBefore.size());
+    CHECK(right == one.partner.size());
 }
 
 TEST_CASE("the batch law gives the same bits in every SIMD variant: fixed point out of range, odd counts, one parameter set") {
