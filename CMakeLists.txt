@@ -28,6 +28,7 @@ add_library(dpm
   core/BedFile.cc
   core/DPMBase.cc
   core/File.cc
+  core/HugePages.cc
   core/NeighbourList.cc
   core/PairBatch.cc
   core/simd/PairLawSse2.cc

@@ -2,6 +2,7 @@
 #include "NeighbourList.h"
 
 #include "Error.h"
+#include "HugePages.h"
 
 #include <algorithm>
 #include <array>
@@ -278,7 +279,10 @@ struct RowBuilder {
             const bool fi = fixed[i];
             for (int g = 0; g < ranges; ++g) {
                 const std::uint32_t jb = rangeBegin[g], je = rangeEnd[g];
-                if (m + (je - jb) > out.size()) out.resize(2 * (m + (je - jb))); // room for every candidate
+                if (m + (je - jb) > out.size()) { // room for every candidate
+                    reserveOnHugePages(out, 2 * (m + (je - jb)));
+                    out.resize(2 * (m + (je - jb)));
+                }
                 std::uint32_t* o = out.data();
                 for (std::uint32_t j = jb; j < je; ++j) {
                     const double reach = ri + r[j] + skin;
@@ -335,8 +339,10 @@ void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
     oldInnerOf_.push_back(~0u);
     const std::size_t outer = outerPartner_.size();
     rowStart.resize(nSmall + 1);
+    reserveOnHugePages(partner, outer), reserveOnHugePages(owner, outer), reserveOnHugePages(innerOf_, outer);
+    reserveOnHugePages(spring, outer);
     partner.resize(outer), owner.resize(outer), innerOf_.resize(outer), spring.resize(outer);
-    if (rolling) rollSpring.resize(outer);
+    if (rolling) reserveOnHugePages(rollSpring, outer), rollSpring.resize(outer);
     else rollSpring.clear();
     const Vec3D* x = p.x.data();
     const double* r = p.r.data();

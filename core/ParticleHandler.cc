@@ -3,6 +3,7 @@
 
 #include "DPMBase.h"
 #include "Error.h"
+#include "HugePages.h"
 #include "Species.h"
 
 #include <algorithm>
@@ -126,7 +127,12 @@ double ParticleHandler::getHighestPositionZ() const {
 
 template <class V>
 void ParticleHandler::permute(std::vector<V>& a, const std::vector<std::uint32_t>& perm) {
-    std::vector<V> tmp(a.size());
+    // The new array on huge pages where it spans some (HugePages.h). Every array is made anew here at each full
+    // neighbour-list build, the first included, so all of them are on huge pages from then on.
+    std::vector<V> tmp;
+    tmp.reserve(a.size());
+    adviseHugePages(tmp.data(), a.size() * sizeof(V));
+    tmp.resize(a.size());
     for (std::size_t k = 0; k < perm.size(); ++k) tmp[k] = a[perm[k]];
     a.swap(tmp);
 }
