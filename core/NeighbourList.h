@@ -10,9 +10,8 @@
 ///   bounds what any pair has: twice the largest displacement, the textbook criterion, is looser). Everything is
 ///   rebuilt from the cells (a full build) when the two largest displacements since the full build, measured at the
 ///   last filtering, plus the two since, reach the outer skin, or a wall has moved more than the outer skin minus
-///   the largest grain displacement. At each full
-///   build the particles are re-ordered by cell along a Morton (space-filling) curve, so neighbours sit close in
-///   memory.
+///   the largest grain displacement. At each full build the particles are re-ordered by cell along a Morton
+///   (space-filling) curve, so neighbours sit close in memory.
 /// - Particles much larger than the grains (radius > 1.5 x the median; the projectile), and grains that would cross
 ///   half the skin within 50 steps at their speed and acceleration of the last step (ejecta, and the grains a
 ///   projectile is about to throw), are kept out of the cells: each gets its own list from the cells its reach
