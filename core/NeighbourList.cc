@@ -469,7 +469,6 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
 }
 
 void NeighbourList::buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {
-    const std::size_t n = p.getNumberOfObjects();
     const int nw = static_cast<int>(walls.size());
     // one wall per thread at a time: each wall's list is its own
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads_)) if (threads_ > 1 && nw > 1)
@@ -478,10 +477,9 @@ void NeighbourList::buildWallLists(const ParticleHandler& p, const std::vector<B
         auto& l = w->list;
         l.slot.clear();
         const Plane pl = w->getPlane();
-        for (std::size_t k = 0; k < n; ++k) {
+        for (std::uint32_t k = 0; k < nSmall; ++k) {
             if (p.fixed[k]) continue;
-            const double dist = Vec3D::dot(pl.point - p.x[k], pl.normal);
-            if (k >= nSmall || dist < p.r[k] + outerSkin_) l.slot.push_back(static_cast<std::uint32_t>(k));
+            if (Vec3D::dot(pl.point - p.x[k], pl.normal) < p.r[k] + outerSkin_) l.slot.push_back(k);
         }
         l.spring.assign(l.slot.size(), Vec3D{});
         if (rolling) l.rollSpring.assign(l.slot.size(), Vec3D{});
@@ -489,6 +487,35 @@ void NeighbourList::buildWallLists(const ParticleHandler& p, const std::vector<B
         l.fn.assign(l.slot.size(), 0.0);
         l.ft.assign(l.slot.size(), Vec3D{});
         l.builtAt = w->getPosition();
+    }
+    buildWallTails(p, walls);
+}
+
+void NeighbourList::buildWallTails(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {
+    const std::size_t n = p.getNumberOfObjects();
+    for (BaseWall* w : walls) {
+        auto& l = w->list;
+        // the old tail (slots from nSmall on, ascending) aside, for its contact history
+        const std::size_t head = std::lower_bound(l.slot.begin(), l.slot.end(), nSmall) - l.slot.begin();
+        auto& old = tailScratch_;
+        old.clear();
+        for (std::size_t q = head; q < l.slot.size(); ++q)
+            old.push_back({l.slot[q], 0, l.spring[q], l.fn[q], l.ft[q], l.rollSpring.empty() ? Vec3D{} : l.rollSpring[q]});
+        l.slot.resize(head), l.spring.resize(head), l.fn.resize(head), l.ft.resize(head);
+        if (rolling) l.rollSpring.resize(head);
+        const Plane pl = w->getPlane();
+        std::size_t o = 0;
+        for (std::size_t k = nSmall; k < n; ++k) {
+            if (p.fixed[k] || Vec3D::dot(pl.point - p.x[k], pl.normal) >= p.r[k] + bigSkin_) continue;
+            while (o < old.size() && old[o].idA < k) ++o;
+            const bool had = o < old.size() && old[o].idA == k; // a particle in contact is always kept
+            l.slot.push_back(static_cast<std::uint32_t>(k));
+            l.spring.push_back(had ? old[o].spring : Vec3D{});
+            l.fn.push_back(had ? old[o].fn : 0.0);
+            l.ft.push_back(had ? old[o].ft : Vec3D{});
+            if (rolling) l.rollSpring.push_back(had ? old[o].rolling : Vec3D{});
+        }
+        l.tailBuiltAt = w->getPosition();
     }
 }
 
@@ -586,9 +613,15 @@ bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& wal
     const std::size_t n = p.getNumberOfObjects();
     double maxBig = 0;
     for (std::size_t b = nSmall; b < n; ++b) maxBig = std::max(maxBig, (p.x[b] - bigRef_[b - nSmall]).getLength());
-    if (n > nSmall && maxBig + std::max(travelledSinceBig_ + sinceRef, maxBig) >= bigSkin_) {
+    // A listed particle is in a wall's list when it came within its radius + the large-particle skin of the plane
+    // at the large particles' build, so the lists last while its displacement (at most maxBig) plus the wall's
+    // stays below that skin.
+    bool bigDue = maxBig + std::max(travelledSinceBig_ + sinceRef, maxBig) >= bigSkin_;
+    for (const BaseWall* w : walls) bigDue |= (w->getPosition() - w->list.tailBuiltAt).getLength() + maxBig >= bigSkin_;
+    if (n > nSmall && bigDue) {
         saveBigHistory(p);
         buildBigPairs(p, travelledGrain_ + sinceRef); // the grains' cells are those of the full build
+        buildWallTails(p, walls);
         savedPairs_.clear();
         restorePairHistory(p);
         std::copy_n(p.x.begin(), nSmall, xBig_.begin());

@@ -18,8 +18,9 @@
 ///   covers, rebuilt on its own displacement criterion with twice the skin, so a large or fast projectile and its
 ///   ejecta neither inflate the cells nor force rebuilds of the whole grain list. At most max(8, N / 20) particles
 ///   are listed so: the large ones (while they are few) and the fastest grains.
-/// - Every wall keeps the list of particles within radius + outer skin of its plane (rebuilt at full builds); large
-///   particles are always listed.
+/// - Every wall keeps the list of grains within radius + outer skin of its plane (rebuilt at full builds), followed by
+///   the large and fast particles within radius + their skin (rebuilt with their lists, and when the wall has moved
+///   that skin minus their largest displacement).
 /// - Tangential springs live beside the list entries and are carried over, by particle id at full builds and by
 ///   outer entry at filterings.
 #include "../walls/BaseWall.h"
@@ -115,6 +116,9 @@ private:
     void filterGrainPairs(const ParticleHandler& p, bool carry);
     void buildBigPairs(const ParticleHandler& p, double grainDisplacement);
     void buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
+    /// The part of each wall's list that holds the listed (large and fast) particles: those within radius + the
+    /// large-particle skin of the plane, with the contact history of those that were listed before.
+    void buildWallTails(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
     void saveBigHistory(const ParticleHandler& p);
 
     double skin_ = 0, bigSkin_ = 0, cell_ = 0, dt_ = 0;
@@ -143,6 +147,7 @@ private:
     std::vector<Vec3D> bigRef_;        ///< position of each large particle at its last list build
     std::vector<std::uint32_t> bigFrom_; ///< where each large particle's pairs start in bigPairs (history restore)
     std::vector<Saved> savedPairs_, savedBig_, savedWall_, pending_, pendingWall_;
+    std::vector<Saved> tailScratch_; ///< scratch of buildWallTails: a wall's old entries of listed particles (idA = slot)
     std::uint64_t builds_ = 0, bigBuilds_ = 0, fullBuilds_ = 0;
     int threads_ = 1;
     std::vector<std::vector<std::uint32_t>> blockBuffers_; ///< partners of the row blocks of threads 1..T-1

@@ -237,6 +237,69 @@ TEST_CASE("a grain moving to and fro forces no full rebuild: the bound since the
     CHECK(L.bigSlots().size() == 1);              // the large particle alone has its own list
 }
 
+TEST_CASE("a wall lists the large and fast particles only near it, and they find it in time, the wall moving or not") {
+    // A 5 mm particle (it gets its own list) among 27 still grains of radius 1 mm, in a closed box of six walls, no
+    // gravity; skin 0.2 mm, so the large particles' skin is 0.4 mm and the outer list's 0.6 mm. Two runs: (a) it
+    // flies at 0.4 m/s from 0.9 mm into the wall at x = 50 mm; (b) it rests 0.5 mm (2.5 skins) from that wall, which moves
+    // towards it at 0.2 m/s. At every step the engine's wall contacts equal the brute-force ones (overlap = radius -
+    // distance to the plane > 0). In (b) nothing moves but the wall: only the wall's own criterion (its travel plus
+    // the particles' largest displacement reaching the large particles' skin) refreshes the listed particles' part of
+    // the wall's list before the particle is reached; without it the next full build, at 0.6 mm of the wall's
+    // travel, comes too late (fails). While the particle is far from the walls, no wall lists it.
+    const double tc = 1e-4, r = 1e-3, R = 5e-3, L = 0.05, skin = 2e-4, dt = tc / 50;
+    for (const bool wallMoves : {false, true}) {
+        CAPTURE(wallMoves);
+        Sim s;
+        const Vec3D start(L - R - (wallMoves ? 2.5 * skin : 0.9e-3), 0.025, 0.025);
+        s.setup = [&](Sim& q) {
+            auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(tc, 0.9, sphereMass(r), 0.3));
+            const Vec3D normals[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+            for (const Vec3D& nn : normals)
+                q.wallHandler.copyAndAddObject(InfiniteWall(nn, Vec3D(nn.X > 0 ? L : 0, nn.Y > 0 ? L : 0, nn.Z > 0 ? L : 0), sp));
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j)
+                    for (int k = 0; k < 3; ++k) addParticle(q, sp, r, Vec3D(5e-3 + 3e-3 * i, 5e-3 + 3e-3 * j, 5e-3 + 3e-3 * k), Vec3D{});
+            addParticle(q, sp, R, start, wallMoves ? Vec3D{} : Vec3D(0.4, 0, 0));
+            if (wallMoves) q.wallHandler.getObject(1)->setVelocity(Vec3D(-0.2, 0, 0));
+        };
+        s.setVerletSkin(skin);
+        s.setTimeStep(dt);
+        s.setTimeMax(2000 * dt);
+        s.setRecordContactForces(true);
+        bool allEqual = true, listedFar = false;
+        int stepsInContact = 0;
+        s.afterStep = [&](Sim& q) {
+            std::set<std::pair<unsigned, int>> engine, brute;
+            for (const auto& c : q.interactionHandler.getInteractions())
+                if (c.getWallIndex() >= 0) engine.insert({c.getP()->getId(), c.getWallIndex()});
+            double nearest = 1; // the large particle's gap to the nearest wall
+            for (int w = 0; w < 6; ++w) {
+                const auto* wall = static_cast<const InfiniteWall*>(q.wallHandler.getObject(w));
+                for (auto* p : q.particleHandler) {
+                    const double gap = wall->getDistance(p->getPosition()) - p->getRadius();
+                    if (gap < 0) brute.insert({p->getId(), w});
+                    if (p->getRadius() > r) nearest = std::min(nearest, gap);
+                }
+            }
+            allEqual = allEqual && engine == brute;
+            stepsInContact += !brute.empty();
+            // far (beyond twice the large particles' skin plus a step's travel): no wall lists it
+            if (nearest > 2 * 2 * skin)
+                for (int w = 0; w < 6; ++w)
+                    for (std::uint32_t slot : q.wallHandler.getObject(w)->list.slot)
+                        listedFar = listedFar || slot >= q.getNeighbourList().nSmall;
+        };
+        s.solve();
+        const auto& Lst = s.getNeighbourList();
+        MESSAGE(stepsInContact << " steps in contact; " << Lst.getNumberOfFullBuilds() << " full builds, "
+                               << Lst.getNumberOfLargeParticleBuilds() << " large-particle builds");
+        CHECK(Lst.bigSlots().size() == 1);
+        CHECK(stepsInContact > 20); // it does reach the wall
+        CHECK(allEqual);
+        CHECK_FALSE(listedFar);
+    }
+}
+
 namespace {
 /// 300 frictional grains and a 1 cm particle in the closed box under gravity; returns every particle's position,
 /// velocity and spin, and every wall's force, after `steps` steps, and the number of list builds.

@@ -79,6 +79,7 @@ public:
         std::vector<double> fn;            ///< recorded signed normal force (0 when not in contact)
         std::vector<Vec3D> ft;             ///< recorded tangential force
         Vec3D builtAt;                     ///< wall position when the list was built
+        Vec3D tailBuiltAt;                 ///< wall position when its listed particles' part was built
     } list;
     FixedVec forceAcc{}, torqueAcc{};
     std::int64_t normalAcc = 0, compressiveAcc = 0;
