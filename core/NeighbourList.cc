@@ -421,26 +421,34 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
         if ((p.x[lo] - p.x[hi]).getLengthSquared() < rr * rr && !(p.fixed[lo] && p.fixed[hi]))
             bb.push_back({static_cast<std::uint32_t>(lo), static_cast<std::uint32_t>(hi)});
     };
-    auto& byX = bigByX_;
+    auto& byX = bigByX_; // the fast grains' data, in order of x, side by side for the sweep
     byX.clear();
     for (std::size_t b = nSmall; b < n; ++b) {
         if (p.r[b] > rSmallMax_) {
             for (std::size_t b2 = nSmall; b2 < n; ++b2) // each pair once: with the later one if both are large
                 if (b2 != b && (p.r[b2] <= rSmallMax_ || b2 > b)) maybe(b, b2);
         } else {
-            byX.push_back(static_cast<std::uint32_t>(b));
+            byX.push_back({p.x[b], p.r[b], static_cast<std::uint32_t>(b), p.fixed[b] != 0});
         }
     }
-    std::sort(byX.begin(), byX.end(), [&](std::uint32_t a, std::uint32_t c) {
-        return p.x[a].X < p.x[c].X || (p.x[a].X == p.x[c].X && a < c);
+    std::sort(byX.begin(), byX.end(), [](const ListedGrain& a, const ListedGrain& c) {
+        return a.x.X < c.x.X || (a.x.X == c.x.X && a.slot < c.slot);
     });
     const double window = 2 * rSmallMax_ + bigSkin_;
-    for (std::size_t q = 0; q < byX.size(); ++q)
-        for (std::size_t q2 = q + 1; q2 < byX.size() && p.x[byX[q2]].X - p.x[byX[q]].X < window; ++q2)
-            maybe(byX[q], byX[q2]);
+    for (std::size_t q = 0; q < byX.size(); ++q) {
+        const ListedGrain& a = byX[q];
+        for (std::size_t q2 = q + 1; q2 < byX.size() && byX[q2].x.X - a.x.X < window; ++q2) {
+            const ListedGrain& c = byX[q2];
+            const double rr = a.r + c.r + bigSkin_; // as maybe() computes it (both sums commute exactly)
+            if ((a.x - c.x).getLengthSquared() < rr * rr && !(a.fixed && c.fixed))
+                bb.push_back({std::min(a.slot, c.slot), std::max(a.slot, c.slot)});
+        }
+    }
     std::sort(bb.begin(), bb.end());
-    std::size_t next = 0;
-    for (std::size_t b = nSmall; b < n; ++b) {
+    // Each listed particle's pairs: the grains from the cells its reach covers, then its pairs with later listed
+    // particles. Threads take contiguous blocks of listed particles (at least 4 each); thread 0 writes into
+    // bigPairs, the others into their own buffers, appended in block order: the same list as one thread makes.
+    auto pairsOf = [&](std::size_t b, std::vector<BigPair>& out) {
         bigRef_[b - nSmall] = p.x[b];
         const double rb = p.r[b];
         // grains are binned where they were at the last full build, at most grainDisplacement from where they are now
@@ -460,12 +468,27 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
                     for (std::uint32_t j = cellStart_[rc]; j < cellStart_[rc + 1]; ++j) {
                         const double rr = rb + p.r[j] + bigSkin_;
                         if ((p.x[b] - p.x[j]).getLengthSquared() < rr * rr && !(p.fixed[b] && p.fixed[j]))
-                            bigPairs.push_back({static_cast<std::uint32_t>(b), j, Vec3D{}, Vec3D{}});
+                            out.push_back({static_cast<std::uint32_t>(b), j, Vec3D{}, Vec3D{}});
                     }
                 }
-        for (; next < bb.size() && bb[next].first == b; ++next)
-            bigPairs.push_back({bb[next].first, bb[next].second, Vec3D{}, Vec3D{}});
+        const auto from = std::lower_bound(bb.begin(), bb.end(), std::pair<std::uint32_t, std::uint32_t>(b, 0));
+        for (auto it = from; it != bb.end() && it->first == b; ++it) out.push_back({it->first, it->second, Vec3D{}, Vec3D{}});
+    };
+    const std::uint32_t listed = static_cast<std::uint32_t>(n - nSmall);
+    const int T = std::max(1, std::min<int>(threads_, static_cast<int>(listed / 4) + 1));
+    if (T == 1) {
+        for (std::size_t b = nSmall; b < n; ++b) pairsOf(b, bigPairs);
+        return;
     }
+    bigParts_.resize(T);
+#pragma omp parallel num_threads(T)
+    {
+        const int t = omp_get_thread_num();
+        std::vector<BigPair>& out = t == 0 ? bigPairs : bigParts_[t];
+        out.clear();
+        for (std::size_t b = nSmall + blockStart(listed, t, T); b < nSmall + blockStart(listed, t + 1, T); ++b) pairsOf(b, out);
+    }
+    for (int t = 1; t < T; ++t) bigPairs.insert(bigPairs.end(), bigParts_[t].begin(), bigParts_[t].end());
 }
 
 void NeighbourList::buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {

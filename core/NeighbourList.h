@@ -143,7 +143,13 @@ private:
     std::vector<std::uint8_t> ownList_; ///< scratch of build(): per particle, whether it gets its own list
     std::vector<std::uint32_t> cellScratch_; ///< scratch of build(): the cells in the order before re-ordering
     std::vector<std::pair<std::uint32_t, std::uint32_t>> bigBigScratch_; ///< scratch: pairs of two listed particles
-    std::vector<std::uint32_t> bigByX_;      ///< scratch: the listed grains in order of x
+    struct ListedGrain {
+        Vec3D x;
+        double r;
+        std::uint32_t slot;
+        bool fixed;
+    };
+    std::vector<ListedGrain> bigByX_; ///< scratch of buildBigPairs: the listed grains in order of x
     std::vector<Vec3D> bigRef_;        ///< position of each large particle at its last list build
     std::vector<std::uint32_t> bigFrom_; ///< where each large particle's pairs start in bigPairs (history restore)
     std::vector<Saved> savedPairs_, savedBig_, savedWall_, pending_, pendingWall_;
@@ -152,6 +158,7 @@ private:
     int threads_ = 1;
     std::vector<std::vector<std::uint32_t>> blockBuffers_; ///< partners of the row blocks of threads 1..T-1
     std::vector<std::vector<Saved>> savedParts_;          ///< springs saved by each thread's block of rows
+    std::vector<std::vector<BigPair>> bigParts_;          ///< pairs of the listed particles of threads 1..T-1
 };
 
 } // namespace dpm

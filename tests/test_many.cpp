@@ -421,6 +421,31 @@ TEST_CASE("the threaded neighbour build and filtering list the same pairs in the
     REQUIRE(one.partner.size() > 1000); // 300 grains, about four partners each: a real list
     CHECK(three.rowStart == one.rowStart);
     CHECK(three.partner == one.partner);
+    // Fast grains (40 m/s: half the 4 mm skin in 25 steps) get their own lists, at most 14 with the large particle:
+    // the large particles' pairs, built by blocks of listed particles on 3 threads, are those one thread lists, in
+    // its order.
+    {
+        auto& P = s.particleHandler;
+        const std::vector<Vec3D> v = P.v;
+        for (std::size_t k = 0; k < P.v.size(); k += 5) P.v[k] = Vec3D(40 + 0.01 * static_cast<double>(k), 0, 0);
+        NeighbourList a = one, b = one;
+        a.build(P, walls);
+        a.build(P, walls); // particles now in this build's order
+        b = a;
+        b.setThreads(3);
+        b.build(P, walls);
+        auto pairs = [](const NeighbourList& l) {
+            std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+            for (const auto& bp : l.bigPairs) out.push_back({bp.i, bp.j});
+            return out;
+        };
+        MESSAGE(a.bigSlots().size() << " listed, " << a.bigPairs.size() << " pairs");
+        REQUIRE(a.bigSlots().size() == 15);
+        REQUIRE(a.bigPairs.size() > 100);
+        CHECK(b.bigSlots() == a.bigSlots());
+        CHECK(pairs(b) == pairs(a));
+        P.v = v;
+    }
     // A filtering of the outer list (no full build) after the grains moved up to 1.4 mm (a third of the skin), on
     // 1 and 3 threads: the same entries, rows and carried springs (each spring marked with its entry's number).
     for (std::size_t k = 0; k < one.spring.size(); ++k) one.spring[k] = Vec3D(static_cast<double>(k + 1), 0, 0);
