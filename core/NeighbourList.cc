@@ -47,27 +47,37 @@ std::vector<std::uint32_t> NeighbourList::bigSlots() const {
 }
 
 void NeighbourList::saveHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {
-    savedPairs_.clear();
-    // the pairs in contact, by blocks of rows on the threads, appended in block order
+    // the pairs in contact, by blocks of rows on the threads: each counts its block's, then writes them at its place
     const std::uint32_t rows = rowStart.empty() ? 0 : static_cast<std::uint32_t>(rowStart.size() - 1);
     const int T = rowThreads(threads_, rows);
-    savedParts_.resize(T);
-    auto saveRows = [&](std::uint32_t b, std::uint32_t e, std::vector<Saved>& out) {
+    auto touched = [&](std::uint32_t k) { return spring[k] != Vec3D{} || (rolling && rollSpring[k] != Vec3D{}); };
+    auto saveRows = [&](std::uint32_t b, std::uint32_t e, auto&& emit) {
         for (std::uint32_t i = b; i < e; ++i)
             for (std::uint32_t k = rowStart[i]; k < rowStart[i + 1]; ++k)
-                if (spring[k] != Vec3D{} || (rolling && rollSpring[k] != Vec3D{}))
-                    out.push_back({p.id[i], p.id[partner[k]], spring[k], 0, {}, rolling ? rollSpring[k] : Vec3D{}});
+                if (touched(k)) emit(SavedPair{p.id[i], p.id[partner[k]], spring[k], rolling ? rollSpring[k] : Vec3D{}});
     };
     if (T == 1) {
-        saveRows(0, rows, savedPairs_);
+        savedPairs_.clear();
+        saveRows(0, rows, [&](const SavedPair& x) { savedPairs_.push_back(x); });
     } else {
+        std::vector<std::size_t>& at = filterCounts_; // scratch: where each block's pairs start
+        at.assign(T + 1, 0);
 #pragma omp parallel num_threads(T)
         {
             const int t = omp_get_thread_num();
-            savedParts_[t].clear();
-            saveRows(blockStart(rows, t, T), blockStart(rows, t + 1, T), savedParts_[t]);
+            const std::uint32_t b = blockStart(rows, t, T), e = blockStart(rows, t + 1, T);
+            std::size_t m = 0;
+            for (std::uint32_t k = rowStart[b]; k < rowStart[e]; ++k) m += touched(k);
+            at[t + 1] = m;
+#pragma omp barrier
+#pragma omp single
+            {
+                for (int u = 0; u < T; ++u) at[u + 1] += at[u];
+                savedPairs_.resize(at[T]);
+            }
+            SavedPair* out = savedPairs_.data() + at[t];
+            saveRows(b, e, [&](const SavedPair& x) { *out++ = x; });
         }
-        for (const auto& part : savedParts_) savedPairs_.insert(savedPairs_.end(), part.begin(), part.end());
     }
     saveBigHistory(p);
     savedWall_.clear();
@@ -88,7 +98,7 @@ void NeighbourList::saveBigHistory(const ParticleHandler& p) {
     savedBig_.clear();
     for (const auto& b : bigPairs)
         if (b.spring != Vec3D{} || b.rollSpring != Vec3D{})
-            savedBig_.push_back({p.id[b.i], p.id[b.j], b.spring, 0, {}, b.rollSpring});
+            savedBig_.push_back({p.id[b.i], p.id[b.j], b.spring, b.rollSpring});
 }
 
 void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& walls) {
@@ -564,7 +574,7 @@ void NeighbourList::restorePairHistory(const ParticleHandler& p) {
             if (bigPairs[k].j == b) return &bigPairs[k];
         return nullptr;
     };
-    auto restore = [&](const Saved& s) {
+    auto restore = [&](const SavedPair& s) {
         const std::uint32_t a = p.slotOfId[s.idA], b = p.slotOfId[s.idB];
         if (Vec3D* q = inRow(a, b)) *q = s.spring, setRolling(q, s.rolling);
         else if (Vec3D* q2 = inRow(b, a)) *q2 = -s.spring, setRolling(q2, s.rolling);

@@ -85,7 +85,7 @@ public:
     /// Contact history to carry into the next build (from a restart file): a pair's spring (oriented as the force on
     /// idA), or a wall contact's spring and recorded force.
     void addPendingPair(std::uint32_t idA, std::uint32_t idB, const Vec3D& spring, const Vec3D& rolling = {}) {
-        pending_.push_back({idA, idB, spring, 0, {}, rolling});
+        pending_.push_back({idA, idB, spring, rolling});
     }
     void addPendingWall(std::uint32_t id, std::uint32_t wall, const Vec3D& spring, double fn, const Vec3D& ft,
                         const Vec3D& rolling = {}) {
@@ -100,12 +100,17 @@ public:
     std::size_t getNumberOfPairs() const { return partner.size() + bigPairs.size(); }
 
 private:
-    struct Saved {
-        std::uint32_t idA, idB; ///< particle ids, or idB = wall index for wall contacts
+    struct SavedPair {
+        std::uint32_t idA, idB; ///< particle ids
         Vec3D spring;           ///< oriented as the force on idA
-        double fn;              ///< wall contacts: recorded normal force
-        Vec3D ft;               ///< wall contacts: recorded tangential force
         Vec3D rolling;          ///< rolling spring (symmetric in the pair's order)
+    };
+    struct Saved {
+        std::uint32_t idA, idB; ///< particle id and wall index
+        Vec3D spring;
+        double fn;              ///< recorded normal force
+        Vec3D ft;               ///< recorded tangential force
+        Vec3D rolling;          ///< rolling spring
     };
     void saveHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
     void restorePairHistory(const ParticleHandler& p);
@@ -126,7 +131,7 @@ private:
     // the outer list (CSR over the grain slots, as the list), and the outer entry of each entry of the list
     std::vector<std::uint32_t> outerStart_, outerPartner_, innerOf_, oldInnerOf_;
     std::vector<Vec3D> oldSpring_, oldRoll_; ///< scratch of filterGrainPairs
-    std::vector<std::size_t> filterCounts_;  ///< scratch of filterGrainPairs: entries kept per block of rows
+    std::vector<std::size_t> filterCounts_;  ///< scratch of filterGrainPairs and saveHistory: counts per block of rows
     // The grains' positions at the last full build and at the large particles' last list build (by slot), and, as of
     // the last filtering: the two largest grain displacements since the full build summed (with those since the
     // filtering, this bounds what any pair has moved), the largest (bounds any grain's), and the largest since the
@@ -152,12 +157,12 @@ private:
     std::vector<ListedGrain> bigByX_; ///< scratch of buildBigPairs: the listed grains in order of x
     std::vector<Vec3D> bigRef_;        ///< position of each large particle at its last list build
     std::vector<std::uint32_t> bigFrom_; ///< where each large particle's pairs start in bigPairs (history restore)
-    std::vector<Saved> savedPairs_, savedBig_, savedWall_, pending_, pendingWall_;
+    std::vector<SavedPair> savedPairs_, savedBig_, pending_;
+    std::vector<Saved> savedWall_, pendingWall_;
     std::vector<Saved> tailScratch_; ///< scratch of buildWallTails: a wall's old entries of listed particles (idA = slot)
     std::uint64_t builds_ = 0, bigBuilds_ = 0, fullBuilds_ = 0;
     int threads_ = 1;
     std::vector<std::vector<std::uint32_t>> blockBuffers_; ///< partners of the row blocks of threads 1..T-1
-    std::vector<std::vector<Saved>> savedParts_;          ///< springs saved by each thread's block of rows
     std::vector<std::vector<BigPair>> bigParts_;          ///< pairs of the listed particles of threads 1..T-1
 };
 
