@@ -126,13 +126,19 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     // every few steps: all of them while they are few, else the fastest (an impact can throw more than that; the
     // others stay in the cells).
     const double T50 = 50 * dt_;
-    auto reach = [&](std::size_t k) { // the distance covered in 50 steps
+    // the distance each particle covers in 50 steps (two square roots each: on the rebuild's threads)
+    reach_.resize(n);
+    const long nl = static_cast<long>(n);
+#pragma omp parallel for schedule(static) num_threads(std::max(1, threads_)) if (threads_ > 1 && n > 4096)
+    for (long k = 0; k < nl; ++k) {
         const double speed = std::sqrt(p.v[k].getLengthSquared()), force = std::sqrt(p.f[k].getLengthSquared());
-        return speed * T50 + 0.5 * force * p.invM[k] * T50 * T50;
-    };
+        reach_[k] = speed * T50 + 0.5 * force * p.invM[k] * T50 * T50;
+    }
+    auto reach = [&](std::size_t k) { return reach_[k]; };
     const std::size_t fastRoom = std::max<std::size_t>(8, n / 20) - (useBig ? nBig : 0); // useBig: nBig <= that
     double fastReach = skin_ > 0 && dt_ > 0 ? 0.5 * skin_ : std::numeric_limits<double>::infinity();
-    std::vector<double> reaches;
+    std::vector<double>& reaches = reachScratch_;
+    reaches.clear();
     for (std::size_t k = 0; k < n; ++k)
         if (!(useBig && p.r[k] > threshold) && !p.fixed[k])
             if (const double d = reach(k); d > fastReach) reaches.push_back(d);
@@ -142,7 +148,6 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     }
     auto isFast = [&](std::size_t k) { return !p.fixed[k] && reach(k) > fastReach; };
     const bool useFast = !reaches.empty() && fastRoom > 0;
-    // decided once per particle (the speed criterion takes two square roots)
     ownList_.resize(n);
     for (std::size_t k = 0; k < n; ++k) ownList_[k] = (useBig && p.r[k] > threshold) || (useFast && isFast(k));
     auto big = [&](std::size_t k) { return ownList_[k] != 0; };
