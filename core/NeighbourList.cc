@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -395,6 +396,10 @@ void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
     if (rolling) oldRoll_.swap(rollSpring);
     if (!carry) oldInnerOf_.clear();
     oldInnerOf_.push_back(~0u);
+    // a spring (of any value) beside the sentinel too: each outer entry reads the spring at its cursor, and keeps
+    // it only if it was listed
+    if (oldSpring_.size() < oldInnerOf_.size()) oldSpring_.resize(oldInnerOf_.size());
+    if (rolling && oldRoll_.size() < oldInnerOf_.size()) oldRoll_.resize(oldInnerOf_.size());
     const std::size_t outer = outerPartner_.size();
     rowStart.resize(nSmall + 1);
     reserveOnHugePages(partner, outer), reserveOnHugePages(owner, outer), reserveOnHugePages(innerOf_, outer);
@@ -408,6 +413,13 @@ void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
     // A block of rows [b, e): the entries kept, with their springs, compacted from the block's first outer entry on
     // (never past the block's own entries); returns their number. Without a branch per pair: whether a pair is kept
     // is unpredictable.
+    const double skin = skin_;
+    const bool roll = rolling;
+    // v where keep is set, else +0 (a bit mask: no branch)
+    auto masked = [](const Vec3D& v, std::uint64_t keep) {
+        auto m = [keep](double d) { return std::bit_cast<double>(std::bit_cast<std::uint64_t>(d) & keep); };
+        return Vec3D(m(v.X), m(v.Y), m(v.Z));
+    };
     auto select = [&](std::uint32_t b, std::uint32_t e) {
         const std::uint32_t base = outerStart_[b];
         std::size_t m = base;
@@ -420,12 +432,13 @@ void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
             const bool fi = fixed[i] != 0;
             for (std::uint32_t q = outerStart_[i]; q < outerStart_[i + 1]; ++q) {
                 const std::uint32_t j = outerPartner_[q];
-                const double reach = ri + r[j] + skin_;
+                const double reach = ri + r[j] + skin;
                 const bool keep = ((xi - x[j]).getLengthSquared() < reach * reach) & !(fi & (fixed[j] != 0));
                 const bool had = oldInnerOf_[old] == q; // listed before: its spring comes along
+                const std::uint64_t hadMask = -static_cast<std::uint64_t>(had);
                 partner[m] = j, owner[m] = i, innerOf_[m] = q;
-                spring[m] = had ? oldSpring_[old] : Vec3D{};
-                if (rolling) rollSpring[m] = had ? oldRoll_[old] : Vec3D{};
+                spring[m] = masked(oldSpring_[old], hadMask);
+                if (roll) rollSpring[m] = masked(oldRoll_[old], hadMask);
                 m += keep;
                 old += had;
             }
