@@ -515,7 +515,19 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
                 bb.push_back({std::min(a.slot, c.slot), std::max(a.slot, c.slot)});
         }
     }
-    std::sort(bb.begin(), bb.end());
+    // grouped by their first particle (a counting sort), each group in order of the second: as sorting the pairs
+    auto& from = bigBigFrom_;
+    auto& sorted = bigBigSorted_;
+    from.assign(n - nSmall + 1, 0);
+    for (const auto& [a, c] : bb) ++from[a - nSmall + 1];
+    for (std::size_t b = 0; b < n - nSmall; ++b) from[b + 1] += from[b];
+    sorted.resize(bb.size());
+    {
+        std::vector<std::uint32_t>& next = bigBigNext_;
+        next.assign(from.begin(), from.end() - 1);
+        for (const auto& [a, c] : bb) sorted[next[a - nSmall]++] = c;
+    }
+    for (std::size_t b = 0; b < n - nSmall; ++b) std::sort(sorted.begin() + from[b], sorted.begin() + from[b + 1]);
     // Each listed particle's pairs: the grains from the cells its reach covers, then its pairs with later listed
     // particles. Threads take contiguous blocks of listed particles (at least 4 each); thread 0 writes into
     // bigPairs, the others into their own buffers, appended in block order: the same list as one thread makes.
@@ -542,8 +554,8 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
                             out.push_back({static_cast<std::uint32_t>(b), j, Vec3D{}, Vec3D{}});
                     }
                 }
-        const auto from = std::lower_bound(bb.begin(), bb.end(), std::pair<std::uint32_t, std::uint32_t>(b, 0));
-        for (auto it = from; it != bb.end() && it->first == b; ++it) out.push_back({it->first, it->second, Vec3D{}, Vec3D{}});
+        for (std::uint32_t q = from[b - nSmall]; q < from[b - nSmall + 1]; ++q)
+            out.push_back({static_cast<std::uint32_t>(b), sorted[q], Vec3D{}, Vec3D{}});
     };
     const std::uint32_t listed = static_cast<std::uint32_t>(n - nSmall);
     const int T = std::max(1, std::min<int>(threads_, static_cast<int>(listed / 4) + 1));
@@ -644,10 +656,11 @@ void NeighbourList::restorePairHistory(const ParticleHandler& p) {
         // else: the pair is no longer within reach (cannot happen for a pair in contact)
     };
     // each saved pair has its own slot: the threads restore them in any order
-    const std::size_t nSaved = savedPairs_.size();
-#pragma omp parallel for schedule(static) num_threads(std::max(1, threads_)) if (threads_ > 1 && nSaved > 4096)
-    for (std::size_t q = 0; q < nSaved; ++q) restore(savedPairs_[q]);
-    for (const auto& s : savedBig_) restore(s);
+    for (const std::vector<SavedPair>* saved : {&savedPairs_, &savedBig_}) {
+        const std::size_t nSaved = saved->size();
+#pragma omp parallel for schedule(static) num_threads(std::max(1, threads_)) if (threads_ > 1 && nSaved > 1024)
+        for (std::size_t q = 0; q < nSaved; ++q) restore((*saved)[q]);
+    }
 }
 
 void NeighbourList::restoreWallHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {

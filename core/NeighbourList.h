@@ -150,6 +150,7 @@ private:
     std::vector<double> reach_, reachScratch_; ///< scratch of build(): each particle's reach in 50 steps; the fast ones'
     std::vector<std::uint32_t> cellScratch_; ///< scratch of build(): the cells in the order before re-ordering
     std::vector<std::pair<std::uint32_t, std::uint32_t>> bigBigScratch_; ///< scratch: pairs of two listed particles
+    std::vector<std::uint32_t> bigBigFrom_, bigBigNext_, bigBigSorted_; ///< scratch: those pairs grouped by the first
     struct ListedGrain {
         Vec3D x;
         double r;
