@@ -148,6 +148,60 @@ TEST_CASE("the neighbour list finds exactly the brute-force contacts, with one l
     }
 }
 
+TEST_CASE("fixed grains: every contact with a free grain is found, and none between two fixed ones") {
+    // A floor of 100 fixed grains of radius 2 mm on a 3.6 mm square grid (neighbours overlap by 0.4 mm: pairs the
+    // list must leave out), and 150 free grains of radius 1-2 mm thrown down onto it at 1 m/s under gravity. Every
+    // 10th step the engine's contacts equal the brute-force ones without the fixed-fixed pairs. The cell search
+    // tests two candidates at a time and drops a pair of two fixed grains by a mask: a wrong bit there drops a pair
+    // of a fixed and a free grain (fails).
+    const double tc = 1e-4, dt = tc / 50;
+    Sim s;
+    std::set<unsigned> fixedIds;
+    s.setup = [&](Sim& q) {
+        auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(tc, 0.5, sphereMass(1.5e-3), 0.3));
+        q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, 0), sp));
+        for (int i = 0; i < 10; ++i)
+            for (int j = 0; j < 10; ++j) {
+                auto* f = addParticle(q, sp, 2e-3, Vec3D(3.6e-3 * i, 3.6e-3 * j, 5e-3));
+                f->fixParticle();
+                fixedIds.insert(f->getId());
+            }
+        q.random.setRandomSeed(11);
+        std::vector<std::pair<Vec3D, double>> placed;
+        while (placed.size() < 150) {
+            const double r = q.random.getRandomNumber(1e-3, 2e-3);
+            const Vec3D x(q.random.getRandomNumber(0, 0.0324), q.random.getRandomNumber(0, 0.0324),
+                          q.random.getRandomNumber(8e-3, 20e-3));
+            bool ok = true;
+            for (auto& [y, ry] : placed) ok = ok && (x - y).getLength() > r + ry;
+            if (!ok) continue;
+            placed.push_back({x, r});
+            addParticle(q, sp, r, x, Vec3D(0, 0, -1));
+        }
+    };
+    s.setGravity(Vec3D(0, 0, -9.8));
+    s.setTimeStep(dt);
+    s.setTimeMax(6000 * dt);
+    s.setRecordContactForces(true);
+    bool allEqual = true;
+    int fixedFree = 0, fixedFixed = 0;
+    s.afterStep = [&](Sim& q) {
+        if (q.getNumberOfTimeSteps() % 10 != 0) return;
+        PairSet brute;
+        for (const auto& pr : bruteForceContacts(q.particleHandler)) {
+            const bool a = fixedIds.count(pr.first) != 0, b = fixedIds.count(pr.second) != 0;
+            if (a && b) ++fixedFixed;
+            else brute.insert(pr), fixedFree += a || b;
+        }
+        allEqual = allEqual && engineContacts(q) == brute;
+    };
+    s.solve();
+    MESSAGE(fixedFree << " fixed-free and " << fixedFixed << " fixed-fixed contacts seen");
+    CHECK(fixedFixed > 1000); // the floor's overlaps: there to be left out
+    CHECK(fixedFree > 100);   // the free grains do land on the floor
+    CHECK(allEqual);
+}
+
 TEST_CASE("a grain crossing still grains: the list is rebuilt once per skin of its travel, and no contact is missed") {
     // 216 grains of radius 1 mm at rest on a cubic lattice of spacing 3 mm (no gravity, no walls) and one more flying
     // obliquely into it at 0.8 m/s: 1.6 um per step, half the 0.2 mm skin in 62 steps, too slow to get a list of its
