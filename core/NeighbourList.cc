@@ -254,7 +254,7 @@ namespace {
 /// each row's start in `out`; returns the number of partners. Without a branch per candidate: whether a candidate is
 /// kept is unpredictable.
 struct RowBuilder {
-    const double *xs, *ys, *zs, *rs; ///< the grains' coordinates and radii, side by side (by slot)
+    const double *xs, *ys, *zs, *rs; ///< the grains' coordinates and radii, one array each (by slot)
     const std::vector<std::uint8_t>& fixed;
     bool anyFixed; ///< whether any grain is fixed (two fixed grains make no pair)
     const std::vector<std::uint32_t>& cellOf;
@@ -352,14 +352,14 @@ void NeighbourList::buildGrainPairs(ParticleHandler& p) {
     auto& rowStart = outerStart_;
     auto& partner = outerPartner_;
     rowStart.assign(nSmall + 1, 0);
-    // the grains' coordinates and radii side by side, for the candidate tests two at a time
-    for (auto* a : {&soaX_, &soaY_, &soaZ_, &soaR_}) a->resize(nSmall);
+    // the grains' coordinates side by side (the radii are already), for the candidate tests two at a time
+    for (auto* a : {&soaX_, &soaY_, &soaZ_}) a->resize(nSmall);
     bool anyFixed = false;
     for (std::uint32_t k = 0; k < nSmall; ++k) {
-        soaX_[k] = p.x[k].X, soaY_[k] = p.x[k].Y, soaZ_[k] = p.x[k].Z, soaR_[k] = p.r[k];
+        soaX_[k] = p.x[k].X, soaY_[k] = p.x[k].Y, soaZ_[k] = p.x[k].Z;
         anyFixed |= p.fixed[k] != 0;
     }
-    const RowBuilder rows{soaX_.data(), soaY_.data(), soaZ_.data(), soaR_.data(), p.fixed, anyFixed, cellOf_,
+    const RowBuilder rows{soaX_.data(), soaY_.data(), soaZ_.data(), p.r.data(), p.fixed, anyFixed, cellOf_,
                           cellStart_, rankOf_, n_, outerSkin_};
     // Threads take contiguous blocks of rows (at least 64 each); thread 0 writes into `partner`, the others into
     // their own buffers, appended in block order: the same list, in the same order, as one thread builds.
@@ -486,18 +486,21 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
     // are hundreds, and all pairs of them would cost more than the rest of the build)
     auto& bb = bigBigScratch_;
     bb.clear();
-    auto maybe = [&](std::size_t a, std::size_t c) {
-        const std::size_t lo = std::min(a, c), hi = std::max(a, c);
-        const double rr = p.r[lo] + p.r[hi] + bigSkin_;
-        if ((p.x[lo] - p.x[hi]).getLengthSquared() < rr * rr && !(p.fixed[lo] && p.fixed[hi]))
-            bb.push_back({static_cast<std::uint32_t>(lo), static_cast<std::uint32_t>(hi)});
+    // whether two listed particles are within reach (the same bits in either order: the sums commute exactly), and
+    // their pair, from the earlier slot
+    auto near = [&](const Vec3D& xa, double ra, bool fa, const Vec3D& xc, double rc, bool fc) {
+        const double rr = ra + rc + bigSkin_;
+        return (xa - xc).getLengthSquared() < rr * rr && !(fa && fc);
     };
+    auto add = [&](std::uint32_t a, std::uint32_t c) { bb.push_back({std::min(a, c), std::max(a, c)}); };
     auto& byX = bigByX_; // the fast grains' data, in order of x, side by side for the sweep
     byX.clear();
     for (std::size_t b = nSmall; b < n; ++b) {
         if (p.r[b] > rSmallMax_) {
             for (std::size_t b2 = nSmall; b2 < n; ++b2) // each pair once: with the later one if both are large
-                if (b2 != b && (p.r[b2] <= rSmallMax_ || b2 > b)) maybe(b, b2);
+                if (b2 != b && (p.r[b2] <= rSmallMax_ || b2 > b) &&
+                    near(p.x[b], p.r[b], p.fixed[b] != 0, p.x[b2], p.r[b2], p.fixed[b2] != 0))
+                    add(static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(b2));
         } else {
             byX.push_back({p.x[b], p.r[b], static_cast<std::uint32_t>(b), p.fixed[b] != 0});
         }
@@ -510,9 +513,7 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
         const ListedGrain& a = byX[q];
         for (std::size_t q2 = q + 1; q2 < byX.size() && byX[q2].x.X - a.x.X < window; ++q2) {
             const ListedGrain& c = byX[q2];
-            const double rr = a.r + c.r + bigSkin_; // as maybe() computes it (both sums commute exactly)
-            if ((a.x - c.x).getLengthSquared() < rr * rr && !(a.fixed && c.fixed))
-                bb.push_back({std::min(a.slot, c.slot), std::max(a.slot, c.slot)});
+            if (near(a.x, a.r, a.fixed, c.x, c.r, c.fixed)) add(a.slot, c.slot);
         }
     }
     // grouped by their first particle (a counting sort), each group in order of the second: as sorting the pairs

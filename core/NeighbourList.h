@@ -137,7 +137,7 @@ private:
     // filtering, this bounds what any pair has moved), the largest (bounds any grain's), and the largest since the
     // large particles' build [m]
     std::vector<Vec3D> xFull_, xBig_;
-    std::vector<double> soaX_, soaY_, soaZ_, soaR_; ///< scratch of buildGrainPairs: the grains' x, y, z and radii
+    std::vector<double> soaX_, soaY_, soaZ_; ///< scratch of buildGrainPairs: the grains' x, y and z
     double travelledPair_ = 0, travelledGrain_ = 0, travelledSinceBig_ = 0;
     double rSmallMax_ = 0;
     Vec3D lo_;

@@ -15,30 +15,46 @@ using namespace dpm;
 using namespace dpm::test;
 
 namespace {
+/// The six walls of the closed box [0, L]^3 (wall 1 is the one at x = L).
+void addBoxWalls(Sim& s, const LinearViscoelasticSlidingFrictionSpecies* sp, double L) {
+    const Vec3D normals[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+    for (const Vec3D& nn : normals)
+        s.wallHandler.copyAndAddObject(InfiniteWall(nn, Vec3D(nn.X > 0 ? L : 0, nn.Y > 0 ? L : 0, nn.Z > 0 ? L : 0), sp));
+}
+
+/// Adds grains with radii in [rMin, rMax] at random positions in [lo, hi] (with inside: their centres at least a
+/// radius within it), none overlapping another or those already `placed`, until `placed` holds `total`; each placed
+/// grain draws its velocity from velocity().
+void placeApart(Sim& s, const LinearViscoelasticSlidingFrictionSpecies* sp, std::vector<std::pair<Vec3D, double>>& placed,
+                std::size_t total, double rMin, double rMax, const Vec3D& lo, const Vec3D& hi, bool inside,
+                const std::function<Vec3D()>& velocity) {
+    auto rnd = [&](double a, double b) { return s.random.getRandomNumber(a, b); };
+    while (placed.size() < total) {
+        const double r = rnd(rMin, rMax), m = inside ? r : 0;
+        const Vec3D x(rnd(lo.X + m, hi.X - m), rnd(lo.Y + m, hi.Y - m), rnd(lo.Z + m, hi.Z - m));
+        bool ok = true;
+        for (auto& [y, ry] : placed) ok = ok && (x - y).getLength() > r + ry;
+        if (!ok) continue;
+        placed.push_back({x, r});
+        addParticle(s, sp, r, x, velocity());
+    }
+}
+
 /// A closed box [0, L]^3 (six walls) holding n grains with radii in [rMin, rMax] at random non-overlapping positions,
 /// with random velocities; optionally one large particle in the middle.
 void fillBox(Sim& s, const LinearViscoelasticSlidingFrictionSpecies& spec, unsigned n, double rMin, double rMax,
              double L, double vMax, double bigRadius, std::uint64_t seed, double bigSpeed = 0) {
     auto* sp = s.speciesHandler.copyAndAddObject(spec);
-    const Vec3D normals[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
-    for (const Vec3D& nn : normals)
-        s.wallHandler.copyAndAddObject(InfiniteWall(nn, Vec3D(nn.X > 0 ? L : 0, nn.Y > 0 ? L : 0, nn.Z > 0 ? L : 0), sp));
+    addBoxWalls(s, sp, L);
     s.random.setRandomSeed(seed);
     std::vector<std::pair<Vec3D, double>> placed;
-    auto rnd = [&](double a, double b) { return s.random.getRandomNumber(a, b); };
     if (bigRadius > 0) {
         placed.push_back({Vec3D(L / 2, L / 2, L / 2), bigRadius});
         addParticle(s, sp, bigRadius, placed.back().first, Vec3D(bigSpeed, 0.3 * bigSpeed, -0.2 * bigSpeed));
     }
-    while (placed.size() < n + (bigRadius > 0)) {
-        const double r = rnd(rMin, rMax);
-        const Vec3D x(rnd(r, L - r), rnd(r, L - r), rnd(r, L - r));
-        bool ok = true;
-        for (auto& [y, ry] : placed) ok = ok && (x - y).getLength() > r + ry;
-        if (!ok) continue;
-        placed.push_back({x, r});
-        addParticle(s, sp, r, x, Vec3D(rnd(-vMax, vMax), rnd(-vMax, vMax), rnd(-vMax, vMax)));
-    }
+    auto rnd = [&](double a, double b) { return s.random.getRandomNumber(a, b); };
+    placeApart(s, sp, placed, n + (bigRadius > 0), rMin, rMax, Vec3D(0, 0, 0), Vec3D(L, L, L), true,
+               [&] { return Vec3D(rnd(-vMax, vMax), rnd(-vMax, vMax), rnd(-vMax, vMax)); });
 }
 
 using PairSet = std::set<std::pair<unsigned, unsigned>>;
@@ -168,16 +184,8 @@ TEST_CASE("fixed grains: every contact with a free grain is found, and none betw
             }
         q.random.setRandomSeed(11);
         std::vector<std::pair<Vec3D, double>> placed;
-        while (placed.size() < 150) {
-            const double r = q.random.getRandomNumber(1e-3, 2e-3);
-            const Vec3D x(q.random.getRandomNumber(0, 0.0324), q.random.getRandomNumber(0, 0.0324),
-                          q.random.getRandomNumber(8e-3, 20e-3));
-            bool ok = true;
-            for (auto& [y, ry] : placed) ok = ok && (x - y).getLength() > r + ry;
-            if (!ok) continue;
-            placed.push_back({x, r});
-            addParticle(q, sp, r, x, Vec3D(0, 0, -1));
-        }
+        placeApart(q, sp, placed, 150, 1e-3, 2e-3, Vec3D(0, 0, 8e-3), Vec3D(0.0324, 0.0324, 20e-3), false,
+                   [] { return Vec3D(0, 0, -1); });
     };
     s.setGravity(Vec3D(0, 0, -9.8));
     s.setTimeStep(dt);
@@ -307,9 +315,7 @@ TEST_CASE("a wall lists the large and fast particles only near it, and they find
         const Vec3D start(L - R - (wallMoves ? 2.5 * skin : 0.9e-3), 0.025, 0.025);
         s.setup = [&](Sim& q) {
             auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(tc, 0.9, sphereMass(r), 0.3));
-            const Vec3D normals[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
-            for (const Vec3D& nn : normals)
-                q.wallHandler.copyAndAddObject(InfiniteWall(nn, Vec3D(nn.X > 0 ? L : 0, nn.Y > 0 ? L : 0, nn.Z > 0 ? L : 0), sp));
+            addBoxWalls(q, sp, L);
             for (int i = 0; i < 3; ++i)
                 for (int j = 0; j < 3; ++j)
                     for (int k = 0; k < 3; ++k) addParticle(q, sp, r, Vec3D(5e-3 + 3e-3 * i, 5e-3 + 3e-3 * j, 5e-3 + 3e-3 * k), Vec3D{});
