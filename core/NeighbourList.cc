@@ -112,13 +112,18 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     saveHistory(p, walls);
 
     // Classify: large particles (radius > 1.5 x median) stay out of the cells, unless there are many of them.
-    std::vector<double> radii(p.r);
-    double median = 0;
-    if (!radii.empty()) {
-        std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
-        median = radii[radii.size() / 2];
+    // The median radius, recomputed only when a radius has changed since the last build (the radii are compared with
+    // their copy made after its re-ordering).
+    if (p.r != radiiSeen_) {
+        std::vector<double>& radii = radiiSeen_;
+        radii = p.r;
+        medianRadius_ = 0;
+        if (!radii.empty()) {
+            std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
+            medianRadius_ = radii[radii.size() / 2];
+        }
     }
-    const double threshold = 1.5 * median;
+    const double threshold = 1.5 * medianRadius_;
     std::size_t nBig = 0;
     for (double r : p.r) nBig += r > threshold;
     const bool useBig = nBig > 0 && nBig <= std::max<std::size_t>(8, n / 100);
@@ -227,7 +232,8 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
             else perm[fill[rankOf_[cellOf_[k]]]++] = static_cast<std::uint32_t>(k);
         }
     }
-    p.reorder(perm, threads_);
+    p.reorder(perm, threads_, true); // and xRef = x
+    radiiSeen_ = p.r;
     nSmall = static_cast<std::uint32_t>(ns);
     isBig_.assign(n, 0);
     for (std::size_t k = ns; k < n; ++k) isBig_[k] = 1;
@@ -235,7 +241,6 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     cellScratch_.swap(cellOf_);
     cellOf_.resize(n);
     for (std::size_t k = 0; k < ns; ++k) cellOf_[k] = cellScratch_[perm[k]];
-    for (std::size_t k = 0; k < n; ++k) p.xRef[k] = p.x[k];
 
     buildGrainPairs(p);
     filterGrainPairs(p, false);

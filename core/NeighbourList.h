@@ -147,6 +147,8 @@ private:
     int rankDims_[3] = {0, 0, 0};       ///< grid dimensions rankOf_ was made for
     std::vector<std::uint8_t> isBig_;  ///< per slot
     std::vector<std::uint8_t> ownList_; ///< scratch of build(): per particle, whether it gets its own list
+    std::vector<double> radiiSeen_; ///< the radii (by slot) when medianRadius_ was last valid
+    double medianRadius_ = 0;
     std::vector<double> reach_, reachScratch_; ///< scratch of build(): each particle's reach in 50 steps; the fast ones'
     std::vector<std::uint32_t> cellScratch_; ///< scratch of build(): the cells in the order before re-ordering
     std::vector<std::pair<std::uint32_t, std::uint32_t>> bigBigScratch_; ///< scratch: pairs of two listed particles

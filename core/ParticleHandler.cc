@@ -137,7 +137,11 @@ void ParticleHandler::permute(std::vector<V>& a, const std::vector<std::uint32_t
     a.swap(tmp);
 }
 
-void ParticleHandler::reorder(const std::vector<std::uint32_t>& perm, int threads) {
+void ParticleHandler::reorder(const std::vector<std::uint32_t>& perm, int threads, bool resetReference) {
+    auto zero = [](const std::vector<FixedVec>& a) {
+        return std::all_of(a.begin(), a.end(), [](const FixedVec& q) { return (q[0] | q[1] | q[2]) == 0; });
+    };
+    const bool accumulators = !(zero(fAcc) && zero(tAcc));
     // the arrays are independent: threads take them in turns (the larger ones first)
     auto task = [&](int a) {
         switch (a) {
@@ -146,9 +150,9 @@ void ParticleHandler::reorder(const std::vector<std::uint32_t>& perm, int thread
         case 2: permute(w, perm); break;
         case 3: permute(f, perm); break;
         case 4: permute(t, perm); break;
-        case 5: permute(fAcc, perm); break;
-        case 6: permute(tAcc, perm); break;
-        case 7: permute(xRef, perm); break;
+        case 5: if (accumulators) permute(fAcc, perm); break;
+        case 6: if (accumulators) permute(tAcc, perm); break;
+        case 7: if (!resetReference) permute(xRef, perm); break;
         case 8: permute(r, perm); break;
         case 9: permute(m, perm); break;
         case 10: permute(invM, perm); break;
@@ -161,6 +165,16 @@ void ParticleHandler::reorder(const std::vector<std::uint32_t>& perm, int thread
     constexpr int tasks = 15;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads)) if (threads > 1)
     for (int a = 0; a < tasks; ++a) task(a);
+    if (resetReference) {
+        if (xRef.size() != x.size() || !referenceOnHugePages_) { // made anew the first time, as permute does
+            std::vector<Vec3D> tmp;
+            tmp.reserve(x.size());
+            adviseHugePages(tmp.data(), x.size() * sizeof(Vec3D));
+            tmp.swap(xRef);
+            referenceOnHugePages_ = true;
+        }
+        xRef.assign(x.begin(), x.end());
+    }
     for (std::size_t k = 0; k < id.size(); ++k) slotOfId[id[k]] = static_cast<std::uint32_t>(k);
 }
 

@@ -60,7 +60,10 @@ public:
 
     /// Permute storage: new slot k holds old slot perm[k].
     /// Re-orders every per-particle array: slot k takes what slot perm[k] held. `threads` share the arrays.
-    void reorder(const std::vector<std::uint32_t>& perm, int threads = 1);
+    /// resetReference: xRef becomes the (re-ordered) positions instead of being re-ordered itself (a neighbour-list
+    /// build, which does that next anyway). The force accumulators are re-ordered only if one is non-zero (they are
+    /// zero between force passes).
+    void reorder(const std::vector<std::uint32_t>& perm, int threads = 1, bool resetReference = false);
     /// Set when particles were added or moved by hand; the neighbour list is then rebuilt before the next force pass.
     bool needsRebuild = true;
 
@@ -92,6 +95,7 @@ private:
     DPMBase* owner_ = nullptr;
     friend class DPMBase;
     double pendingHalfKick_ = 0;
+    bool referenceOnHugePages_ = false; ///< xRef was made on huge pages by reorder(..., resetReference)
     template <class V> void permute(std::vector<V>& a, const std::vector<std::uint32_t>& perm);
 };
 

@@ -164,6 +164,49 @@ TEST_CASE("the neighbour list finds exactly the brute-force contacts, with one l
     }
 }
 
+TEST_CASE("radii changed by hand: the particles then beyond 1.5 x the median radius get their own lists") {
+    // 300 agitated grains of radius 1-3 mm (median about 2 mm: none is large). At step 500 all but five of those
+    // larger than 2.2 mm shrink to 1 mm (setRadius; shrinking makes no overlap): the median is then 1 mm and the five
+    // are large, with their own lists from the next build on, although the number of particles has not changed
+    // (the median is cached between builds: a stale one, 2 mm, would leave them in the cells). The contacts stay
+    // the brute-force ones throughout.
+    Sim s;
+    const double tc = 1e-4;
+    s.setup = [&](Sim& q) { fillBox(q, makeSpecies(tc, 0.9, sphereMass(2e-3), 0.3), 300, 1e-3, 3e-3, 0.05, 0.3, 0, 7); };
+    s.setTimeStep(tc / 50);
+    s.setTimeMax(1000 * tc / 50);
+    s.setRecordContactForces(true);
+    std::set<unsigned> kept; // ids of the five
+    std::size_t listedBefore = 99;
+    std::set<unsigned> listedAfter;
+    bool allEqual = true;
+    int checks = 0;
+    s.beforeStep = [&](Sim& q) {
+        if (q.getNumberOfTimeSteps() != 500) return;
+        for (unsigned a = 0; a < q.particleHandler.getNumberOfObjects(); ++a) {
+            auto* g = q.particleHandler.getObject(a);
+            if (g->getRadius() > 2.2e-3 && kept.size() < 5) kept.insert(g->getId());
+            else g->setRadius(1e-3);
+        }
+    };
+    s.afterStep = [&](Sim& q) {
+        const auto k = q.getNumberOfTimeSteps();
+        const auto& P = q.particleHandler;
+        if (k == 499) listedBefore = q.getNeighbourList().bigSlots().size();
+        if (k == 999)
+            for (auto slot : q.getNeighbourList().bigSlots()) listedAfter.insert(P.id[slot]);
+        if (k % 10 != 0) return;
+        allEqual = allEqual && engineContacts(q) == bruteForceContacts(P);
+        ++checks;
+    };
+    s.solve();
+    CHECK(allEqual);
+    CHECK(checks == 100);
+    CHECK(listedBefore == 0);
+    REQUIRE(kept.size() == 5);
+    for (unsigned id : kept) CHECK(listedAfter.count(id) == 1);
+}
+
 TEST_CASE("fixed grains: every contact with a free grain is found, and none between two fixed ones") {
     // A floor of 100 fixed grains of radius 2 mm on a 3.6 mm square grid (neighbours overlap by 0.4 mm: pairs the
     // list must leave out), and 150 free grains of radius 1-2 mm thrown down onto it at 1 m/s under gravity. Every
