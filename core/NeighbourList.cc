@@ -394,6 +394,68 @@ void NeighbourList::buildGrainPairs(ParticleHandler& p) {
     }
 }
 
+namespace {
+/// The filtering of a block of rows [b, e) of the outer list: the entries within r_i + r_j + skin, with the springs
+/// of those the previous list held, compacted from the block's first outer entry on (never past the block's own
+/// entries). Without a branch per pair: whether a pair is kept, and whether it was listed, are unpredictable.
+struct FilterRows {
+    const std::uint32_t *outerStart, *outerPartner;
+    const std::uint32_t* oldInnerOf; ///< the previous list's outer entries (ascending), then a sentinel
+    std::size_t oldCount;            ///< entries before the sentinel
+    const Vec3D* x;
+    const double* r;
+    const std::uint8_t* fixed;
+    const Vec3D *oldSpring, *oldRoll; ///< the previous list's springs (one beside the sentinel too)
+    double skin;
+    std::uint32_t *rowStart, *partner, *owner, *innerOf;
+    Vec3D *spring, *rollSpring;
+
+    /// Returns the number of entries kept.
+    template <bool AnyFixed, bool Roll>
+    std::size_t run(std::uint32_t b, std::uint32_t e) const {
+        // v where keep is set, else +0 (a bit mask: no branch)
+        auto masked = [](const Vec3D& v, std::uint64_t keep) {
+            auto m = [keep](double d) { return std::bit_cast<double>(std::bit_cast<std::uint64_t>(d) & keep); };
+            return Vec3D(m(v.X), m(v.Y), m(v.Z));
+        };
+        const std::uint32_t* const os = outerStart;
+        const std::uint32_t* const op = outerPartner;
+        const std::uint32_t* const oi = oldInnerOf;
+        const Vec3D* const xs = x;
+        const double* const rs = r;
+        const Vec3D* const sp0 = oldSpring;
+        const double s = skin;
+        std::uint32_t *const pa = partner, *const ow = owner, *const io = innerOf;
+        Vec3D* const sp = spring;
+        const std::uint32_t base = os[b];
+        std::size_t m = base;
+        // the previous list's first entry of the block
+        std::size_t old = std::lower_bound(oi, oi + oldCount, base) - oi;
+        for (std::uint32_t i = b; i < e; ++i) {
+            rowStart[i] = static_cast<std::uint32_t>(m);
+            const Vec3D xi = xs[i];
+            const double ri = rs[i];
+            const bool fi = AnyFixed && fixed[i] != 0;
+            const std::uint32_t qe = os[i + 1];
+            for (std::uint32_t q = os[i]; q < qe; ++q) {
+                const std::uint32_t j = op[q];
+                const double reach = ri + rs[j] + s;
+                bool keep = (xi - xs[j]).getLengthSquared() < reach * reach;
+                if constexpr (AnyFixed) keep &= !(fi & (fixed[j] != 0));
+                const bool had = oi[old] == q; // listed before: its spring comes along
+                const std::uint64_t hadMask = -static_cast<std::uint64_t>(had);
+                pa[m] = j, ow[m] = i, io[m] = q;
+                sp[m] = masked(sp0[old], hadMask);
+                if constexpr (Roll) rollSpring[m] = masked(oldRoll[old], hadMask);
+                m += keep;
+                old += had;
+            }
+        }
+        return m - base;
+    }
+};
+} // namespace
+
 void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
     // the previous list's springs, by outer entry (ascending), ended by a sentinel
     oldInnerOf_.swap(innerOf_);
@@ -412,43 +474,15 @@ void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
     partner.resize(outer), owner.resize(outer), innerOf_.resize(outer), spring.resize(outer);
     if (rolling) reserveOnHugePages(rollSpring, outer), rollSpring.resize(outer);
     else rollSpring.clear();
-    const Vec3D* x = p.x.data();
-    const double* r = p.r.data();
-    const std::uint8_t* fixed = p.fixed.data();
-    // A block of rows [b, e): the entries kept, with their springs, compacted from the block's first outer entry on
-    // (never past the block's own entries); returns their number. Without a branch per pair: whether a pair is kept
-    // is unpredictable.
-    const double skin = skin_;
-    const bool roll = rolling;
-    // v where keep is set, else +0 (a bit mask: no branch)
-    auto masked = [](const Vec3D& v, std::uint64_t keep) {
-        auto m = [keep](double d) { return std::bit_cast<double>(std::bit_cast<std::uint64_t>(d) & keep); };
-        return Vec3D(m(v.X), m(v.Y), m(v.Z));
-    };
+    bool anyFixed = false;
+    for (std::uint32_t k = 0; k < nSmall; ++k) anyFixed |= p.fixed[k] != 0;
+    const FilterRows rows{outerStart_.data(), outerPartner_.data(), oldInnerOf_.data(), oldInnerOf_.size() - 1,
+                          p.x.data(), p.r.data(), p.fixed.data(), oldSpring_.data(), rolling ? oldRoll_.data() : nullptr,
+                          skin_, rowStart.data(), partner.data(), owner.data(), innerOf_.data(), spring.data(),
+                          rolling ? rollSpring.data() : nullptr};
     auto select = [&](std::uint32_t b, std::uint32_t e) {
-        const std::uint32_t base = outerStart_[b];
-        std::size_t m = base;
-        // the previous list's first entry of the block (its entries are in ascending outer order)
-        std::size_t old = std::lower_bound(oldInnerOf_.begin(), oldInnerOf_.end() - 1, base) - oldInnerOf_.begin();
-        for (std::uint32_t i = b; i < e; ++i) {
-            rowStart[i] = static_cast<std::uint32_t>(m);
-            const Vec3D xi = x[i];
-            const double ri = r[i];
-            const bool fi = fixed[i] != 0;
-            for (std::uint32_t q = outerStart_[i]; q < outerStart_[i + 1]; ++q) {
-                const std::uint32_t j = outerPartner_[q];
-                const double reach = ri + r[j] + skin;
-                const bool keep = ((xi - x[j]).getLengthSquared() < reach * reach) & !(fi & (fixed[j] != 0));
-                const bool had = oldInnerOf_[old] == q; // listed before: its spring comes along
-                const std::uint64_t hadMask = -static_cast<std::uint64_t>(had);
-                partner[m] = j, owner[m] = i, innerOf_[m] = q;
-                spring[m] = masked(oldSpring_[old], hadMask);
-                if (roll) rollSpring[m] = masked(oldRoll_[old], hadMask);
-                m += keep;
-                old += had;
-            }
-        }
-        return m - base;
+        return anyFixed ? (rolling ? rows.run<true, true>(b, e) : rows.run<true, false>(b, e))
+                        : (rolling ? rows.run<false, true>(b, e) : rows.run<false, false>(b, e));
     };
     // Threads take contiguous blocks of rows; each block's entries then move down to follow the previous block's,
     // in block order: the same list, in the same order, as one thread makes.
