@@ -51,37 +51,42 @@ std::vector<std::uint32_t> NeighbourList::bigSlots() const {
 }
 
 void NeighbourList::saveHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {
-    // the pairs in contact, by blocks of rows on the threads: each counts its block's, then writes them at its place
+    // The pairs in contact, by blocks of rows on the threads: each counts its block's, then writes them at its
+    // place. Without a branch per entry (whether a pair is in contact is unpredictable): every entry is written at
+    // the block's cursor, which moves on past those in contact; the one after the block's last goes to a spare.
     const std::uint32_t rows = rowStart.empty() ? 0 : static_cast<std::uint32_t>(rowStart.size() - 1);
     const int T = rowThreads(threads_, rows);
-    auto touched = [&](std::uint32_t k) { return spring[k] != Vec3D{} || (rolling && rollSpring[k] != Vec3D{}); };
-    auto saveRows = [&](std::uint32_t b, std::uint32_t e, auto&& emit) {
-        for (std::uint32_t i = b; i < e; ++i)
-            for (std::uint32_t k = rowStart[i]; k < rowStart[i + 1]; ++k)
-                if (touched(k)) emit(SavedPair{p.id[i], p.id[partner[k]], spring[k], rolling ? rollSpring[k] : Vec3D{}});
+    // v != 0 (either sign of zero counts as zero), without a branch per component
+    auto nonZero = [](const Vec3D& v) {
+        return ((std::bit_cast<std::uint64_t>(v.X) | std::bit_cast<std::uint64_t>(v.Y) | std::bit_cast<std::uint64_t>(v.Z))
+                << 1) != 0;
     };
-    if (T == 1) {
-        savedPairs_.clear();
-        saveRows(0, rows, [&](const SavedPair& x) { savedPairs_.push_back(x); });
-    } else {
-        std::vector<std::size_t>& at = filterCounts_; // scratch: where each block's pairs start
-        at.assign(T + 1, 0);
-#pragma omp parallel num_threads(T)
-        {
-            const int t = omp_get_thread_num();
-            const std::uint32_t b = blockStart(rows, t, T), e = blockStart(rows, t + 1, T);
-            std::size_t m = 0;
+    auto touched = [&](std::uint32_t k) { return nonZero(spring[k]) | (rolling && nonZero(rollSpring[k])); };
+    auto saveRows = [&](std::uint32_t b, std::uint32_t e, SavedPair* out, SavedPair* end) {
+        SavedPair spare;
+        for (std::uint32_t i = b; i < e; ++i)
+            for (std::uint32_t k = rowStart[i]; k < rowStart[i + 1]; ++k) {
+                *(out < end ? out : &spare) = {p.id[i], p.id[partner[k]], spring[k], rolling ? rollSpring[k] : Vec3D{}};
+                out += touched(k);
+            }
+    };
+    std::vector<std::size_t>& at = filterCounts_; // scratch: where each block's pairs start
+    at.assign(T + 1, 0);
+#pragma omp parallel num_threads(T) if (T > 1)
+    {
+        const int t = omp_get_thread_num();
+        const std::uint32_t b = blockStart(rows, t, T), e = blockStart(rows, t + 1, T);
+        std::size_t m = 0;
+        if (rows > 0)
             for (std::uint32_t k = rowStart[b]; k < rowStart[e]; ++k) m += touched(k);
-            at[t + 1] = m;
+        at[t + 1] = m;
 #pragma omp barrier
 #pragma omp single
-            {
-                for (int u = 0; u < T; ++u) at[u + 1] += at[u];
-                savedPairs_.resize(at[T]);
-            }
-            SavedPair* out = savedPairs_.data() + at[t];
-            saveRows(b, e, [&](const SavedPair& x) { *out++ = x; });
+        {
+            for (int u = 0; u < T; ++u) at[u + 1] += at[u];
+            savedPairs_.resize(at[T]); // (its size is kept between builds: no new elements to initialise, mostly)
         }
+        saveRows(b, e, savedPairs_.data() + at[t], savedPairs_.data() + at[t + 1]);
     }
     saveBigHistory(p);
     savedWall_.clear();
@@ -249,7 +254,7 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     xBig_ = xFull_;
     buildBigPairs(p, 0);
     buildWallLists(p, walls);
-    restorePairHistory(p);
+    restorePairHistory(p, true);
     restoreWallHistory(p, walls);
     p.needsRebuild = false;
 }
@@ -665,7 +670,7 @@ void NeighbourList::buildWallTails(const ParticleHandler& p, const std::vector<B
     }
 }
 
-void NeighbourList::restorePairHistory(const ParticleHandler& p) {
+void NeighbourList::restorePairHistory(const ParticleHandler& p, bool grainPairs) {
     auto inRow = [&](std::uint32_t a, std::uint32_t b) -> Vec3D* {
         if (a >= nSmall) return nullptr;
         for (std::uint32_t k = rowStart[a]; k < rowStart[a + 1]; ++k)
@@ -697,7 +702,7 @@ void NeighbourList::restorePairHistory(const ParticleHandler& p) {
     };
     // each saved pair has its own slot: the threads restore them in any order
     for (const std::vector<SavedPair>* saved : {&savedPairs_, &savedBig_}) {
-        const std::size_t nSaved = saved->size();
+        const std::size_t nSaved = saved == &savedPairs_ && !grainPairs ? 0 : saved->size();
 #pragma omp parallel for schedule(static) num_threads(std::max(1, threads_)) if (threads_ > 1 && nSaved > 1024)
         for (std::size_t q = 0; q < nSaved; ++q) restore((*saved)[q]);
     }
@@ -769,8 +774,7 @@ bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& wal
         saveBigHistory(p);
         buildBigPairs(p, travelledGrain_ + sinceRef); // the grains' cells are those of the full build
         buildWallTails(p, walls);
-        savedPairs_.clear();
-        restorePairHistory(p);
+        restorePairHistory(p, false); // the large particles' pairs only
         std::copy_n(p.x.begin(), nSmall, xBig_.begin());
         travelledSinceBig_ = sinceRef; // |xRef - xBig| <= sinceRef
         return true;

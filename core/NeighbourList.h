@@ -113,7 +113,9 @@ private:
         Vec3D rolling;          ///< rolling spring
     };
     void saveHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
-    void restorePairHistory(const ParticleHandler& p);
+    /// The saved pairs' springs into the lists: the grain pairs' (savedPairs_, unless !grainPairs) and the large
+    /// particles' (savedBig_).
+    void restorePairHistory(const ParticleHandler& p, bool grainPairs);
     void restoreWallHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
     void buildGrainPairs(ParticleHandler& p);
     /// The force loop's list from the outer list: the pairs within r_i + r_j + skin; carry: their springs from the
