@@ -163,24 +163,50 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     for (std::size_t k = 0; k < n; ++k) ownList_[k] = (useBig && p.r[k] > threshold) || (useFast && isFast(k));
     auto big = [&](std::size_t k) { return ownList_[k] != 0; };
 
-    // Grain extent and cell size.
-    rSmallMax_ = 0;
-    double rSum = 0;
-    std::size_t ns = 0;
-    Vec3D lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-             std::numeric_limits<double>::max()};
-    Vec3D hi = -lo;
-    for (std::size_t k = 0; k < n; ++k) {
-        if (big(k)) continue;
-        ++ns;
-        rSmallMax_ = std::max(rSmallMax_, p.r[k]);
-        rSum += p.r[k];
-        for (int d = 0; d < 3; ++d) {
-            lo[d] = std::min(lo[d], p.x[k][d]);
-            hi[d] = std::max(hi[d], p.x[k][d]);
+    // Grain extent and cell size, by blocks of particles on the threads (minima, maxima and counts: the same
+    // whatever the blocks).
+    const int TP = rowThreads(threads_, static_cast<std::uint32_t>(n));
+    const std::uint32_t n32 = static_cast<std::uint32_t>(n);
+    struct Extent {
+        Vec3D lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+                 std::numeric_limits<double>::max()};
+        Vec3D hi = -lo;
+        double rMax = 0;
+        std::size_t grains = 0;
+    };
+    std::array<Extent, 64> extents{};
+    const int TE = std::min(TP, 64);
+#pragma omp parallel num_threads(TE) if (TE > 1)
+    {
+        const int t = omp_get_thread_num();
+        Extent e;
+        for (std::uint32_t k = blockStart(n32, t, TE); k < blockStart(n32, t + 1, TE); ++k) {
+            if (big(k)) continue;
+            ++e.grains;
+            e.rMax = std::max(e.rMax, p.r[k]);
+            for (int d = 0; d < 3; ++d) {
+                e.lo[d] = std::min(e.lo[d], p.x[k][d]);
+                e.hi[d] = std::max(e.hi[d], p.x[k][d]);
+            }
         }
+        extents[t] = e;
     }
-    if (skin_ <= 0) skin_ = ns ? 0.2 * rSum / ns : 1e-3; // 0.1 x mean diameter
+    Extent all;
+    for (int t = 0; t < TE; ++t) {
+        const Extent& e = extents[t];
+        all.grains += e.grains;
+        all.rMax = std::max(all.rMax, e.rMax);
+        for (int d = 0; d < 3; ++d) all.lo[d] = std::min(all.lo[d], e.lo[d]), all.hi[d] = std::max(all.hi[d], e.hi[d]);
+    }
+    rSmallMax_ = all.rMax;
+    const std::size_t ns = all.grains;
+    Vec3D lo = all.lo, hi = all.hi;
+    if (skin_ <= 0) { // 0.1 x the grains' mean diameter
+        double rSum = 0;
+        for (std::size_t k = 0; k < n; ++k)
+            if (!big(k)) rSum += p.r[k];
+        skin_ = ns ? 0.2 * rSum / ns : 1e-3;
+    }
     bigSkin_ = 2 * skin_;
     outerSkin_ = std::max(1.0, outerFactor_) * skin_;
     if (ns == 0) lo = hi = Vec3D{};
@@ -222,19 +248,48 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
         rankOf_.resize(nCells);
         for (std::size_t r = 0; r < nCells; ++r) rankOf_[code[r].second] = static_cast<std::uint32_t>(r);
     }
+    // A stable counting sort by blocks of particles on the threads: each block counts its grains per cell, and its
+    // grains of a cell go after those of the earlier blocks (the order one thread makes).
     cellStart_.assign(nCells + 1, 0);
     cellOf_.resize(n);
-    for (std::size_t k = 0; k < n; ++k)
-        if (!big(k)) ++cellStart_[rankOf_[cellOf_[k] = cellOfPosition(p.x[k])] + 1];
-    for (std::size_t c = 0; c < nCells; ++c) cellStart_[c + 1] += cellStart_[c];
     std::vector<std::uint32_t>& perm = order_;
-    perm.assign(n, 0);
+    perm.resize(n);
+    const int TC = TE;
+    std::vector<std::uint32_t>& count = cellCounts_; // per block and cell (by rank): its grains, then where they go
+    count.assign(static_cast<std::size_t>(TC) * nCells, 0);
+    std::array<std::uint32_t, 65> bigBefore{}; // listed particles of the earlier blocks
+#pragma omp parallel num_threads(TC) if (TC > 1)
     {
-        std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
-        std::uint32_t nextBig = static_cast<std::uint32_t>(ns);
-        for (std::size_t k = 0; k < n; ++k) {
-            if (big(k)) perm[nextBig++] = static_cast<std::uint32_t>(k);
-            else perm[fill[rankOf_[cellOf_[k]]]++] = static_cast<std::uint32_t>(k);
+        const int t = omp_get_thread_num();
+        const std::uint32_t b = blockStart(n32, t, TC), e = blockStart(n32, t + 1, TC);
+        std::uint32_t* mine = count.data() + static_cast<std::size_t>(t) * nCells;
+        std::uint32_t listed = 0;
+        for (std::uint32_t k = b; k < e; ++k) {
+            if (big(k)) ++listed;
+            else ++mine[rankOf_[cellOf_[k] = cellOfPosition(p.x[k])]];
+        }
+        bigBefore[t + 1] = listed;
+#pragma omp barrier
+#pragma omp single
+        {
+            std::uint32_t at = 0;
+            for (std::size_t c = 0; c < nCells; ++c) {
+                cellStart_[c] = at;
+                for (int u = 0; u < TC; ++u) {
+                    std::uint32_t& q = count[static_cast<std::size_t>(u) * nCells + c];
+                    const std::uint32_t here = q;
+                    q = at;
+                    at += here;
+                }
+            }
+            cellStart_[nCells] = at;
+            bigBefore[0] = static_cast<std::uint32_t>(ns);
+            for (int u = 0; u < TC; ++u) bigBefore[u + 1] += bigBefore[u];
+        }
+        std::uint32_t nextBig = bigBefore[t];
+        for (std::uint32_t k = b; k < e; ++k) {
+            if (big(k)) perm[nextBig++] = k;
+            else perm[mine[rankOf_[cellOf_[k]]]++] = k;
         }
     }
     p.reorder(perm, threads_, true); // and xRef = x

@@ -152,6 +152,7 @@ private:
     std::vector<double> radiiSeen_; ///< the radii (by slot) when medianRadius_ was last valid
     double medianRadius_ = 0;
     std::vector<double> reach_, reachScratch_; ///< scratch of build(): each particle's reach in 50 steps; the fast ones'
+    std::vector<std::uint32_t> cellCounts_;  ///< scratch of build(): the counting sort's counts per block of particles
     std::vector<std::uint32_t> cellScratch_; ///< scratch of build(): the cells in the order before re-ordering
     std::vector<std::pair<std::uint32_t, std::uint32_t>> bigBigScratch_; ///< scratch: pairs of two listed particles
     std::vector<std::uint32_t> bigBigFrom_, bigBigNext_, bigBigSorted_; ///< scratch: those pairs grouped by the first
