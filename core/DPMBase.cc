@@ -224,17 +224,27 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
 /// The large-particle pairs (i large, j a grain or large) whose j lies in [ownFrom, ownTo), batch by batch as in
 /// grainRows.
 template <bool Record>
-void largeParticlePairs(const Kernel& k, std::vector<NeighbourList::BigPair>& pairs, std::uint32_t ownFrom,
-                        std::uint32_t ownTo, FixedTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
+void largeParticlePairs(const Kernel& k, NeighbourList& L, std::uint32_t ownFrom, std::uint32_t ownTo, FixedTally& d,
+                        OverlapTally& o, std::vector<PairRecord>* rec) {
     constexpr int B = PairBatch::B;
     PairBatch b;
     std::uint32_t is[B], js[B];
     Vec3D* sp[B];
     int nt = 0;
-    for (auto& p : pairs) {
-        if (p.j < ownFrom || p.j >= ownTo) continue;
+    auto one = [&](NeighbourList::BigPair& p) {
         nt += stagePair(k, b, nt, p.i, p.j, k.x[p.i], k.r[p.i], p.spring, is, js, sp);
         if (nt == B) runBatch<Record, false, true, true>(k, b, nt, is, js, sp, d, o, rec), nt = 0;
+    };
+    if (Record || (ownFrom == 0 && ownTo >= L.bigStartBySecond.size())) {
+        // in the list's order: all of them, or for the records (the order of the contacts in .fstat and restart files)
+        for (auto& p : L.bigPairs)
+            if (p.j >= ownFrom && p.j < ownTo) one(p);
+    } else if (!L.bigStartBySecond.empty()) {
+        // the pairs of this thread's grains, one range of the list by second particle
+        const std::size_t n = L.bigStartBySecond.size() - 1;
+        const std::uint32_t qEnd = L.bigStartBySecond[std::min<std::size_t>(ownTo, n)];
+        for (std::uint32_t q = L.bigStartBySecond[std::min<std::size_t>(ownFrom, n)]; q < qEnd; ++q)
+            one(L.bigPairs[L.bigBySecond[q]]);
     }
     runBatch<Record, false, true, true>(k, b, nt, is, js, sp, d, o, rec);
 }
@@ -729,7 +739,7 @@ void DPMBase::computeAllForces(bool record) {
             if (T > 1) grainRows<R, true>(k, L, rowCut_[t], rowCut_[t + 1], L.spring.data(), d, o, rec);
             else grainRows<R, false>(k, L, rowCut_[t], rowCut_[t + 1], L.spring.data(), d, o, rec);
             // the large-particle pairs of this thread's grains (a pair of two large particles: the last thread's)
-            largeParticlePairs<R>(k, L.bigPairs, rowCut_[t], t == T - 1 ? ~0u : rowCut_[t + 1], d, o, rec);
+            largeParticlePairs<R>(k, L, rowCut_[t], t == T - 1 ? ~0u : rowCut_[t + 1], d, o, rec);
         };
         if (record) pairs(std::true_type{});
         else pairs(std::false_type{});

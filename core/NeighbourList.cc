@@ -661,17 +661,27 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
     const int T = std::max(1, std::min<int>(threads_, static_cast<int>(listed / 4) + 1));
     if (T == 1) {
         for (std::size_t b = nSmall; b < n; ++b) pairsOf(b, bigPairs);
-        return;
-    }
-    bigParts_.resize(T);
+    } else {
+        bigParts_.resize(T);
 #pragma omp parallel num_threads(T)
-    {
-        const int t = omp_get_thread_num();
-        std::vector<BigPair>& out = t == 0 ? bigPairs : bigParts_[t];
-        out.clear();
-        for (std::size_t b = nSmall + blockStart(listed, t, T); b < nSmall + blockStart(listed, t + 1, T); ++b) pairsOf(b, out);
+        {
+            const int t = omp_get_thread_num();
+            std::vector<BigPair>& out = t == 0 ? bigPairs : bigParts_[t];
+            out.clear();
+            for (std::size_t b = nSmall + blockStart(listed, t, T); b < nSmall + blockStart(listed, t + 1, T); ++b)
+                pairsOf(b, out);
+        }
+        for (int t = 1; t < T; ++t) bigPairs.insert(bigPairs.end(), bigParts_[t].begin(), bigParts_[t].end());
     }
-    for (int t = 1; t < T; ++t) bigPairs.insert(bigPairs.end(), bigParts_[t].begin(), bigParts_[t].end());
+    // the pairs by their second particle (a counting sort, stable): a thread of the force pass takes those of its
+    // grains as one range, instead of testing every pair
+    bigStartBySecond.assign(n + 1, 0);
+    for (const auto& bp : bigPairs) ++bigStartBySecond[bp.j + 1];
+    for (std::size_t k = 0; k < n; ++k) bigStartBySecond[k + 1] += bigStartBySecond[k];
+    bigBySecond.resize(bigPairs.size());
+    std::vector<std::uint32_t>& next = bigBigNext_; // scratch
+    next.assign(bigStartBySecond.begin(), bigStartBySecond.end() - 1);
+    for (std::uint32_t q = 0; q < bigPairs.size(); ++q) bigBySecond[next[bigPairs[q].j]++] = q;
 }
 
 void NeighbourList::buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {

@@ -80,6 +80,9 @@ public:
         Vec3D rollSpring; ///< rolling spring (zero unless `rolling`)
     };
     std::vector<BigPair> bigPairs;
+    /// bigPairs in order of their second particle j: bigBySecond[bigStartBySecond[s] ...) are the pairs with j >= s
+    /// (bigStartBySecond has a place per particle and one beyond)
+    std::vector<std::uint32_t> bigBySecond, bigStartBySecond;
     std::vector<std::uint32_t> bigSlots() const;
 
     /// Contact history to carry into the next build (from a restart file): a pair's spring (oriented as the force on
