@@ -27,6 +27,22 @@ namespace {
 int rowThreads(int threads, std::uint32_t rows) { return std::max(1, std::min<int>(threads, static_cast<int>(rows / 64) + 1)); }
 /// First row of thread t's block when T threads share `rows` rows equally.
 std::uint32_t blockStart(std::uint32_t rows, int t, int T) { return static_cast<std::uint32_t>(std::uint64_t(rows) * t / T); }
+/// Whether any of the grains (slots 0..nSmall-1) is fixed (two fixed grains make no pair).
+bool anyFixedGrain(const ParticleHandler& p, std::uint32_t nSmall) {
+    return std::any_of(p.fixed.begin(), p.fixed.begin() + nSmall, [](std::uint8_t f) { return f != 0; });
+}
+/// A stable counting sort of items 0..count-1 by key(item) in [0, keys): start (keys + 1 places) gets where each key's
+/// items begin, order the items by key; next is scratch.
+template <class Key>
+void countingSort(std::size_t count, std::size_t keys, Key key, std::vector<std::uint32_t>& start,
+                  std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& next) {
+    start.assign(keys + 1, 0);
+    for (std::size_t q = 0; q < count; ++q) ++start[key(q) + 1];
+    for (std::size_t k = 0; k < keys; ++k) start[k + 1] += start[k];
+    order.resize(count);
+    next.assign(start.begin(), start.end() - 1);
+    for (std::size_t q = 0; q < count; ++q) order[next[key(q)]++] = static_cast<std::uint32_t>(q);
+}
 /// The 26 neighbour cells. A grain's row lists the later grains of its own cell and every grain of the neighbour
 /// cells that come later on the space-filling curve: each pair once, always from its earlier grain (j > i), so that a
 /// thread handling a block of rows writes only to the grains from its first row on.
@@ -165,8 +181,8 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
 
     // Grain extent and cell size, by blocks of particles on the threads (minima, maxima and counts: the same
     // whatever the blocks).
-    const int TP = rowThreads(threads_, static_cast<std::uint32_t>(n));
     const std::uint32_t n32 = static_cast<std::uint32_t>(n);
+    const int TB = std::min(rowThreads(threads_, n32), 64); // blocks of particles (and threads)
     struct Extent {
         Vec3D lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
                  std::numeric_limits<double>::max()};
@@ -175,12 +191,11 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
         std::size_t grains = 0;
     };
     std::array<Extent, 64> extents{};
-    const int TE = std::min(TP, 64);
-#pragma omp parallel num_threads(TE) if (TE > 1)
+#pragma omp parallel num_threads(TB) if (TB > 1)
     {
         const int t = omp_get_thread_num();
         Extent e;
-        for (std::uint32_t k = blockStart(n32, t, TE); k < blockStart(n32, t + 1, TE); ++k) {
+        for (std::uint32_t k = blockStart(n32, t, TB); k < blockStart(n32, t + 1, TB); ++k) {
             if (big(k)) continue;
             ++e.grains;
             e.rMax = std::max(e.rMax, p.r[k]);
@@ -192,7 +207,7 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
         extents[t] = e;
     }
     Extent all;
-    for (int t = 0; t < TE; ++t) {
+    for (int t = 0; t < TB; ++t) {
         const Extent& e = extents[t];
         all.grains += e.grains;
         all.rMax = std::max(all.rMax, e.rMax);
@@ -254,14 +269,13 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     cellOf_.resize(n);
     std::vector<std::uint32_t>& perm = order_;
     perm.resize(n);
-    const int TC = TE;
     std::vector<std::uint32_t>& count = cellCounts_; // per block and cell (by rank): its grains, then where they go
-    count.assign(static_cast<std::size_t>(TC) * nCells, 0);
+    count.assign(static_cast<std::size_t>(TB) * nCells, 0);
     std::array<std::uint32_t, 65> bigBefore{}; // listed particles of the earlier blocks
-#pragma omp parallel num_threads(TC) if (TC > 1)
+#pragma omp parallel num_threads(TB) if (TB > 1)
     {
         const int t = omp_get_thread_num();
-        const std::uint32_t b = blockStart(n32, t, TC), e = blockStart(n32, t + 1, TC);
+        const std::uint32_t b = blockStart(n32, t, TB), e = blockStart(n32, t + 1, TB);
         std::uint32_t* mine = count.data() + static_cast<std::size_t>(t) * nCells;
         std::uint32_t listed = 0;
         for (std::uint32_t k = b; k < e; ++k) {
@@ -275,7 +289,7 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
             std::uint32_t at = 0;
             for (std::size_t c = 0; c < nCells; ++c) {
                 cellStart_[c] = at;
-                for (int u = 0; u < TC; ++u) {
+                for (int u = 0; u < TB; ++u) {
                     std::uint32_t& q = count[static_cast<std::size_t>(u) * nCells + c];
                     const std::uint32_t here = q;
                     q = at;
@@ -284,7 +298,7 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
             }
             cellStart_[nCells] = at;
             bigBefore[0] = static_cast<std::uint32_t>(ns);
-            for (int u = 0; u < TC; ++u) bigBefore[u + 1] += bigBefore[u];
+            for (int u = 0; u < TB; ++u) bigBefore[u + 1] += bigBefore[u];
         }
         std::uint32_t nextBig = bigBefore[t];
         for (std::uint32_t k = b; k < e; ++k) {
@@ -419,11 +433,8 @@ void NeighbourList::buildGrainPairs(ParticleHandler& p) {
     rowStart.assign(nSmall + 1, 0);
     // the grains' coordinates side by side (the radii are already), for the candidate tests two at a time
     for (auto* a : {&soaX_, &soaY_, &soaZ_}) a->resize(nSmall);
-    bool anyFixed = false;
-    for (std::uint32_t k = 0; k < nSmall; ++k) {
-        soaX_[k] = p.x[k].X, soaY_[k] = p.x[k].Y, soaZ_[k] = p.x[k].Z;
-        anyFixed |= p.fixed[k] != 0;
-    }
+    for (std::uint32_t k = 0; k < nSmall; ++k) soaX_[k] = p.x[k].X, soaY_[k] = p.x[k].Y, soaZ_[k] = p.x[k].Z;
+    const bool anyFixed = anyFixedGrain(p, nSmall);
     const RowBuilder rows{soaX_.data(), soaY_.data(), soaZ_.data(), p.r.data(), p.fixed, anyFixed, cellOf_,
                           cellStart_, rankOf_, n_, outerSkin_};
     // Threads take contiguous blocks of rows (at least 64 each); thread 0 writes into `partner`, the others into
@@ -534,8 +545,7 @@ void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
     partner.resize(outer), owner.resize(outer), innerOf_.resize(outer), spring.resize(outer);
     if (rolling) reserveOnHugePages(rollSpring, outer), rollSpring.resize(outer);
     else rollSpring.clear();
-    bool anyFixed = false;
-    for (std::uint32_t k = 0; k < nSmall; ++k) anyFixed |= p.fixed[k] != 0;
+    const bool anyFixed = anyFixedGrain(p, nSmall);
     const FilterRows rows{outerStart_.data(), outerPartner_.data(), oldInnerOf_.data(), oldInnerOf_.size() - 1,
                           p.x.data(), p.r.data(), p.fixed.data(), oldSpring_.data(), rolling ? oldRoll_.data() : nullptr,
                           skin_, rowStart.data(), partner.data(), owner.data(), innerOf_.data(), spring.data(),
@@ -618,15 +628,8 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
     // grouped by their first particle (a counting sort), each group in order of the second: as sorting the pairs
     auto& from = bigBigFrom_;
     auto& sorted = bigBigSorted_;
-    from.assign(n - nSmall + 1, 0);
-    for (const auto& [a, c] : bb) ++from[a - nSmall + 1];
-    for (std::size_t b = 0; b < n - nSmall; ++b) from[b + 1] += from[b];
-    sorted.resize(bb.size());
-    {
-        std::vector<std::uint32_t>& next = bigBigNext_;
-        next.assign(from.begin(), from.end() - 1);
-        for (const auto& [a, c] : bb) sorted[next[a - nSmall]++] = c;
-    }
+    countingSort(bb.size(), n - nSmall, [&](std::size_t q) { return bb[q].first - nSmall; }, from, sorted, bigBigNext_);
+    for (auto& q : sorted) q = bb[q].second; // the pairs' second particles, grouped by the first
     for (std::size_t b = 0; b < n - nSmall; ++b) std::sort(sorted.begin() + from[b], sorted.begin() + from[b + 1]);
     // Each listed particle's pairs: the grains from the cells its reach covers, then its pairs with later listed
     // particles. Threads take contiguous blocks of listed particles (at least 4 each); thread 0 writes into
@@ -675,13 +678,8 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
     }
     // the pairs by their second particle (a counting sort, stable): a thread of the force pass takes those of its
     // grains as one range, instead of testing every pair
-    bigStartBySecond.assign(n + 1, 0);
-    for (const auto& bp : bigPairs) ++bigStartBySecond[bp.j + 1];
-    for (std::size_t k = 0; k < n; ++k) bigStartBySecond[k + 1] += bigStartBySecond[k];
-    bigBySecond.resize(bigPairs.size());
-    std::vector<std::uint32_t>& next = bigBigNext_; // scratch
-    next.assign(bigStartBySecond.begin(), bigStartBySecond.end() - 1);
-    for (std::uint32_t q = 0; q < bigPairs.size(); ++q) bigBySecond[next[bigPairs[q].j]++] = q;
+    countingSort(bigPairs.size(), n, [&](std::size_t q) { return bigPairs[q].j; }, bigStartBySecond, bigBySecond,
+                 bigBigNext_);
 }
 
 void NeighbourList::buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {
