@@ -248,6 +248,79 @@ void largeParticlePairs(const Kernel& k, NeighbourList& L, std::uint32_t ownFrom
     }
     runBatch<Record, false, true, true>(k, b, nt, is, js, sp, d, o, rec);
 }
+/// The contacts of one wall with its candidates [qb, qe) (its list, this thread's particles), batch by batch of
+/// touching ones (WallBatch): the overlaps, the touching candidates' data gathered (a separated one's history ends),
+/// the contact law (a branch-free loop per instruction set, with the scalar contact's operations lane by lane: the
+/// same bits), then springs, recorded forces and fixed-point sums written back in list order. The wall's force,
+/// torque and normal forces go to a, the dissipated energies to d.
+template <class Accumulator>
+void wallContacts(const Kernel& k, WallLawFunction law, BaseWall& w, int wi, std::size_t qb, std::size_t qe,
+                  Accumulator& a, FixedTally& d, OverlapTally& o, double invqTW) {
+    constexpr int B = WallBatch::B;
+    WallBatch b;
+    const Plane pl = w.getPlane();
+    b.nx = pl.normal.X, b.ny = pl.normal.Y, b.nz = pl.normal.Z;
+    b.qx = pl.point.X, b.qy = pl.point.Y, b.qz = pl.point.Z;
+    b.ux = pl.velocity.X, b.uy = pl.velocity.Y, b.uz = pl.velocity.Z;
+    const WallLawConstants K{k.dt, k.invqF, k.invqT, invqTW, k.perMass};
+    auto& l = w.list;
+    const std::uint32_t ws = w.getSpeciesIndex();
+    std::uint32_t qs[B];
+    std::size_t q = qb;
+    while (q < qe) {
+        // the overlaps; the touching candidates kept (without a branch: whether one touches is unpredictable)
+        // with their data (most candidates touch: gathering every one's costs less than a second pass)
+        std::uint32_t ts[B];
+        int nt = 0;
+        for (; q < qe && nt < B; ++q) {
+            const std::uint32_t j = l.slot[q];
+            const Vec3D x = k.x[j], v = k.v[j], sp = k.w[j];
+            const double overlap = k.r[j] - Vec3D::dot(pl.point - x, pl.normal);
+            qs[nt] = static_cast<std::uint32_t>(q), ts[nt] = k.sp[j] * k.nsp + ws;
+            b.overlap[nt] = overlap;
+            b.r[nt] = k.r[j], b.invM[nt] = k.invM[j];
+            b.px[nt] = x.X, b.py[nt] = x.Y, b.pz[nt] = x.Z;
+            b.vx[nt] = v.X, b.vy[nt] = v.Y, b.vz[nt] = v.Z;
+            b.wx[nt] = sp.X, b.wy[nt] = sp.Y, b.wz[nt] = sp.Z;
+            const Vec3D s = l.spring[q];
+            b.sx[nt] = s.X, b.sy[nt] = s.Y, b.sz[nt] = s.Z;
+            l.spring[q] = Vec3D{}, l.fn[q] = 0, l.ft[q] = Vec3D{};
+            nt += overlap > 0;
+        }
+        if (nt == 0) continue;
+        // the contact parameters: one set when all grains of the batch are of one species
+        const std::uint32_t t0 = ts[0];
+        bool uniform = true;
+        for (int c = 1; c < nt; ++c) uniform &= ts[c] == t0;
+        b.uniform = uniform;
+        if (uniform) {
+            const ContactParameters& p = k.table[t0];
+            b.u = {p.k, p.gammaConstant, p.gammaPerMass, p.kt, p.gammatConstant, p.gammatPerMass, p.mu};
+        } else
+            for (int c = 0; c < nt; ++c) {
+                const ContactParameters& p = k.table[ts[c]];
+                b.k[c] = p.k, b.g0[c] = p.gammaConstant, b.g1[c] = p.gammaPerMass, b.kt[c] = p.kt;
+                b.gt0[c] = p.gammatConstant, b.gt1[c] = p.gammatPerMass, b.mu[c] = p.mu;
+            }
+        law(b, nt, K);
+        // write back, in list order
+        a.contacts += static_cast<unsigned>(nt);
+        for (int e = 0; e < 3; ++e) a.force[e] -= b.sumF[e], a.torque[e] -= b.sumT[e];
+        a.normal += b.sumN, a.compressive += b.sumC;
+        d.normal += b.sumEN, d.tangential += b.sumET, d.sliding += b.sumES;
+        for (int c = 0; c < nt; ++c) {
+            const std::uint32_t qc = qs[c], j = l.slot[qc];
+            l.spring[qc] = Vec3D(b.sx[c], b.sy[c], b.sz[c]);
+            l.fn[qc] = b.fn[c];
+            l.ft[qc] = Vec3D(b.ftx[c], b.fty[c], b.ftz[c]);
+            FixedVec &f = k.fAcc[j], &t = k.tAcc[j];
+            f[0] += b.Fx[c], f[1] += b.Fy[c], f[2] += b.Fz[c];
+            t[0] += b.tx[c], t[1] += b.ty[c], t[2] += b.tz[c];
+            if (b.overlap[c] > o.screen() * b.r[c])
+                o.see(b.overlap[c] / b.r[c], k.id[j], static_cast<std::uint32_t>(wi), wi);
+        }
+    }
+}
 } // namespace
 
 #ifdef _OPENMP
@@ -717,6 +790,7 @@ void DPMBase::computeAllForces(bool record) {
     for (std::uint32_t k = 1; k < L.nSmall; ++k) speciesDiffer |= species[k] ^ species[0];
     const bool grainsOfOneSpecies = speciesDiffer == 0;
     const PairLawFunction law = pairLaw(); // may throw (DPM_SIMD): not inside the threaded region
+    const WallLawFunction wallLawFn = wallLaw();
     std::chrono::steady_clock::time_point t2, t3;
     const auto passFrom = clock::now();
 #pragma omp parallel num_threads(T) if (T > 1)
@@ -748,8 +822,6 @@ void DPMBase::computeAllForces(bool record) {
         // walls: each candidate against the wall's plane
         for (std::size_t wi = 0; wi < nw; ++wi) {
             BaseWall* w = wallPtrs_[wi];
-            const Plane pl = w->getPlane();
-            const Vec3D nrm = -pl.normal; // from the wall into the grain
             auto& l = w->list;
             WallAccumulator a; // thread-local, stored once per wall
             // the candidates among this thread's particles (the list is in ascending slot order)
@@ -758,37 +830,7 @@ void DPMBase::computeAllForces(bool record) {
                 if (u == T) return l.slot.size();
                 return static_cast<std::size_t>(std::lower_bound(l.slot.begin(), l.slot.end(), rowCut_[u]) - l.slot.begin());
             };
-            const std::size_t qEnd = slotFrom(t + 1);
-            for (std::size_t q = slotFrom(t); q < qEnd; ++q) {
-                const std::uint32_t j = l.slot[q];
-                const double overlap = P.r[j] - Vec3D::dot(pl.point - P.x[j], pl.normal);
-                if (overlap <= 0) {
-                    l.spring[q] = Vec3D{};
-                    l.fn[q] = 0;
-                    l.ft[q] = Vec3D{};
-                    continue;
-                }
-                ++a.contacts;
-                const Vec3D arm = pl.normal * (P.r[j] - 0.5 * overlap);
-                const Vec3D vrel = P.v[j] + Vec3D::cross(P.w[j], arm) - pl.velocity;
-                const ContactParameters& p = table_[P.species[j] * nSpecies_ + w->getSpeciesIndex()];
-                // the grain's mass only where the damping uses it (a division per contact otherwise)
-                const double meff = perMassDamping_ ? 1.0 / P.invM[j] : 0.0;
-                const ContactForce c =
-                    linearSpringDashpot<true>(p, overlap, nrm, vrel, vrel, 0.0, meff, dt_, l.spring[q]);
-                const Vec3D F = c.fn * nrm + c.ft;
-                addFixed(k.fAcc[j], F, invqF_);
-                addFixed(k.tAcc[j], Vec3D::cross(arm, c.ft), invqT_);
-                subFixed(a.force, F, invqF_);
-                subFixed(a.torque, Vec3D::cross(P.x[j] + arm - pl.point, F), invqTW_);
-                a.normal += toFixed(c.fn * invqF_);
-                a.compressive += toFixed(std::max(c.fn, 0.0) * invqF_);
-                l.fn[q] = c.fn;
-                l.ft[q] = c.ft;
-                if (overlap > o.screen() * P.r[j])
-                    o.see(overlap / P.r[j], P.id[j], static_cast<std::uint32_t>(wi), static_cast<int>(wi));
-                addDissipation(d, c, invqT_);
-            }
+            wallContacts(k, wallLawFn, *w, static_cast<int>(wi), slotFrom(t), slotFrom(t + 1), a, d, o, invqTW_);
             wallAcc_[static_cast<std::size_t>(t) * nw + wi] = a;
         }
         // the rolling torques of all contacts, by thread 0 (into their own buffer when threads share the pass)

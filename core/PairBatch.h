@@ -52,15 +52,53 @@ struct PairLawConstants {
     double deeperThan = 0;
 };
 
+/// A batch of touching grain-wall contacts, all with one plane (the walls' loop): the same law, lane by lane, with
+/// the plane's normal and the wall at infinite mass, as the scalar wall contact performs it.
+struct WallBatch {
+    static constexpr int B = 64;
+    // inputs, per contact: overlap, the grain's radius, position, velocity, spin and inverse mass, the spring, the
+    // contact parameters (per contact unless uniform)
+    alignas(64) double overlap[B], r[B], px[B], py[B], pz[B], vx[B], vy[B], vz[B], wx[B], wy[B], wz[B], invM[B];
+    alignas(64) double sx[B], sy[B], sz[B]; ///< the spring, advanced in place
+    alignas(64) double k[B], g0[B], g1[B], kt[B], gt0[B], gt1[B], mu[B];
+    bool uniform = false;
+    PairBatch::Parameters u{};
+    // the plane: its normal (out of the grains' side), a point of it and its velocity
+    double nx = 0, ny = 0, nz = 0, qx = 0, qy = 0, qz = 0, ux = 0, uy = 0, uz = 0;
+    // outputs: normal and tangential force on the grain, dissipated energies (eTS: sliding where slides is 1)
+    alignas(64) double fn[B], ftx[B], fty[B], ftz[B], eN[B], eTS[B], slides[B], meff[B];
+    // the force and torque on the grain, the torque on the wall about its point, the compressive normal force; then
+    // in fixed point (the wall's torque in its own quantum)
+    alignas(64) double Fdx[B], Fdy[B], Fdz[B], tdx[B], tdy[B], tdz[B], Tdx[B], Tdy[B], Tdz[B], fc[B];
+    alignas(64) std::int64_t Fx[B], Fy[B], Fz[B], tx[B], ty[B], tz[B], Tx[B], Ty[B], Tz[B], FN[B], FC[B];
+    alignas(64) std::int64_t EN[B], ET[B], ES[B];
+    /// sums over the batch: the force and torque on the grains, the torque on the wall, the normal and compressive
+    /// forces, the dissipated energies (fixed point)
+    std::int64_t sumF[3] = {}, sumT[3] = {}, sumN = 0, sumC = 0, sumEN = 0, sumET = 0, sumES = 0;
+};
+
+struct WallLawConstants {
+    double dt, invqF, invqT;
+    double invqTW; ///< 1 / the walls' torque quantum
+    bool perMass;  ///< whether the damping uses the grain's mass (the reduced mass of a contact with a wall)
+};
+
 /// The contact law on pairs [0, n) of a batch; one function per instruction set.
 using PairLawFunction = void (*)(PairBatch&, int n, const PairLawConstants&);
 void pairLawSse2(PairBatch&, int n, const PairLawConstants&);
 void pairLawAvx2(PairBatch&, int n, const PairLawConstants&);
 void pairLawAvx512(PairBatch&, int n, const PairLawConstants&);
+/// The contact law on the wall contacts [0, n) of a batch; one function per instruction set.
+using WallLawFunction = void (*)(WallBatch&, int n, const WallLawConstants&);
+void wallLawSse2(WallBatch&, int n, const WallLawConstants&);
+void wallLawAvx2(WallBatch&, int n, const WallLawConstants&);
+void wallLawAvx512(WallBatch&, int n, const WallLawConstants&);
 
 /// The variant in use: the widest the processor supports, or the one named by the environment variable DPM_SIMD
 /// (sse2, avx2, avx512; an unsupported name is an error) or by setPairLaw.
 PairLawFunction pairLaw();
+/// The wall law of the same variant.
+WallLawFunction wallLaw();
 /// Selects a variant by name ("sse2", "avx2", "avx512", or "auto"); fails if the processor lacks it.
 void setPairLaw(const char* name);
 /// The name of the variant in use.

@@ -44,8 +44,9 @@ struct OneSet {
     double gt1(int) const { return u.gt1; }
     double mu(int) const { return u.mu; }
 };
+template <class Batch>
 struct PerPair {
-    const PairBatch& b;
+    const Batch& b;
     double k(int c) const { return b.k[c]; }
     double g0(int c) const { return b.g0[c]; }
     double g1(int c) const { return b.g1[c]; }
@@ -123,7 +124,111 @@ void lawLoop(PairBatch& b, int n, const PairLawConstants& K, const Parameters p)
         b.tjdx[c] = ajy * -fz - ajz * -fy, b.tjdy[c] = ajz * -fx - ajx * -fz, b.tjdz[c] = ajx * -fy - ajy * -fx;
     }
 }
+
+/// The law on wall contacts [0, n): the operations of the scalar wall contact (DPMBase's walls' loop calling
+/// linearSpringDashpot with the plane's normal, the relative velocity for both velocities and no inverse distance),
+/// lane by lane. The reduced mass is the grain's where PerMass (else 0).
+template <class Parameters, bool PerMass>
+void wallLoop(WallBatch& b, int n, double dt, const Parameters p) {
+    const double Nx = b.nx, Ny = b.ny, Nz = b.nz;    // the plane's normal
+    const double mx = -Nx, my = -Ny, mz = -Nz;       // the contact's: from the wall into the grain
+    const double Qx = b.qx, Qy = b.qy, Qz = b.qz, Ux = b.ux, Uy = b.uy, Uz = b.uz;
+    for (int c = 0; c < n; ++c) {
+        const double overlap = b.overlap[c];
+        const double arm = b.r[c] - 0.5 * overlap;
+        const double ax = Nx * arm, ay = Ny * arm, az = Nz * arm;
+        // v + w x arm - the wall's velocity
+        const double vrx = (b.vx[c] + (b.wy[c] * az - b.wz[c] * ay)) - Ux;
+        const double vry = (b.vy[c] + (b.wz[c] * ax - b.wx[c] * az)) - Uy;
+        const double vrz = (b.vz[c] + (b.wx[c] * ay - b.wy[c] * ax)) - Uz;
+        const double meff = PerMass ? b.meff[c] : 0.0;
+        // normal part
+        const double vn = vrx * mx + vry * my + vrz * mz;
+        const double gn = p.g0(c) + p.g1(c) * meff;
+        const double fn = p.k(c) * overlap - gn * vn;
+        b.eN[c] = gn * vn * vn * dt;
+        // tangential spring (the rotation term has no inverse distance: times 0, as the scalar law computes it)
+        const double vtx = vrx - vn * mx, vty = vry - vn * my, vtz = vrz - vn * mz;
+        double sx = b.sx[c], sy = b.sy[c], sz = b.sz[c];
+        const double oldSq = sx * sx + sy * sy + sz * sz;
+        const double rot = (sx * vrx + sy * vry + sz * vrz) * 0.0;
+        sx += (vtx - rot * mx) * dt;
+        sy += (vty - rot * my) * dt;
+        sz += (vtz - rot * mz) * dt;
+        const double gt = p.gt0(c) + p.gt1(c) * meff;
+        const double mkt = -p.kt(c);
+        double fx = mkt * sx - gt * vtx, fy = mkt * sy - gt * vty, fz = mkt * sz - gt * vtz;
+        // Coulomb cap and spring reset
+        const double ftSq = fx * fx + fy * fy + fz * fz;
+        const double cap = p.mu(c) * __builtin_fabs(fn);
+        const bool sliding = ftSq > cap * cap;
+        const double scale = cap / __builtin_sqrt(ftSq);
+        fx = sliding ? fx * scale : fx;
+        fy = sliding ? fy * scale : fy;
+        fz = sliding ? fz * scale : fz;
+        const bool reset = sliding & (p.kt(c) > 0);
+        const double rx = -(fx + gt * vtx) / p.kt(c), ry = -(fy + gt * vty) / p.kt(c), rz = -(fz + gt * vtz) / p.kt(c);
+        sx = reset ? rx : sx;
+        sy = reset ? ry : sy;
+        sz = reset ? rz : sz;
+        b.eTS[c] = -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * p.kt(c) * ((sx * sx + sy * sy + sz * sz) - oldSq);
+        b.slides[c] = sliding ? 1.0 : 0.0;
+        b.sx[c] = sx, b.sy[c] = sy, b.sz[c] = sz;
+        b.fn[c] = fn, b.ftx[c] = fx, b.fty[c] = fy, b.ftz[c] = fz;
+        b.fc[c] = fn < 0.0 ? 0.0 : fn; // std::max(fn, 0.0)
+        // the force on the grain, its torque arm x f_t, and the wall's torque (x + arm - point) x F
+        const double Fx = fn * mx + fx, Fy = fn * my + fy, Fz = fn * mz + fz;
+        b.Fdx[c] = Fx, b.Fdy[c] = Fy, b.Fdz[c] = Fz;
+        b.tdx[c] = ay * fz - az * fy, b.tdy[c] = az * fx - ax * fz, b.tdz[c] = ax * fy - ay * fx;
+        const double lx = (b.px[c] + ax) - Qx, ly = (b.py[c] + ay) - Qy, lz = (b.pz[c] + az) - Qz;
+        b.Tdx[c] = ly * Fz - lz * Fy, b.Tdy[c] = lz * Fx - lx * Fz, b.Tdz[c] = lx * Fy - ly * Fx;
+    }
+}
+
+/// out[c] = fixedOf(in[c] * q) for c in [0, n) (in and out aligned to 64 bytes); AVX2 four lanes at a time, a
+/// group with a lane out of fixedOf4's range redone one by one.
+inline void fixedArray(const double* in, double q, std::int64_t* out, int n) {
+    int c = 0;
+#if defined(__AVX2__) && !defined(__AVX512DQ__)
+    for (; c + 4 <= n; c += 4)
+        if (_mm256_movemask_pd(fixedOf4(in + c, q, out + c)) != 0xf)
+            for (int l = c; l < c + 4; ++l) out[l] = fixedOf(in[l] * q);
+#endif
+    for (; c < n; ++c) out[c] = fixedOf(in[c] * q);
+}
+inline std::int64_t sumOf(const std::int64_t* a, int n) {
+    std::int64_t s = 0;
+    for (int c = 0; c < n; ++c) s += a[c];
+    return s;
+}
 } // namespace
+
+void DPM_WALL_LAW(WallBatch& b, int n, const WallLawConstants& K) {
+    if (K.perMass)
+        for (int c = 0; c < n; ++c) b.meff[c] = 1.0 / b.invM[c];
+    if (b.uniform) {
+        const OneSet p{b.u};
+        K.perMass ? wallLoop<OneSet, true>(b, n, K.dt, p) : wallLoop<OneSet, false>(b, n, K.dt, p);
+    } else {
+        const PerPair<WallBatch> p{b};
+        K.perMass ? wallLoop<PerPair<WallBatch>, true>(b, n, K.dt, p) : wallLoop<PerPair<WallBatch>, false>(b, n, K.dt, p);
+    }
+    // fixed point, and the batch's sums (integers: exact in any order)
+    const double qF = K.invqF, qT = K.invqT, qW = K.invqTW;
+    fixedArray(b.Fdx, qF, b.Fx, n), fixedArray(b.Fdy, qF, b.Fy, n), fixedArray(b.Fdz, qF, b.Fz, n);
+    fixedArray(b.tdx, qT, b.tx, n), fixedArray(b.tdy, qT, b.ty, n), fixedArray(b.tdz, qT, b.tz, n);
+    fixedArray(b.Tdx, qW, b.Tx, n), fixedArray(b.Tdy, qW, b.Ty, n), fixedArray(b.Tdz, qW, b.Tz, n);
+    fixedArray(b.fn, qF, b.FN, n), fixedArray(b.fc, qF, b.FC, n);
+    fixedArray(b.eN, qT, b.EN, n), fixedArray(b.eTS, qT, b.ES, n);
+    for (int c = 0; c < n; ++c) { // the tangential dissipation to the sliding or the tangential tally
+        const std::int64_t e = b.ES[c];
+        b.ET[c] = b.slides[c] != 0 ? 0 : e, b.ES[c] = b.slides[c] != 0 ? e : 0;
+    }
+    b.sumF[0] = sumOf(b.Fx, n), b.sumF[1] = sumOf(b.Fy, n), b.sumF[2] = sumOf(b.Fz, n);
+    b.sumT[0] = sumOf(b.Tx, n), b.sumT[1] = sumOf(b.Ty, n), b.sumT[2] = sumOf(b.Tz, n);
+    b.sumN = sumOf(b.FN, n), b.sumC = sumOf(b.FC, n);
+    b.sumEN = sumOf(b.EN, n), b.sumET = sumOf(b.ET, n), b.sumES = sumOf(b.ES, n);
+}
 
 void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
     // the reduced mass enters only the REDUCED_MASS damping (gamma_m = 0 else): its division only where it is used
@@ -142,9 +247,9 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
                 const double meffAll = 1.0 / b.invM[c];
                 b.meff[c] = (b.g1[c] != 0) | (b.gt1[c] != 0) ? meffAll : 0.0;
             }
-        const PerPair p{b};
-        if (perMass) K.record ? lawLoop<PerPair, true, true>(b, n, K, p) : lawLoop<PerPair, true, false>(b, n, K, p);
-        else K.record ? lawLoop<PerPair, false, true>(b, n, K, p) : lawLoop<PerPair, false, false>(b, n, K, p);
+        const PerPair<PairBatch> p{b};
+        if (perMass) K.record ? lawLoop<PerPair<PairBatch>, true, true>(b, n, K, p) : lawLoop<PerPair<PairBatch>, true, false>(b, n, K, p);
+        else K.record ? lawLoop<PerPair<PairBatch>, false, true>(b, n, K, p) : lawLoop<PerPair<PairBatch>, false, false>(b, n, K, p);
     }
     // fixed point, in a loop of its own: without a packed double-to-int64 conversion (SSE2) it stays scalar and must
     // not keep the law above from vectorising; AVX2 converts four lanes at once (fixedOf4), AVX-512 has vcvttpd2qq
