@@ -35,12 +35,6 @@ inline void subFixed(FixedVec& a, const Vec3D& v, double inv) {
     a[1] -= toFixed(v.Y * inv);
     a[2] -= toFixed(v.Z * inv);
 }
-/// A contact's dissipated energies into a fixed-point tally (inv = 1 / energy quantum).
-inline void addDissipation(FixedTally& d, const ContactForce& c, double inv) {
-    d.normal += toFixed(c.dissipatedNormal * inv);
-    d.tangential += toFixed(c.dissipatedTangential * inv);
-    d.sliding += toFixed(c.dissipatedSliding * inv);
-}
 inline Vec3D fromFixed(const FixedVec& a, double q) {
     return {static_cast<double>(a[0]) * q, static_cast<double>(a[1]) * q, static_cast<double>(a[2]) * q};
 }
@@ -274,14 +268,14 @@ void wallContacts(const Kernel& k, WallLawFunction law, BaseWall& w, int wi, std
         int nt = 0;
         for (; q < qe && nt < B; ++q) {
             const std::uint32_t j = l.slot[q];
-            const Vec3D x = k.x[j], v = k.v[j], sp = k.w[j];
+            const Vec3D x = k.x[j], v = k.v[j], spin = k.w[j];
             const double overlap = k.r[j] - Vec3D::dot(pl.point - x, pl.normal);
             qs[nt] = static_cast<std::uint32_t>(q), ts[nt] = k.sp[j] * k.nsp + ws;
             b.overlap[nt] = overlap;
             b.r[nt] = k.r[j], b.invM[nt] = k.invM[j];
             b.px[nt] = x.X, b.py[nt] = x.Y, b.pz[nt] = x.Z;
             b.vx[nt] = v.X, b.vy[nt] = v.Y, b.vz[nt] = v.Z;
-            b.wx[nt] = sp.X, b.wy[nt] = sp.Y, b.wz[nt] = sp.Z;
+            b.wx[nt] = spin.X, b.wy[nt] = spin.Y, b.wz[nt] = spin.Z;
             const Vec3D s = l.spring[q];
             b.sx[nt] = s.X, b.sy[nt] = s.Y, b.sz[nt] = s.Z;
             l.spring[q] = Vec3D{}, l.fn[q] = 0, l.ft[q] = Vec3D{};
