@@ -104,6 +104,23 @@ inline Vec3D rollingTorque(const ContactParameters& p, double R, const Vec3D& n,
     return R * Vec3D::cross(n, f);
 }
 
+/// A batch's contact parameters (PairBatch or WallBatch): one set if uniform (all its contacts have the species pair
+/// t0), else contact c's from the species pair ts[c].
+template <class Batch>
+void setParameters(Batch& b, const ContactParameters* table, bool uniform, std::uint32_t t0, const std::uint32_t* ts,
+                   int nt) {
+    b.uniform = uniform;
+    if (uniform) {
+        const ContactParameters& p = table[t0];
+        b.u = {p.k, p.gammaConstant, p.gammaPerMass, p.kt, p.gammatConstant, p.gammatPerMass, p.mu};
+    } else
+        for (int c = 0; c < nt; ++c) {
+            const ContactParameters& p = table[ts[c]];
+            b.k[c] = p.k, b.g0[c] = p.gammaConstant, b.g1[c] = p.gammaPerMass, b.kt[c] = p.kt;
+            b.gt0[c] = p.gammatConstant, b.gt1[c] = p.gammatPerMass, b.mu[c] = p.mu;
+        }
+}
+
 /// Passes (1b)-(3) of a batch of touching pairs (grainRows): their data gathered, the contact law, then springs,
 /// fixed-point forces and torques and records written back in list order. b holds the pairs' separations and
 /// springs, is/js the pairs (i, j), sp where each spring goes back. CheckI, CheckJ: whether i, j may belong to
@@ -131,16 +148,7 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
     }
     // the contact parameters: one set when every pair of the batch has the same species pair (a one-species
     // bed, always), else per pair
-    b.uniform = uniform;
-    if (uniform) {
-        const ContactParameters& p = k.table[t0];
-        b.u = {p.k, p.gammaConstant, p.gammaPerMass, p.kt, p.gammatConstant, p.gammatPerMass, p.mu};
-    } else
-        for (int c = 0; c < nt; ++c) {
-            const ContactParameters& p = k.table[ts[c]];
-            b.k[c] = p.k, b.g0[c] = p.gammaConstant, b.g1[c] = p.gammaPerMass, b.kt[c] = p.kt;
-            b.gt0[c] = p.gammatConstant, b.gt1[c] = p.gammatPerMass, b.mu[c] = p.mu;
-        }
+    setParameters(b, k.table, uniform, t0, ts, nt);
     // (2) the contact law
     k.law(b, nt, PairLawConstants{k.dt, k.invqF, k.invqT, Record, oOut.screen()});
     // (3) write back in list order; the largest overlap in a local (the compiler cannot tell it from the sums)
@@ -286,16 +294,7 @@ void wallContacts(const Kernel& k, WallLawFunction law, BaseWall& w, int wi, std
         const std::uint32_t t0 = ts[0];
         bool uniform = true;
         for (int c = 1; c < nt; ++c) uniform &= ts[c] == t0;
-        b.uniform = uniform;
-        if (uniform) {
-            const ContactParameters& p = k.table[t0];
-            b.u = {p.k, p.gammaConstant, p.gammaPerMass, p.kt, p.gammatConstant, p.gammatPerMass, p.mu};
-        } else
-            for (int c = 0; c < nt; ++c) {
-                const ContactParameters& p = k.table[ts[c]];
-                b.k[c] = p.k, b.g0[c] = p.gammaConstant, b.g1[c] = p.gammaPerMass, b.kt[c] = p.kt;
-                b.gt0[c] = p.gammatConstant, b.gt1[c] = p.gammatPerMass, b.mu[c] = p.mu;
-            }
+        setParameters(b, k.table, uniform, t0, ts, nt);
         law(b, nt, K);
         // write back, in list order
         a.contacts += static_cast<unsigned>(nt);
