@@ -270,8 +270,8 @@ void wallContacts(const Kernel& k, WallLawFunction law, BaseWall& w, int wi, std
     std::uint32_t qs[B];
     std::size_t q = qb;
     while (q < qe) {
-        // the overlaps; the touching candidates kept (without a branch: whether one touches is unpredictable)
-        // with their data (most candidates touch: gathering every one's costs less than a second pass)
+        // every candidate's overlap and data at place nt, kept by advancing nt if it touches (no branch: whether
+        // it touches is unpredictable; most do, so gathering all costs less than a second pass for the touching)
         std::uint32_t ts[B];
         int nt = 0;
         for (; q < qe && nt < B; ++q) {
