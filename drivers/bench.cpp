@@ -75,6 +75,27 @@ public:
 
 namespace {
 /// Peak resident memory of this process [bytes] (VmHWM).
+/// The bytes a time step reads or writes (its working set): the particle arrays, the grain list with its springs, the
+/// large particles' pairs and the walls' contact lists. Once it exceeds the last-level cache, every step streams it
+/// from memory, and the throughput per grain falls (docs/performance.md, "Throughput against the bed's size").
+template <class Sim>
+double stepWorkingSet(const Sim& b) {
+    const auto& P = b.particleHandler;
+    const auto& L = b.getNeighbourList();
+    auto bytes = [](const auto& v) { return double(v.size()) * sizeof(v[0]); };
+    double s = 0;
+    for (const auto* a : {&P.x, &P.v, &P.w, &P.f, &P.t, &P.xRef}) s += bytes(*a);
+    for (const auto* a : {&P.fAcc, &P.tAcc}) s += bytes(*a);
+    for (const auto* a : {&P.r, &P.m, &P.invM, &P.invI}) s += bytes(*a);
+    s += bytes(P.species) + bytes(P.id) + bytes(P.fixed);
+    s += bytes(L.rowStart) + bytes(L.owner) + bytes(L.partner) + bytes(L.spring) + bytes(L.rollSpring) + bytes(L.bigPairs);
+    for (const BaseWall* w : b.wallHandler) {
+        const auto& l = w->list;
+        s += bytes(l.slot) + bytes(l.spring) + bytes(l.rollSpring) + bytes(l.fn) + bytes(l.ft);
+    }
+    return s;
+}
+
 double peakMemory() {
     std::ifstream in("/proc/self/status");
     std::string key;
@@ -189,14 +210,16 @@ int main(int argc, char** argv) {
         const auto fullBuilds = b.getNeighbourList().getNumberOfFullBuilds() - fullBefore;
         const auto bigBuilds = b.getNeighbourList().getNumberOfLargeParticleBuilds() - bigBefore - fullBuilds;
         const double memory = peakMemory();
+        const double workingSet = stepWorkingSet(b);
         auto share = [&](double x) { return 100.0 * x / T.total; };
         fmt::print("bed {} x {}x{}: {} particles, skin {:.3g} m (outer {:g} skins), cell {:.3g} m, {} neighbour pairs; {} "
                    "rebuilds ({} full) and {} projectile-list rebuilds in {} steps\n",
                    b.bedFile, b.tileX, b.tileY, n, b.getVerletSkin(), outer, b.getNeighbourList().getCellSize(),
                    b.getNeighbourList().getNumberOfPairs(), builds, fullBuilds, bigBuilds, steps);
         fmt::print("contacts per particle {:.3f} at the end, {:.3f} on average over the timed steps (pairs counted "
-                   "once, walls included); peak memory {:.0f} bytes per particle\n",
-                   contacts / n, contactsMean / n, memory / n);
+                   "once, walls included); peak memory {:.0f} bytes per particle; a step's working set {:.0f} bytes "
+                   "per particle, {:.1f} MB\n",
+                   contacts / n, contactsMean / n, memory / n, workingSet / n, workingSet / 1e6);
         fmt::print("base force {:.4f} N, weight {:.4f} N, kinetic energy {:.3g} J\n",
                    b.wallHandler.getObject(scene::BASE)->getNormalForce(), b.particleHandler.getMass() * b.scene.gravity,
                    b.getKineticEnergy());
@@ -224,15 +247,16 @@ int main(int argc, char** argv) {
             if (header)
                 out << "N,threads,tile_x,tile_y,projectile_m,steps,particle_steps_per_s,ratio_liggghts,forces_pct,"
                        "neighbours_pct,integration_pct,walls_pct,output_pct,contacts_per_particle,rebuilds,"
-                       "projectile_rebuilds,bytes_per_particle,simd,contacts_mean_per_particle,steal_pct,waits_pct,overhead_pct,full_rebuilds\n";
+                       "projectile_rebuilds,bytes_per_particle,simd,contacts_mean_per_particle,steal_pct,waits_pct,overhead_pct,full_rebuilds,"
+                       "working_set_bytes_per_particle\n";
             out << fmt::format("{},{},{},{},{},{},{:.4e},{},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.3f},{},{},{:.0f},{},"
-                               "{:.3f},{:.1f},{:.1f},{:.1f},{}\n",
+                               "{:.3f},{:.1f},{:.1f},{:.1f},{},{:.0f}\n",
                                n,
                                threads, b.tileX, b.tileY, projectile, steps, rate,
                                liggghts > 0 ? fmt::format("{:.3f}", rate / liggghts) : "", share(T.forces),
                                share(T.neighbours), share(T.integration), share(T.walls), share(T.output), contacts / n,
                                builds, bigBuilds, memory / n, pairLawName(), contactsMean / n, stealPct,
-                               share(T.waits), share(T.overhead), fullBuilds);
+                               share(T.waits), share(T.overhead), fullBuilds, workingSet / n);
         }
         fmt::print("bench: N={} steps={} threads={} -> {:.3e} particle-timesteps/s\n", n, steps, threads, rate);
         return 0;
