@@ -44,7 +44,7 @@ void countingSort(std::size_t count, std::size_t keys, Key key, std::vector<std:
     for (std::size_t q = 0; q < count; ++q) order[next[key(q)]++] = static_cast<std::uint32_t>(q);
 }
 /// The 26 neighbour cells. A grain's row lists the later grains of its own cell and every grain of the neighbour
-/// cells that come later on the space-filling curve: each pair once, always from its earlier grain (j > i), so that a
+/// cells that come later in the cells' order: each pair once, always from its earlier grain (j > i), so that a
 /// thread handling a block of rows writes only to the grains from its first row on.
 struct Offset {
     int x, y, z;
@@ -245,19 +245,27 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
             c[d] = std::clamp(static_cast<int>(std::floor((x[d] - lo_[d]) / cell_)), 0, n_[d] - 1);
         return static_cast<std::uint32_t>(c[0] + n_[0] * (c[1] + static_cast<std::size_t>(n_[1]) * c[2]));
     };
-    // cells are stored in the order of a space-filling (Morton) curve, so that neighbouring cells, and the grains in
-    // them, sit close in memory in all three directions; rankOf_ maps a cell's linear index to its place on the curve
+    // Cells are stored layer by layer across the longer horizontal axis, each layer in the order of a space-filling
+    // (Morton) curve over the other two axes, so that neighbouring cells, and the grains in them, sit close in
+    // memory: a grain's partners are in its own layer or the next. The layers also make the threads' blocks of rows
+    // (cut anywhere in this order) meet along a plane, so the grains one thread's rows share with the next lie in a
+    // band just past the cut: half as many as where two halves of a 3-D Morton curve meet (about 355 against 730 of
+    // the shared bed's 12 568 on two threads), in one contiguous run of slots rather than spread over the whole
+    // block. rankOf_ maps a cell's linear index to its place in this order. (One order for any number of threads:
+    // which partner of a pair the files name first follows it, and they must not depend on the thread count.)
     if (rankOf_.size() != nCells || rankDims_[0] != n_[0] || rankDims_[1] != n_[1] || rankDims_[2] != n_[2]) {
         for (int d = 0; d < 3; ++d) rankDims_[d] = n_[d];
-        auto spread = [](std::uint64_t v) { // bits of v at every third position
+        auto spread = [](std::uint64_t v) { // bits of v at every other position
             std::uint64_t r = 0;
-            for (int b = 0; b < 21; ++b) r |= ((v >> b) & 1u) << (3 * b);
+            for (int b = 0; b < 22; ++b) r |= ((v >> b) & 1u) << (2 * b);
             return r;
         };
+        const bool alongX = n_[0] >= n_[1]; // the layers' axis: the longer horizontal one
         std::vector<std::pair<std::uint64_t, std::uint32_t>> code(nCells);
         for (std::size_t c = 0; c < nCells; ++c) {
             const std::uint64_t cx = c % n_[0], cy = (c / n_[0]) % n_[1], cz = c / (static_cast<std::size_t>(n_[0]) * n_[1]);
-            code[c] = {spread(cx) | spread(cy) << 1 | spread(cz) << 2, static_cast<std::uint32_t>(c)};
+            const std::uint64_t layer = alongX ? cx : cy, across = alongX ? cy : cx;
+            code[c] = {layer << 44 | spread(across) | spread(cz) << 1, static_cast<std::uint32_t>(c)};
         }
         std::sort(code.begin(), code.end());
         rankOf_.resize(nCells);

@@ -10,8 +10,9 @@
 ///   bounds what any pair has: twice the largest displacement, the textbook criterion, is looser). Everything is
 ///   rebuilt from the cells (a full build) when the two largest displacements since the full build, measured at the
 ///   last filtering, plus the two since, reach the outer skin, or a wall has moved more than the outer skin minus
-///   the largest grain displacement. At each full build the particles are re-ordered by cell along a Morton
-///   (space-filling) curve, so neighbours sit close in memory.
+///   the largest grain displacement. At each full build the particles are re-ordered by cell: layer by layer
+///   across the longer horizontal axis, each layer along a Morton (space-filling) curve, so neighbours sit close in
+///   memory and the threads' blocks of rows meet along a plane.
 /// - Particles much larger than the grains (radius > 1.5 x the median; the projectile), and grains that would cross
 ///   half the skin within 50 steps at their speed and acceleration of the last step (ejecta, and the grains a
 ///   projectile is about to throw), are kept out of the cells: each gets its own list from the cells its reach
@@ -148,7 +149,7 @@ private:
     Vec3D lo_;
     int n_[3] = {1, 1, 1};
     std::vector<std::uint32_t> cellStart_, cellOf_, order_;
-    std::vector<std::uint32_t> rankOf_; ///< place of each cell (linear index) on the Morton curve
+    std::vector<std::uint32_t> rankOf_; ///< place of each cell (linear index) in the cells' order (layers, Morton in each)
     int rankDims_[3] = {0, 0, 0};       ///< grid dimensions rankOf_ was made for
     std::vector<std::uint8_t> isBig_;  ///< per slot
     std::vector<std::uint8_t> ownList_; ///< scratch of build(): per particle, whether it gets its own list

@@ -589,6 +589,35 @@ TEST_CASE("the threaded neighbour build and filtering list the same pairs in the
     CHECK(right == one.partner.size());
 }
 
+TEST_CASE("the cells' order makes two threads' blocks of rows meet along a plane: the shared grains lie just past the cut") {
+    // Two threads split the rows at the middle of the listed pairs; the later grains that the first block's rows list
+    // are read by one core and written by the other every step. Layered cells put them in one run of slots just past
+    // the cut (within the next layer or two: a sixteenth of the grains each here). A 3-D Morton order, the order
+    // before the eighteenth session, spreads them over the second block: measured with it, 202 grains, 99 % of them
+    // within 0.80 of the block, against 110 within 0.21 with layers. The bound, 40 % of the block, lies between.
+    Sim s;
+    s.setup = [&](Sim& q) { fillBox(q, makeSpecies(1e-4, 0.8, sphereMass(1.25e-3), 0.4), 4000, 1e-3, 1.5e-3, 0.06, 0, 0, 3); };
+    s.setTimeStep(2e-6);
+    s.setTimeMax(4e-6);
+    s.solve();
+    std::vector<BaseWall*> walls(s.wallHandler.begin(), s.wallHandler.end());
+    NeighbourList l = s.getNeighbourList();
+    l.setSkin(1e-3); // many candidates per row: every grain near the cut has partners across it
+    l.build(s.particleHandler, walls);
+    const std::uint32_t rows = l.nSmall, half = l.rowStart[rows] / 2;
+    const auto cut = static_cast<std::uint32_t>(std::lower_bound(l.rowStart.begin(), l.rowStart.begin() + rows, half) - l.rowStart.begin());
+    std::vector<std::uint32_t> beyond;
+    for (std::uint32_t q = 0; q < l.rowStart[cut]; ++q)
+        if (l.partner[q] >= cut) beyond.push_back(l.partner[q] - cut);
+    std::sort(beyond.begin(), beyond.end());
+    beyond.erase(std::unique(beyond.begin(), beyond.end()), beyond.end());
+    REQUIRE(beyond.size() > 50);
+    const double block = rows - cut, reach = beyond[beyond.size() * 99 / 100] / block;
+    MESSAGE(beyond.size() << " grains past the cut at " << cut << " of " << rows << " share pairs with the rows before it; 99 % lie within "
+                          << reach << " of the second block");
+    CHECK(reach < 0.4);
+}
+
 TEST_CASE("the batch law gives the same bits in every SIMD variant: fixed point out of range, odd counts, one parameter set") {
     // AVX2 converts four lanes at once for |value| < 2^51 quanta and falls back to the scalar loop for any group of
     // four holding a larger (or non-finite) value; 11 lanes (not a multiple of four), with overlaps from 1e-9 to 0.9
