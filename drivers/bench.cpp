@@ -3,8 +3,8 @@
 /// Throughput benchmark on a settled bed (default ../shared/bench/bed-12568.txt): the scene's contact model
 /// (tangential history), five walls, gravity, dt = 1.1e-6 s. After --warmup untimed steps it times --steps steps and
 /// prints particle-timesteps per second, contacts per particle, the share of time in forces, neighbour search,
-/// integration, walls and output, the peak memory per grain and a fingerprint of the final state (equal fingerprints:
-/// the same physics, bit for bit). Options scale the work:
+/// integration, walls and output, the peak memory and a step's working set per grain and a fingerprint of the final
+/// state (equal fingerprints: the same physics, bit for bit). Options scale the work:
 ///   --tile NX NY      a box NX x NY times wider holding NX x NY copies of the bed, every other one mirrored
 ///                     (settled --settle steps first);
 ///   --projectile R    a steel projectile of radius R hits the bed centre at --v0; timing starts at its contact;
@@ -74,7 +74,6 @@ public:
 };
 
 namespace {
-/// Peak resident memory of this process [bytes] (VmHWM).
 /// The bytes a time step reads or writes (its working set): the particle arrays, the grain list with its springs, the
 /// large particles' pairs and the walls' contact lists. Once it exceeds the last-level cache, every step streams it
 /// from memory, and the throughput per grain falls (docs/performance.md, "Throughput against the bed's size").
@@ -96,6 +95,7 @@ double stepWorkingSet(const Sim& b) {
     return s;
 }
 
+/// Peak resident memory of this process [bytes] (VmHWM).
 double peakMemory() {
     std::ifstream in("/proc/self/status");
     std::string key;
