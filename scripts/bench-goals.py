@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """The performance issue's goals, evaluated on the runs of scripts/bench-table.sh (default build, the contact law of
 this processor), as Markdown. Ratios are formed within each round (one sitting, interleaved runs) and their median
-is quoted beside the ratio of the medians.
-Usage: bench-goals.py BENCH_CSV LIGGGHTS_CSV"""
+is quoted beside the ratio of the medians. PAIR_CSV (optional): two one-thread runs of the bed at once per round,
+the host's ceiling for two cores, against which the two-thread figure is also read.
+Usage: bench-goals.py BENCH_CSV LIGGGHTS_CSV [PAIR_CSV]"""
 import csv, statistics, sys
 
 rows = [r for r in csv.DictReader(open(sys.argv[1])) if r['build'] == 'default']
@@ -111,6 +112,19 @@ if decomposed:
     out.append("")
     out.append("The 40 mm goal's fit applied to the cost without the neighbour search (bench's neighbours_pct "
                "removed from every run), medians of the rounds: " + "; ".join(decomposed) + ".")
+if len(sys.argv) > 3:
+    # per round: the two copies' sum over the one-thread run alone, and the two threads' share of that sum
+    together = {}
+    for r in csv.DictReader(open(sys.argv[3])):
+        together[r['round']] = together.get(r['round'], 0.0) + float(r['particle_steps_per_s'])
+    ceiling = [together[k] / rate(bed1[k]) for k in bed1 if k in together]
+    share = [rate(bed2[k]) / together[k] for k in bed2 if k in together]
+    if ceiling:
+        out.append("")
+        out.append(f"The host's two cores on independent work (two one-thread runs of the bed at once, each round): "
+                   f"together {med(ceiling):.2f}x one run alone ({fmt(ceiling)}). The two threads of one run did "
+                   f"{100 * med(share):.0f} % of what the two copies did together ({', '.join(f'{100 * x:.0f}' for x in share)} %): "
+                   f"1.8x one run alone, the two-thread goal, is {180 / med(ceiling):.0f} % of that ceiling.")
 steal = [float(r['steal_pct']) for r in rows if r.get('steal_pct')]
 if steal:
     out.append("")

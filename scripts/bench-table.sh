@@ -4,8 +4,10 @@
 # the default build and the opt-in -march=native benchmark build, beside LIGGGHTS measured in the same sitting.
 # Each configuration runs ROUNDS times (default 3), interleaved round by round; the CSV keeps every run, the Markdown
 # table the medians and the goals of the performance issue (scripts/bench-goals.py).
-# Writes docs/bench.csv, docs/bench-liggghts.csv, docs/bench-table.md and docs/throughput.png (gnuplot). About 35
-# minutes on 2 cores.
+# Each round also runs two one-thread copies of the shared bed at once (default build): what the two cores of the
+# host give to independent work, the ceiling against which two threads are read.
+# Writes docs/bench.csv, docs/bench-liggghts.csv, docs/bench-pair.csv, docs/bench-table.md and docs/throughput.png
+# (gnuplot). About 35 minutes on 2 cores.
 # Usage: scripts/bench-table.sh [ROUNDS] [BUILDS]   (BUILDS: a subset of "default sse2 native", the default all
 # three; "default" alone takes about a sixth of the time)
 set -eu
@@ -21,8 +23,10 @@ if [[ " $builds " == *" native "* ]]; then
 fi
 csv=docs/bench.csv
 lig=docs/bench-liggghts.csv
+pair=docs/bench-pair.csv
 rm -f "$csv.tmp"
 echo "round,processes,particle_steps_per_s" > "$lig.tmp"
+echo "round,copy,particle_steps_per_s" > "$pair.tmp"
 median() { sort -g | awk '{a[NR]=$1} END{print (NR%2)?a[(NR+1)/2]:(a[NR/2]+a[NR/2+1])/2}'; }
 one() { # build label threads liggghts-figure round bench-args... (DPM_SIMD from the environment)
   local build=$1 label=$2 t=$3 l=$4 r=$5; shift 5
@@ -35,6 +39,10 @@ for r in $(seq "$rounds"); do
   l1=$("$shared/bench/liggghts/run" 1 5000 | awk '{print $(NF-1)}')
   l2=$("$shared/bench/liggghts/run" 2 5000 | awk '{print $(NF-1)}')
   printf '%s,1,%s\n%s,2,%s\n' "$r" "$l1" "$r" "$l2" >> "$lig.tmp"
+  # two independent one-thread runs at once (the bench's last line ends with its particle-timesteps/s)
+  build/bench --bed "$bed" --steps 5000 > "$pair.a" & build/bench --bed "$bed" --steps 5000 > "$pair.b"; wait
+  for c in a b; do echo "$r,$c,$(tail -1 "$pair.$c" | awk '{print $(NF-1)}')" >> "$pair.tmp"; done
+  rm -f "$pair.a" "$pair.b"
   # label:build:law -- default: the contact law for the widest instruction set this processor has; sse2: the same
   # build held to the x86-64 baseline, what a processor without AVX gets; native: -march=native
   for cfg in default:build:auto sse2:build:sse2 native:build-native:auto; do
@@ -55,6 +63,7 @@ L1=$(grep ',1,' "$lig.tmp" | cut -d, -f3 | median) L2=$(grep ',2,' "$lig.tmp" | 
 echo "LIGGGHTS medians: 1 process $L1, 2 processes $L2"
 { head -1 "$csv.tmp" | sed 's/$/,build,round/'; grep -v '^N,' "$csv.tmp"; } > "$csv"
 mv "$lig.tmp" "$lig"
+mv "$pair.tmp" "$pair"
 rm -f "$csv.tmp"
 # medians per configuration, as Markdown
 python3 - "$csv" > docs/bench-table.md <<'PY'
@@ -85,5 +94,5 @@ PY
 command -v gnuplot >/dev/null && python3 scripts/plot-bench.py "$csv" docs/throughput.png "$L1" "$L2"
 echo "LIGGGHTS medians of $rounds runs: 1 process $L1, 2 processes $L2" >> docs/bench-table.md
 # the issue's goals, evaluated on these runs
-{ echo; python3 scripts/bench-goals.py "$csv" "$lig"; } >> docs/bench-table.md
+{ echo; python3 scripts/bench-goals.py "$csv" "$lig" "$pair"; } >> docs/bench-table.md
 cat docs/bench-table.md
