@@ -237,16 +237,16 @@ void largeParticlePairs(const Kernel& k, NeighbourList& L, std::uint32_t ownFrom
         nt += stagePair(k, b, nt, p.i, p.j, k.x[p.i], k.r[p.i], p.spring, is, js, sp);
         if (nt == B) runBatch<Record, false, true, true>(k, b, nt, is, js, sp, d, o, rec), nt = 0;
     };
-    if (Record || (ownFrom == 0 && ownTo >= L.bigStartBySecond.size())) {
-        // in the list's order: all of them, or for the records (the order of the contacts in .fstat and restart files)
-        for (auto& p : L.bigPairs)
-            if (p.j >= ownFrom && p.j < ownTo) one(p);
+    if (Record) {
+        // grouped by the large particle: the order of the contacts in .fstat and restart files
+        for (const std::uint32_t q : L.bigByFirst)
+            if (NeighbourList::BigPair& p = L.bigPairs[q]; p.j >= ownFrom && p.j < ownTo) one(p);
     } else if (!L.bigStartBySecond.empty()) {
-        // the pairs of this thread's grains, one range of the list by second particle
+        // the pairs of this thread's grains: one range of the list, stored by second particle
         const std::size_t n = L.bigStartBySecond.size() - 1;
         const std::uint32_t qEnd = L.bigStartBySecond[std::min<std::size_t>(ownTo, n)];
         for (std::uint32_t q = L.bigStartBySecond[std::min<std::size_t>(ownFrom, n)]; q < qEnd; ++q)
-            one(L.bigPairs[L.bigBySecond[q]]);
+            one(L.bigPairs[q]);
     }
     runBatch<Record, false, true, true>(k, b, nt, is, js, sp, d, o, rec);
 }
@@ -1089,7 +1089,10 @@ void DPMBase::evaluatePairRecords() const {
         for (std::uint32_t i = 0; i < L.nSmall; ++i)
             for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q)
                 one(i, L.partner[q], L.spring[q], L.rollSpring.empty() ? Vec3D{} : L.rollSpring[q]);
-    for (const auto& b : L.bigPairs) one(b.i, b.j, b.spring, b.rollSpring);
+    for (const std::uint32_t q : L.bigByFirst) {
+        const NeighbourList::BigPair& b = L.bigPairs[q];
+        one(b.i, b.j, b.spring, b.rollSpring);
+    }
     recordsStep_ = stateStep_;
 }
 

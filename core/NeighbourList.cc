@@ -670,24 +670,32 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
     };
     const std::uint32_t listed = static_cast<std::uint32_t>(n - nSmall);
     const int T = std::max(1, std::min<int>(threads_, static_cast<int>(listed / 4) + 1));
+    auto& grouped = bigGrouped_;
+    grouped.clear();
     if (T == 1) {
-        for (std::size_t b = nSmall; b < n; ++b) pairsOf(b, bigPairs);
+        for (std::size_t b = nSmall; b < n; ++b) pairsOf(b, grouped);
     } else {
         bigParts_.resize(T);
 #pragma omp parallel num_threads(T)
         {
             const int t = omp_get_thread_num();
-            std::vector<BigPair>& out = t == 0 ? bigPairs : bigParts_[t];
-            out.clear();
+            std::vector<BigPair>& out = t == 0 ? grouped : bigParts_[t];
+            if (t > 0) out.clear();
             for (std::size_t b = nSmall + blockStart(listed, t, T); b < nSmall + blockStart(listed, t + 1, T); ++b)
                 pairsOf(b, out);
         }
-        for (int t = 1; t < T; ++t) bigPairs.insert(bigPairs.end(), bigParts_[t].begin(), bigParts_[t].end());
+        for (int t = 1; t < T; ++t) grouped.insert(grouped.end(), bigParts_[t].begin(), bigParts_[t].end());
     }
-    // the pairs by their second particle (a counting sort, stable): a thread of the force pass takes those of its
-    // grains as one range, instead of testing every pair
-    countingSort(bigPairs.size(), n, [&](std::size_t q) { return bigPairs[q].j; }, bigStartBySecond, bigBySecond,
+    // stored by their second particle (a counting sort, stable): a thread of the force pass takes those of its
+    // grains as one range, and the springs it writes lie together (in the grouped order the pairs of a fast grain or
+    // of the projectile, written by whichever thread owns their grain, shared cache lines between the threads)
+    countingSort(grouped.size(), n, [&](std::size_t q) { return grouped[q].j; }, bigStartBySecond, bigByFirst,
                  bigBigNext_);
+    bigPairs.resize(grouped.size());
+    for (std::size_t q = 0; q < grouped.size(); ++q) bigPairs[q] = grouped[bigByFirst[q]];
+    // bigByFirst held, for each stored place, the pair's place in the grouped order; now its inverse
+    for (std::size_t q = 0; q < grouped.size(); ++q) bigBigNext_[q] = bigByFirst[q];
+    for (std::size_t q = 0; q < grouped.size(); ++q) bigByFirst[bigBigNext_[q]] = static_cast<std::uint32_t>(q);
 }
 
 void NeighbourList::buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {
@@ -751,8 +759,9 @@ void NeighbourList::restorePairHistory(const ParticleHandler& p, bool grainPairs
     auto setRolling = [&](const Vec3D* q, const Vec3D& r) { // the rolling spring beside a grain pair's spring
         if (rolling && q >= spring.data() && q < spring.data() + spring.size()) rollSpring[q - spring.data()] = r;
     };
-    // the large-particle pairs come grouped by their large particle (buildBigPairs): where each group starts, so that
-    // a lookup scans one particle's pairs, not all (many fast grains have lists of their own in an impact)
+    // bigByFirst lists the large-particle pairs grouped by their large particle (buildBigPairs): where each group
+    // starts, so that a lookup scans one particle's pairs, not all (many fast grains have lists of their own in an
+    // impact)
     const std::size_t n = p.getNumberOfObjects();
     bigFrom_.assign(n - nSmall + 1, 0);
     for (const auto& bp : bigPairs) ++bigFrom_[bp.i - nSmall + 1];
@@ -760,7 +769,7 @@ void NeighbourList::restorePairHistory(const ParticleHandler& p, bool grainPairs
     auto inBig = [&](std::uint32_t a, std::uint32_t b) -> BigPair* {
         if (a < nSmall) return nullptr;
         for (std::uint32_t k = bigFrom_[a - nSmall]; k < bigFrom_[a - nSmall + 1]; ++k)
-            if (bigPairs[k].j == b) return &bigPairs[k];
+            if (BigPair& bp = bigPairs[bigByFirst[k]]; bp.j == b) return &bp;
         return nullptr;
     };
     auto restore = [&](const SavedPair& s) {

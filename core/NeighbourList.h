@@ -80,10 +80,16 @@ public:
         Vec3D spring;
         Vec3D rollSpring; ///< rolling spring (zero unless `rolling`)
     };
+    /// Stored in order of their second particle j (a grain, or a later large particle), so that a thread of the
+    /// force pass finds the pairs of its grains as one contiguous range and writes their springs without sharing a
+    /// cache line with another thread's pairs but at the range's ends: bigPairs[bigStartBySecond[s] ...) are the
+    /// pairs with j >= s (bigStartBySecond has a place per particle and one beyond). Pairs of one j come in the order
+    /// of their large particle i.
     std::vector<BigPair> bigPairs;
-    /// bigPairs in order of their second particle j: bigBySecond[bigStartBySecond[s] ...) are the pairs with j >= s
-    /// (bigStartBySecond has a place per particle and one beyond)
-    std::vector<std::uint32_t> bigBySecond, bigStartBySecond;
+    std::vector<std::uint32_t> bigStartBySecond;
+    /// The pairs grouped by their large particle i, each group in the order its cells were searched (the order of the
+    /// contacts in the .fstat and restart files): indices into bigPairs.
+    std::vector<std::uint32_t> bigByFirst;
     std::vector<std::uint32_t> bigSlots() const;
 
     /// Contact history to carry into the next build (from a restart file): a pair's spring (oriented as the force on
@@ -168,7 +174,7 @@ private:
     };
     std::vector<ListedGrain> bigByX_; ///< scratch of buildBigPairs: the listed grains in order of x
     std::vector<Vec3D> bigRef_;        ///< position of each large particle at its last list build
-    std::vector<std::uint32_t> bigFrom_; ///< where each large particle's pairs start in bigPairs (history restore)
+    std::vector<std::uint32_t> bigFrom_; ///< where each large particle's pairs start in bigByFirst (history restore)
     std::vector<SavedPair> savedPairs_, savedBig_, pending_;
     std::vector<Saved> savedWall_, pendingWall_;
     std::vector<Saved> tailScratch_; ///< scratch of buildWallTails: a wall's old entries of listed particles (idA = slot)
@@ -176,6 +182,7 @@ private:
     int threads_ = 1;
     std::vector<std::vector<std::uint32_t>> blockBuffers_; ///< partners of the row blocks of threads 1..T-1
     std::vector<std::vector<BigPair>> bigParts_;          ///< pairs of the listed particles of threads 1..T-1
+    std::vector<BigPair> bigGrouped_; ///< scratch of buildBigPairs: the pairs grouped by their large particle
 };
 
 } // namespace dpm

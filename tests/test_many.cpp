@@ -7,6 +7,7 @@
 #include "core/PairBatch.h"
 
 #include <doctest/doctest.h>
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <set>
@@ -547,6 +548,22 @@ TEST_CASE("the threaded neighbour build and filtering list the same pairs in the
         REQUIRE(a.bigPairs.size() > 100);
         CHECK(b.bigSlots() == a.bigSlots());
         CHECK(pairs(b) == pairs(a));
+        CHECK(b.bigByFirst == a.bigByFirst);
+        // Stored by second particle, so that a thread of the force pass takes its grains' pairs as one range and
+        // writes their springs apart from the other threads'; bigByFirst, a permutation of them, groups them by large
+        // particle (the order of the contacts in the files). Fails if the pairs are stored grouped.
+        std::vector<std::uint32_t> seen(a.bigPairs.size(), 0);
+        bool bySecond = true, grouped = true, ranges = true;
+        for (std::size_t q = 0; q < a.bigPairs.size(); ++q) {
+            if (q > 0) bySecond &= a.bigPairs[q - 1].j <= a.bigPairs[q].j;
+            ranges &= a.bigStartBySecond[a.bigPairs[q].j] <= q && q < a.bigStartBySecond[a.bigPairs[q].j + 1];
+            ++seen[a.bigByFirst[q]];
+            if (q > 0) grouped &= a.bigPairs[a.bigByFirst[q - 1]].i <= a.bigPairs[a.bigByFirst[q]].i;
+        }
+        CHECK(bySecond);
+        CHECK(ranges);
+        CHECK(grouped);
+        CHECK(std::all_of(seen.begin(), seen.end(), [](std::uint32_t c) { return c == 1; }));
         P.v = v;
     }
     // A filtering of the outer list (no full build) after the grains moved up to 1.4 mm (a third of the skin), on
