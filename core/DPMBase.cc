@@ -1068,7 +1068,8 @@ void DPMBase::evaluatePairRecords() const {
     // the state's contact forces without advancing any spring (same law, UpdateSpring = false)
     const auto& P = particleHandler;
     records_.clear();
-    auto one = [&](std::uint32_t i, std::uint32_t j, const Vec3D& spring, const Vec3D& rolling) {
+    auto one = [&](std::uint32_t i, std::uint32_t j, const Vec3D& spring, const Vec3D& rolling,
+                   std::vector<PairRecord>& out) {
         const Vec3D dx = P.x[i] - P.x[j];
         const double rs = P.r[i] + P.r[j];
         const double d2 = dx.getLengthSquared();
@@ -1082,16 +1083,36 @@ void DPMBase::evaluatePairRecords() const {
         const ContactForce c = linearSpringDashpot<false>(table_[P.species[i] * nSpecies_ + P.species[j]], overlap, n,
                                                           vrel, P.v[i] - P.v[j], 1.0 / dist,
                                                           reducedMass(P.invM[i], P.invM[j]), dt_, xi);
-        records_.push_back({P.id[i], P.id[j], c.fn, c.ft, spring, rolling});
+        out.push_back({P.id[i], P.id[j], c.fn, c.ft, spring, rolling});
     };
     const auto& L = neighbours_;
-    if (L.rowStart.size() == L.nSmall + 1u)
-        for (std::uint32_t i = 0; i < L.nSmall; ++i)
-            for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q)
-                one(i, L.partner[q], L.spring[q], L.rollSpring.empty() ? Vec3D{} : L.rollSpring[q]);
+    if (L.rowStart.size() == L.nSmall + 1u) {
+        // blocks of rows on the threads, each into its own buffer, appended in block order: the order one thread makes
+        auto rows = [&](std::uint32_t from, std::uint32_t to, std::vector<PairRecord>& out) {
+            for (std::uint32_t i = from; i < to; ++i)
+                for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q)
+                    one(i, L.partner[q], L.spring[q], L.rollSpring.empty() ? Vec3D{} : L.rollSpring[q], out);
+        };
+        const int T = std::max(1, threads_);
+        if (T == 1 || L.nSmall < 1024) {
+            rows(0, L.nSmall, records_);
+        } else {
+            evaluationRecords_.resize(T);
+#pragma omp parallel num_threads(T)
+            {
+                const int t = threadIndex();
+                std::vector<PairRecord>& out = t == 0 ? records_ : evaluationRecords_[t];
+                if (t > 0) out.clear();
+                const std::uint64_t n = L.nSmall;
+                rows(static_cast<std::uint32_t>(n * t / T), static_cast<std::uint32_t>(n * (t + 1) / T), out);
+            }
+            for (int t = 1; t < T; ++t)
+                records_.insert(records_.end(), evaluationRecords_[t].begin(), evaluationRecords_[t].end());
+        }
+    }
     for (const std::uint32_t q : L.bigByFirst) {
         const NeighbourList::BigPair& b = L.bigPairs[q];
-        one(b.i, b.j, b.spring, b.rollSpring);
+        one(b.i, b.j, b.spring, b.rollSpring, records_);
     }
     recordsStep_ = stateStep_;
 }
@@ -1155,12 +1176,19 @@ unsigned InteractionHandler::getNumberOfObjects() const {
 
 double DPMBase::getElasticEnergy() const {
     auto params = [&](unsigned a, unsigned b) { return speciesHandler.getMixedObject(a, b)->getContactParameters(); };
+    // the pairs from the arrays, without an Interaction each (makePairInteraction's overlap, the same operations):
+    // the .ene lines and the energy checks evaluate every contact
+    const auto& P = particleHandler;
+    const unsigned ns = static_cast<unsigned>(speciesHandler.getNumberOfObjects());
+    std::vector<ContactParameters> table(static_cast<std::size_t>(ns) * ns);
+    for (unsigned a = 0; a < ns; ++a)
+        for (unsigned b = 0; b < ns; ++b) table[a * ns + b] = params(a, b);
     double e = 0;
     for (const PairRecord& r : getPairRecords()) {
-        const Interaction c = makePairInteraction(r);
-        const auto* I = static_cast<const SphericalParticle*>(c.getI());
-        const ContactParameters p = params(c.getP()->getSpeciesIndex(), I->getSpeciesIndex());
-        e += contactElasticEnergy(p, c.getOverlap(), r.spring) + 0.5 * p.kr * c.getRollingSpring().getLengthSquared();
+        const std::uint32_t a = P.slotOfId[r.idP], b = P.slotOfId[r.idI];
+        const double overlap = P.r[a] + P.r[b] - (P.x[a] - P.x[b]).getLength();
+        const ContactParameters& p = table[P.species[a] * ns + P.species[b]];
+        e += contactElasticEnergy(p, overlap, r.spring) + 0.5 * p.kr * pairRollingSpring(r).getLengthSquared();
     }
     for (const BaseWall* w : wallHandler)
         for (const Interaction& c : w->getInteractions()) {

@@ -982,3 +982,55 @@ TEST_CASE("trajectories are bit-identical whatever the SIMD variant of the conta
     setPairLaw("auto");
     CHECK_THROWS_WITH_AS(setPairLaw("neon"), "unknown SIMD variant 'neon' (auto, avx512, avx2, sse2)", Error);
 }
+
+TEST_CASE("the contacts evaluated for output, and their elastic energy, are the same on 1 and 3 threads") {
+    // evaluatePairRecords (a step that recorded nothing: the .ene lines and the energy checks between outputs)
+    // takes blocks of rows on the threads in a bed of 1 024 grains or more and appends them in block order, and
+    // getElasticEnergy sums the records from the particle arrays. Both must give what one thread and the
+    // Interaction objects give, to the bit. A lattice of 1 210 grains without walls, each overlapping its six
+    // neighbours by 1-5 % of the radius, moving, so that the springs are not zero.
+    struct Result {
+        std::vector<std::array<double, 9>> records;
+        double elastic = 0, viaInteractions = 0;
+    };
+    auto run = [](int threads) {
+        Result out;
+        Sim s;
+        s.setup = [](Sim& q) {
+            auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(1e-4, 0.8, sphereMass(1e-3), 0.4));
+            for (int x = 0; x < 11; ++x)
+                for (int y = 0; y < 11; ++y)
+                    for (int z = 0; z < 10; ++z) {
+                        const int k = x * 7 + y * 3 + z;
+                        addParticle(q, sp, 1e-3 * (1.01 + 0.01 * (k % 5)), Vec3D(2e-3 * x, 2e-3 * y, 2e-3 * z),
+                                    Vec3D(0.01 * (k % 3 - 1), 0.01 * (k % 4 - 1.5), 0.01 * (k % 5 - 2)));
+                    }
+        };
+        s.setTimeStep(2e-6);
+        s.setTimeMax(1e-4); // 50 steps; the hook reads the contacts at step 20 (no output due: not recorded)
+        s.setNumberOfOMPThreads(threads);
+        s.afterStep = [&out](Sim& q) {
+            if (q.getNumberOfTimeSteps() != 20) return;
+            for (const PairRecord& r : q.getPairRecords())
+                out.records.push_back({double(r.idP), double(r.idI), r.fn, r.ft.X, r.ft.Y, r.ft.Z, r.spring.X,
+                                       r.spring.Y, r.spring.Z});
+            out.elastic = q.getElasticEnergy();
+            for (const Interaction& c : q.interactionHandler.getInteractions()) {
+                REQUIRE(c.getWallIndex() == -1); // no walls
+                const auto* I = static_cast<const SphericalParticle*>(c.getI());
+                const ContactParameters p =
+                    q.speciesHandler.getMixedObject(c.getP()->getSpeciesIndex(), I->getSpeciesIndex())->getContactParameters();
+                out.viaInteractions += contactElasticEnergy(p, c.getOverlap(), c.getTangentialOverlap()) +
+                                       0.5 * p.kr * c.getRollingSpring().getLengthSquared();
+            }
+        };
+        s.solve();
+        return out;
+    };
+    const Result one = run(1), three = run(3);
+    REQUIRE(one.records.size() > 2000); // about three contacts per grain
+    CHECK(three.records == one.records);
+    CHECK(three.elastic == one.elastic);
+    CHECK(one.elastic > 0);
+    CHECK(one.elastic == one.viaInteractions); // the same terms in the same order
+}
