@@ -694,8 +694,8 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
     bigPairs.resize(grouped.size());
     for (std::size_t q = 0; q < grouped.size(); ++q) bigPairs[q] = grouped[bigByFirst[q]];
     // bigByFirst held, for each stored place, the pair's place in the grouped order; now its inverse
-    for (std::size_t q = 0; q < grouped.size(); ++q) bigBigNext_[q] = bigByFirst[q];
-    for (std::size_t q = 0; q < grouped.size(); ++q) bigByFirst[bigBigNext_[q]] = static_cast<std::uint32_t>(q);
+    bigPlaces_.assign(bigByFirst.begin(), bigByFirst.end());
+    for (std::size_t q = 0; q < grouped.size(); ++q) bigByFirst[bigPlaces_[q]] = static_cast<std::uint32_t>(q);
 }
 
 void NeighbourList::buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {

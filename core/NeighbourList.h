@@ -183,6 +183,7 @@ private:
     std::vector<std::vector<std::uint32_t>> blockBuffers_; ///< partners of the row blocks of threads 1..T-1
     std::vector<std::vector<BigPair>> bigParts_;          ///< pairs of the listed particles of threads 1..T-1
     std::vector<BigPair> bigGrouped_; ///< scratch of buildBigPairs: the pairs grouped by their large particle
+    std::vector<std::uint32_t> bigPlaces_; ///< scratch of buildBigPairs: each stored pair's place in bigGrouped_
 };
 
 } // namespace dpm
