@@ -224,23 +224,27 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
 }
 
 /// The large-particle pairs (i large, j a grain or large) whose j lies in [ownFrom, ownTo), batch by batch as in
-/// grainRows.
+/// grainRows. Recording, each touching pair's place in the grouped order (L.bigByFirst) goes to `places`, beside its
+/// record, so that the threads' records can be put in that order whatever the threads' split.
 template <bool Record>
 void largeParticlePairs(const Kernel& k, NeighbourList& L, std::uint32_t ownFrom, std::uint32_t ownTo, FixedTally& d,
-                        OverlapTally& o, std::vector<PairRecord>* rec) {
+                        OverlapTally& o, std::vector<PairRecord>* rec, std::vector<std::uint32_t>* places) {
     constexpr int B = PairBatch::B;
     PairBatch b;
     std::uint32_t is[B], js[B];
     Vec3D* sp[B];
     int nt = 0;
     auto one = [&](NeighbourList::BigPair& p) {
-        nt += stagePair(k, b, nt, p.i, p.j, k.x[p.i], k.r[p.i], p.spring, is, js, sp);
+        const bool touching = stagePair(k, b, nt, p.i, p.j, k.x[p.i], k.r[p.i], p.spring, is, js, sp);
+        nt += touching;
         if (nt == B) runBatch<Record, false, true, true>(k, b, nt, is, js, sp, d, o, rec), nt = 0;
+        return touching;
     };
     if (Record) {
         // grouped by the large particle: the order of the contacts in .fstat and restart files
-        for (const std::uint32_t q : L.bigByFirst)
-            if (NeighbourList::BigPair& p = L.bigPairs[q]; p.j >= ownFrom && p.j < ownTo) one(p);
+        for (std::uint32_t g = 0; g < L.bigByFirst.size(); ++g)
+            if (NeighbourList::BigPair& p = L.bigPairs[L.bigByFirst[g]]; p.j >= ownFrom && p.j < ownTo && one(p))
+                places->push_back(g);
     } else if (!L.bigStartBySecond.empty()) {
         // the pairs of this thread's grains: one range of the list, stored by second particle
         const std::size_t n = L.bigStartBySecond.size() - 1;
@@ -754,6 +758,8 @@ void DPMBase::computeAllForces(bool record) {
         for (auto& s : spill_) s.resize(n);
         rollingT_.clear();
         threadRecords_.assign(T, {});
+        bigRecords_.assign(T, {});
+        bigRecordPlaces_.assign(T, {});
     }
     if (T > 1 && rollingEnabled_ && rollingT_.size() != n) rollingT_.assign(n, FixedVec{0, 0, 0});
     threadDiss_.assign(T, FixedTally{});
@@ -799,6 +805,10 @@ void DPMBase::computeAllForces(bool record) {
         OverlapTally o;
         std::vector<PairRecord>* rec = record ? (t == 0 ? &records_ : &threadRecords_[t]) : nullptr;
         if (rec && t > 0) rec->clear();
+        // the large-particle pairs' records apart, with their places in the grouped order (merged after the pass)
+        std::vector<PairRecord>* bigRec = record ? &bigRecords_[t] : nullptr;
+        std::vector<std::uint32_t>* bigPlaces = record ? &bigRecordPlaces_[t] : nullptr;
+        if (record) bigRec->clear(), bigPlaces->clear();
         // particle pairs: grains from the half list, then the large-particle pairs
         auto pairs = [&](auto recordTag) {
             constexpr bool R = decltype(recordTag)::value;
@@ -806,7 +816,7 @@ void DPMBase::computeAllForces(bool record) {
             if (T > 1) grainRows<R, true>(k, L, rowCut_[t], rowCut_[t + 1], L.spring.data(), d, o, rec);
             else grainRows<R, false>(k, L, rowCut_[t], rowCut_[t + 1], L.spring.data(), d, o, rec);
             // the large-particle pairs of this thread's grains (a pair of two large particles: the last thread's)
-            largeParticlePairs<R>(k, L, rowCut_[t], t == T - 1 ? ~0u : rowCut_[t + 1], d, o, rec);
+            largeParticlePairs<R>(k, L, rowCut_[t], t == T - 1 ? ~0u : rowCut_[t + 1], d, o, bigRec, bigPlaces);
         };
         if (record) pairs(std::true_type{});
         else pairs(std::false_type{});
@@ -901,8 +911,21 @@ void DPMBase::computeAllForces(bool record) {
         d.tangential += x.tangential;
         d.sliding += x.sliding;
     }
-    if (record)
+    if (record) {
+        // the grain pairs in row order (the threads' blocks of rows in order), then the large-particle pairs in the
+        // grouped order, merged from the threads by their places: the order one thread makes, for any split
         for (int t = 1; t < T; ++t) records_.insert(records_.end(), threadRecords_[t].begin(), threadRecords_[t].end());
+        std::vector<int> from(T, 0);
+        for (;;) {
+            int next = -1;
+            for (int t = 0; t < T; ++t)
+                if (from[t] < static_cast<int>(bigRecordPlaces_[t].size()) &&
+                    (next < 0 || bigRecordPlaces_[t][from[t]] < bigRecordPlaces_[next][from[next]]))
+                    next = t;
+            if (next < 0) break;
+            records_.push_back(bigRecords_[next][from[next]++]);
+        }
+    }
     dissipation_.normal += static_cast<double>(d.normal) * qT_;
     dissipation_.tangential += static_cast<double>(d.tangential) * qT_;
     dissipation_.sliding += static_cast<double>(d.sliding) * qT_;

@@ -378,6 +378,9 @@ private:
     std::vector<ForceSpill> spill_;  ///< of each thread but the last: its contributions outside its own rows
     std::vector<FixedVec> rollingT_; ///< the rolling torques of a threaded pass (thread 0 computes all of them)
     std::vector<std::vector<PairRecord>> threadRecords_;
+    /// A recording pass's large-particle pair records of each thread, and their places in the grouped order
+    std::vector<std::vector<PairRecord>> bigRecords_;
+    std::vector<std::vector<std::uint32_t>> bigRecordPlaces_;
     mutable std::vector<std::vector<PairRecord>> evaluationRecords_; ///< evaluatePairRecords' buffers of threads 1..T-1
     std::vector<FixedTally> threadDiss_;
     // Load balance of the threaded loops: each thread's share of the work follows its measured speed (cores of one

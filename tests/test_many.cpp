@@ -992,6 +992,7 @@ TEST_CASE("the contacts evaluated for output, and their elastic energy, are the 
     struct Result {
         std::vector<std::array<double, 9>> records;
         double elastic = 0, viaInteractions = 0;
+        int wallContacts = 0;
     };
     auto run = [](int threads) {
         Result out;
@@ -1016,7 +1017,7 @@ TEST_CASE("the contacts evaluated for output, and their elastic energy, are the 
                                        r.spring.Y, r.spring.Z});
             out.elastic = q.getElasticEnergy();
             for (const Interaction& c : q.interactionHandler.getInteractions()) {
-                REQUIRE(c.getWallIndex() == -1); // no walls
+                out.wallContacts += c.getWallIndex() != -1;
                 const auto* I = static_cast<const SphericalParticle*>(c.getI());
                 const ContactParameters p =
                     q.speciesHandler.getMixedObject(c.getP()->getSpeciesIndex(), I->getSpeciesIndex())->getContactParameters();
@@ -1029,8 +1030,49 @@ TEST_CASE("the contacts evaluated for output, and their elastic energy, are the 
     };
     const Result one = run(1), three = run(3);
     REQUIRE(one.records.size() > 2000); // about three contacts per grain
+    REQUIRE(one.wallContacts == 0);      // there are no walls
     CHECK(three.records == one.records);
     CHECK(three.elastic == one.elastic);
     CHECK(one.elastic > 0);
     CHECK(one.elastic == one.viaInteractions); // the same terms in the same order
+}
+
+TEST_CASE("the contacts recorded for the files come in the same order whatever the number of threads") {
+    // A recording pass (the steps before a .fstat frame or a restart file) records each thread's grain pairs and
+    // large-particle pairs; the records, and so the files' contact order and the .ene sums over them, must not
+    // depend on how many threads shared the pass. A lattice of 1 210 overlapping grains (as above) and a 6 mm
+    // particle resting on its top in the middle, pressed in by gravity.
+    auto run = [](int threads) {
+        std::vector<std::array<double, 3>> out;
+        Sim s;
+        s.setup = [](Sim& q) {
+            auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(1e-4, 0.8, sphereMass(1e-3), 0.4));
+            for (int x = 0; x < 11; ++x)
+                for (int y = 0; y < 11; ++y)
+                    for (int z = 0; z < 10; ++z) {
+                        const int k = x * 7 + y * 3 + z;
+                        addParticle(q, sp, 1e-3 * (1.01 + 0.01 * (k % 5)), Vec3D(2e-3 * x, 2e-3 * y, 2e-3 * z),
+                                    Vec3D(0.01 * (k % 3 - 1), 0.01 * (k % 4 - 1.5), 0.01 * (k % 5 - 2)));
+                    }
+            addParticle(q, sp, 6e-3, Vec3D(10e-3, 10e-3, 18e-3 + 1e-3 + 6e-3 - 5e-5), Vec3D(0, 0, -0.05));
+        };
+        s.setGravity(Vec3D(0, 0, -9.8));
+        s.setTimeStep(2e-6);
+        s.setTimeMax(1e-3);
+        s.setRecordContactForces(true);
+        s.setNumberOfOMPThreads(threads);
+        s.afterStep = [&out](Sim& q) {
+            if (q.getNumberOfTimeSteps() % 50 != 0) return;
+            for (const PairRecord& r : q.getPairRecords()) out.push_back({double(r.idP), double(r.idI), r.fn});
+        };
+        s.solve();
+        return out;
+    };
+    const auto one = run(1);
+    std::size_t large = 0;
+    for (const auto& r : one) large += r[0] == 1210 || r[1] == 1210;
+    MESSAGE(one.size() << " records, " << large << " of the large particle");
+    REQUIRE(large > 10);
+    CHECK(run(2) == one);
+    CHECK(run(3) == one);
 }
