@@ -983,6 +983,22 @@ TEST_CASE("trajectories are bit-identical whatever the SIMD variant of the conta
     CHECK_THROWS_WITH_AS(setPairLaw("neon"), "unknown SIMD variant 'neon' (auto, avx512, avx2, sse2)", Error);
 }
 
+namespace {
+/// A lattice of 11 x 11 x 10 grains of radius 1.01-1.05 mm, 2 mm apart (each overlapping its six neighbours by 1-5 %
+/// of the radius), moving at up to 2 cm/s, without walls; returns their species.
+const LinearViscoelasticSlidingFrictionSpecies* overlappingLattice(Sim& q) {
+    auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(1e-4, 0.8, sphereMass(1e-3), 0.4));
+    for (int x = 0; x < 11; ++x)
+        for (int y = 0; y < 11; ++y)
+            for (int z = 0; z < 10; ++z) {
+                const int k = x * 7 + y * 3 + z;
+                addParticle(q, sp, 1e-3 * (1.01 + 0.01 * (k % 5)), Vec3D(2e-3 * x, 2e-3 * y, 2e-3 * z),
+                            Vec3D(0.01 * (k % 3 - 1), 0.01 * (k % 4 - 1.5), 0.01 * (k % 5 - 2)));
+            }
+    return sp;
+}
+} // namespace
+
 TEST_CASE("the contacts evaluated for output, and their elastic energy, are the same on 1 and 3 threads") {
     // evaluatePairRecords (a step that recorded nothing: the .ene lines and the energy checks between outputs)
     // takes blocks of rows on the threads in a bed of 1 024 grains or more and appends them in block order, and
@@ -997,16 +1013,7 @@ TEST_CASE("the contacts evaluated for output, and their elastic energy, are the 
     auto run = [](int threads) {
         Result out;
         Sim s;
-        s.setup = [](Sim& q) {
-            auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(1e-4, 0.8, sphereMass(1e-3), 0.4));
-            for (int x = 0; x < 11; ++x)
-                for (int y = 0; y < 11; ++y)
-                    for (int z = 0; z < 10; ++z) {
-                        const int k = x * 7 + y * 3 + z;
-                        addParticle(q, sp, 1e-3 * (1.01 + 0.01 * (k % 5)), Vec3D(2e-3 * x, 2e-3 * y, 2e-3 * z),
-                                    Vec3D(0.01 * (k % 3 - 1), 0.01 * (k % 4 - 1.5), 0.01 * (k % 5 - 2)));
-                    }
-        };
+        s.setup = [](Sim& q) { overlappingLattice(q); };
         s.setTimeStep(2e-6);
         s.setTimeMax(1e-4); // 50 steps; the hook reads the contacts at step 20 (no output due: not recorded)
         s.setNumberOfOMPThreads(threads);
@@ -1046,14 +1053,7 @@ TEST_CASE("the contacts recorded for the files come in the same order whatever t
         std::vector<std::array<double, 3>> out;
         Sim s;
         s.setup = [](Sim& q) {
-            auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(1e-4, 0.8, sphereMass(1e-3), 0.4));
-            for (int x = 0; x < 11; ++x)
-                for (int y = 0; y < 11; ++y)
-                    for (int z = 0; z < 10; ++z) {
-                        const int k = x * 7 + y * 3 + z;
-                        addParticle(q, sp, 1e-3 * (1.01 + 0.01 * (k % 5)), Vec3D(2e-3 * x, 2e-3 * y, 2e-3 * z),
-                                    Vec3D(0.01 * (k % 3 - 1), 0.01 * (k % 4 - 1.5), 0.01 * (k % 5 - 2)));
-                    }
+            auto* sp = overlappingLattice(q);
             addParticle(q, sp, 6e-3, Vec3D(10e-3, 10e-3, 18e-3 + 1e-3 + 6e-3 - 5e-5), Vec3D(0, 0, -0.05));
         };
         s.setGravity(Vec3D(0, 0, -9.8));
