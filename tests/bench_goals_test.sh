@@ -51,4 +51,11 @@ echo "$search" | grep -qF "(27.0 against 16.0 rebuilds per 1000 steps, full ones
 linear=$(line "cost linear in N")
 echo "$linear" | grep -qF "2 threads, 100x: 75 %" || fail "two threads, 100x at 75 %"
 echo "$linear" | grep -qF "| no |" || fail "75 % is outside 20 %"
+# the host's two-core ceiling: two one-thread copies at 90 % of the one-thread bed's rate each (4.5e6 and 3.6e6 in the
+# slower round): together 1.80x one run alone; two threads (1.9x) did 106 % of that, and 1.8x is 100 % of it
+printf 'round,copy,particle_steps_per_s\n1,a,4.5e6\n1,b,4.5e6\n2,a,3.6e6\n2,b,3.6e6\n' > "$work/pair.csv"
+pairOut=$(python3 "$goals" "$work/bench.csv" "$work/lig.csv" "$work/pair.csv") || fail "bench-goals.py with the pair CSV"
+echo "$pairOut" | grep -qF "together 1.80x one run alone (1.80, 1.80). The two threads of one run did 106 % of what the two copies did together (106, 106 %): 1.8x one run alone, the two-thread goal, is 100 % of that ceiling." ||
+  fail "the ceiling: 1.80x, two threads at 106 % of it"
+echo "$out" | grep -qF "two cores on independent work" && fail "no ceiling without the pair CSV"
 echo "ok: every goal evaluated as constructed"
