@@ -689,13 +689,15 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
     // stored by their second particle (a counting sort, stable): a thread of the force pass takes those of its
     // grains as one range, and the springs it writes lie together (in the grouped order the pairs of a fast grain or
     // of the projectile, written by whichever thread owns their grain, shared cache lines between the threads)
-    countingSort(grouped.size(), n, [&](std::size_t q) { return grouped[q].j; }, bigStartBySecond, bigByFirst,
+    // (bigPlaces_: for each stored place, the pair's place in the grouped order; bigByFirst is its inverse)
+    countingSort(grouped.size(), n, [&](std::size_t q) { return grouped[q].j; }, bigStartBySecond, bigPlaces_,
                  bigBigNext_);
     bigPairs.resize(grouped.size());
-    for (std::size_t q = 0; q < grouped.size(); ++q) bigPairs[q] = grouped[bigByFirst[q]];
-    // bigByFirst held, for each stored place, the pair's place in the grouped order; now its inverse
-    bigPlaces_.assign(bigByFirst.begin(), bigByFirst.end());
-    for (std::size_t q = 0; q < grouped.size(); ++q) bigByFirst[bigPlaces_[q]] = static_cast<std::uint32_t>(q);
+    bigByFirst.resize(grouped.size());
+    for (std::size_t q = 0; q < grouped.size(); ++q) {
+        bigPairs[q] = grouped[bigPlaces_[q]];
+        bigByFirst[bigPlaces_[q]] = static_cast<std::uint32_t>(q);
+    }
 }
 
 void NeighbourList::buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {
