@@ -377,12 +377,29 @@ Integrator integratorFromString(const std::string& s) {
 
 void DPMBase::setNumberOfOMPThreads(int n) {
 #ifdef _OPENMP
-    const int limit = 256;
+    // every threaded pass splits its work into exactly n blocks, so the runtime must give n threads: not fewer
+    // through its thread limit (OMP_THREAD_LIMIT) or dynamic adjustment (OMP_DYNAMIC), which is switched off
+    const int runtimeLimit = omp_get_thread_limit();
+    const int limit = std::min(256, runtimeLimit);
+    if (n >= 1 && n > limit && runtimeLimit < 256)
+        fail("number of threads {} is out of range; allowed: [1, {}] (the OpenMP thread limit, OMP_THREAD_LIMIT)", n,
+             limit);
+    if (n > 1) omp_set_dynamic(0);
 #else
     const int limit = 1;
 #endif
     if (n < 1 || n > limit) fail("number of threads {} is out of range; allowed: [1, {}]", n, limit);
     threads_ = n;
+}
+
+void DPMBase::checkThreads() const {
+#ifdef _OPENMP
+    // a threaded pass started inside another parallel region gets one thread (nested regions are inactive), and
+    // would skip the other blocks' work
+    if (threads_ > 1 && omp_in_parallel())
+        fail("number of threads {} cannot be used inside an OpenMP parallel region (nested regions get one thread); "
+             "call the solver outside it or set 1 thread", threads_);
+#endif
 }
 
 void DPMBase::setSaveCount(unsigned n) {
@@ -735,6 +752,7 @@ void DPMBase::LoadShares::update(int T, bool measured) {
 void DPMBase::computeAllForces(bool record) {
     using clock = std::chrono::steady_clock;
     auto& P = particleHandler;
+    checkThreads();
     if (wallPtrs_.size() != wallHandler.getNumberOfObjects()) {
         wallPtrs_.assign(wallHandler.begin(), wallHandler.end());
         P.needsRebuild = true;

@@ -231,6 +231,9 @@ public:
     /// Force quantum of the fixed-point sums [N].
     double getForceQuantum() const { return qF_; }
     /// Threads of the force loop and the integrator (MercuryDPM's name); the result is the same for any number.
+    /// Each threaded pass needs all n threads: n must not exceed the OpenMP thread limit (OMP_THREAD_LIMIT), the
+    /// runtime's dynamic adjustment is switched off, and a run on several threads must not be solved from inside
+    /// a parallel region (each is an error).
     void setNumberOfOMPThreads(int n);
     int getNumberOfOMPThreads() const { return threads_; }
 
@@ -290,6 +293,8 @@ private:
     /// Rolling resistance of every grain pair and wall contact (only when a pair type has rolling friction):
     /// torques into the thread-0 accumulators, energies into `d`.
     void addRollingResistance(FixedVec* tAcc, FixedTally& d);
+    /// Fails if the threaded passes could not get their threads (a solve inside a parallel region).
+    void checkThreads() const;
     bool rollingEnabled_ = false;
     /// The rolling spring of a recorded pair, from the neighbour list (the record's own copy if the list does not
     /// hold the pair, e.g. just after reading a restart file).

@@ -490,6 +490,33 @@ TEST_CASE("trajectories are bit-identical whatever the number of threads") {
     CHECK(boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(3), s.setVerletSkin(2e-5); }).first == one);
 }
 
+TEST_CASE("a run on several threads solved inside a parallel region stops with an error, not with half the work") {
+    // A nested region gets one thread, so a pass split into two blocks would do only the first: the run would go on
+    // with the second block's contacts missing (before this check, `bench --threads 2` under OMP_THREAD_LIMIT=1 had
+    // not finished 300 steps after a minute: a bed at rest takes a second).
+    // One thread inside the region is allowed, and gives the same bits as outside.
+    const auto outside = boxRun(13, 4e-4, [](Sim& s) { s.setNumberOfOMPThreads(1); }).first;
+    std::string error;
+    std::vector<Vec3D> inside;
+#pragma omp parallel num_threads(2)
+    {
+#pragma omp single
+        {
+            try {
+                boxRun(13, 4e-4, [](Sim& s) { s.setNumberOfOMPThreads(2); });
+            } catch (const Error& e) {
+                error = e.what();
+            }
+            inside = boxRun(13, 4e-4, [](Sim& s) { s.setNumberOfOMPThreads(1); }).first;
+        }
+    }
+#ifdef _OPENMP
+    CHECK(error == "number of threads 2 cannot be used inside an OpenMP parallel region (nested regions get one "
+                   "thread); call the solver outside it or set 1 thread");
+#endif
+    CHECK(inside == outside);
+}
+
 TEST_CASE("with rolling friction, trajectories are bit-identical whatever the number of threads") {
     // Thread 0 computes every rolling torque, into a buffer of its own when threads share the pass; the other
     // threads meanwhile add their pairs' torques to the particles they own. Rolling must change the result (else
