@@ -17,6 +17,7 @@
 #include <limits>
 #include <numbers>
 #include <sstream>
+#include <thread>
 
 namespace dpm {
 
@@ -766,7 +767,8 @@ void DPMBase::computeAllForces(bool record) {
 
     // Threads split the grain rows; the large-particle pairs and each wall's candidates go with their grain's row.
     // A thread owns the particles of its rows (the last thread also the large particles) and accumulates into their
-    // arrays; its contributions to other particles go to its spill, which the owners add after the barrier. The
+    // arrays; its contributions to other particles go to its spill, which the owners add once it is done (no barrier:
+    // each thread waits only for the threads below it, and only for the grains their rows reach). The
     // sums are integers, so the result is the same bits for any number of threads.
     const int T = std::max(1, threads_);
     const std::size_t n = P.getNumberOfObjects();
@@ -809,6 +811,8 @@ void DPMBase::computeAllForces(bool record) {
     const PairLawFunction law = pairLaw(); // may throw (DPM_SIMD): not inside the threaded region
     const WallLawFunction wallLawFn = wallLaw();
     std::chrono::steady_clock::time_point t2, t3;
+    if (T > 1 && passDoneThreads_ != T) passDone_ = std::make_unique<PassSignal[]>(T), passDoneThreads_ = T;
+    const std::uint64_t pass = ++forcePass_;
     const auto passFrom = clock::now();
 #pragma omp parallel num_threads(T) if (T > 1)
     {
@@ -858,49 +862,67 @@ void DPMBase::computeAllForces(bool record) {
         if (rollingEnabled_ && t == 0) addRollingResistance(T > 1 ? rollingT_.data() : P.tAcc.data(), d);
         threadDiss_[t] = d;
         threadOverlap_[t] = {o.ratio, o.idP, o.idI, o.wall};
-        double busy = std::chrono::duration<double>(clock::now() - busyFrom).count();
-#pragma omp barrier
         if (t == 0) t3 = clock::now();
-        // totals: the threads' integer sums, back to double, plus gravity
-        const auto totalsFrom = clock::now();
-        const auto [qBegin, qEnd] = threadBlock(t, T, n);
-        // the other threads' contributions to this block's particles (each spill lists the particles it holds)
-        for (const ForceSpill& s : spill_)
-            for (const ForceSpill::Entry& e : s.entries) {
-                if (e.j < qBegin || e.j >= qEnd) continue;
-                for (int c = 0; c < 3; ++c) {
-                    P.fAcc[e.j][c] += e.f[c];
-                    P.tAcc[e.j][c] += e.t[c];
-                }
-            }
+        if (T > 1) passDone_[t].pass.store(pass, std::memory_order_release);
+        // totals: the integer sums of this thread's particles (the grains of its rows; the last thread's also the
+        // large particles), back to double, plus gravity
+        const std::uint32_t qBegin = rowCut_[t], grainsEnd = t == T - 1 ? L.nSmall : rowCut_[t + 1];
+        const std::size_t qEnd = t == T - 1 ? n : grainsEnd;
         const bool rolling = T > 1 && rollingEnabled_;
-        for (std::size_t q = qBegin; q < qEnd; ++q) {
-            if (rolling) {
-                for (int c = 0; c < 3; ++c) P.tAcc[q][c] += rollingT_[q][c];
-                rollingT_[q] = FixedVec{0, 0, 0};
+        auto totals = [&](std::size_t from, std::size_t to) {
+            for (std::size_t q = from; q < to; ++q) {
+                if (rolling) {
+                    for (int c = 0; c < 3; ++c) P.tAcc[q][c] += rollingT_[q][c];
+                    rollingT_[q] = FixedVec{0, 0, 0};
+                }
+                P.f[q] = fromFixed(P.fAcc[q], qF_);
+                if (!P.fixed[q]) P.f[q] += P.m[q] * gravity_;
+                P.t[q] = fromFixed(P.tAcc[q], qT_);
+                P.fAcc[q] = {0, 0, 0};
+                P.tAcc[q] = {0, 0, 0};
             }
-            P.f[q] = fromFixed(P.fAcc[q], qF_);
-            if (!P.fixed[q]) P.f[q] += P.m[q] * gravity_;
-            P.t[q] = fromFixed(P.tAcc[q], qT_);
-            P.fAcc[q] = {0, 0, 0};
-            P.tAcc[q] = {0, 0, 0};
+        };
+        double waited = 0;
+        if (t == 0) {
+            totals(qBegin, qEnd); // no other thread's pairs reach the first thread's particles
+        } else {
+            // The threads below spill onto the grains their rows reach and onto the large particles (thread 0 also
+            // puts its rolling torques onto every particle): the grains beyond first, then, once those threads are
+            // done, their spills and the rest.
+            const std::size_t reached =
+                rolling || L.reachBefore.size() != L.nSmall + 1u
+                    ? grainsEnd
+                    : std::clamp<std::size_t>(L.reachBefore[qBegin], qBegin, grainsEnd);
+            totals(reached, grainsEnd);
+            const auto waitFrom = clock::now();
+            for (int u = 0; u < t; ++u)
+                for (unsigned spins = 0; passDone_[u].pass.load(std::memory_order_acquire) != pass; ++spins) {
+#if defined(__x86_64__) || defined(__i386__)
+                    __builtin_ia32_pause();
+#endif
+                    if ((spins & 0x3ff) == 0x3ff) std::this_thread::yield(); // more threads than cores
+                }
+            waited = std::chrono::duration<double>(clock::now() - waitFrom).count();
+            for (int u = 0; u < t; ++u)
+                for (const ForceSpill::Entry& e : spill_[u].entries) {
+                    if (e.j < qBegin || e.j >= qEnd) continue;
+                    for (int c = 0; c < 3; ++c) {
+                        P.fAcc[e.j][c] += e.f[c];
+                        P.tAcc[e.j][c] += e.t[c];
+                    }
+                }
+            totals(qBegin, reached);
+            totals(grainsEnd, qEnd);
         }
-        // this thread's working time (not its waits at the barrier), for the load balance
-        if (T > 1) {
-            pairShares_.addBusy(t, T, busy);
-            particleShares_.addBusy(t, T, std::chrono::duration<double>(clock::now() - totalsFrom).count());
-        }
+        // this thread's working time (not its wait), for the load balance of the rows
+        if (T > 1) pairShares_.addBusy(t, T, std::chrono::duration<double>(clock::now() - busyFrom).count() - waited);
     }
-    if (T > 1) {
-        auto s = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-        timePass(pairShares_, s(passFrom, t3));
-        timePass(particleShares_, s(t3, clock::now()));
-    }
+    if (T > 1) timePass(pairShares_, std::chrono::duration<double>(clock::now() - passFrom).count());
     // a recording pass split its rows equally, not by the shares: its times are not a measurement of them (the
     // particle passes always follow their shares)
     if (record) std::fill(pairShares_.busy.begin(), pairShares_.busy.end(), 0.0);
     else pairShares_.update(T, true);
-    particleShares_.update(T, true);
+    particleShares_.update(T, true); // the integration passes' times
     for (std::size_t wi = 0; wi < nw; ++wi) {
         WallAccumulator sum;
         for (int t = 0; t < T; ++t) sum += wallAcc_[static_cast<std::size_t>(t) * nw + wi];

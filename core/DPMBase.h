@@ -26,6 +26,7 @@
 #include "Species.h"
 #include "Vec3D.h"
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <iosfwd>
@@ -388,6 +389,15 @@ private:
     std::vector<std::vector<std::uint32_t>> bigRecordPlaces_;
     mutable std::vector<std::vector<PairRecord>> evaluationRecords_; ///< evaluatePairRecords' buffers of threads 1..T-1
     std::vector<FixedTally> threadDiss_;
+    /// Each thread's signal that its part of the force pass is done (the pass's number, forcePass_): a thread
+    /// waits only for the threads below it, whose spills reach its grains, and only before the totals of the grains
+    /// they can reach.
+    struct alignas(64) PassSignal {
+        std::atomic<std::uint64_t> pass{0};
+    };
+    std::unique_ptr<PassSignal[]> passDone_;
+    int passDoneThreads_ = 0;
+    std::uint64_t forcePass_ = 0;
     // Load balance of the threaded loops: each thread's share of the work follows its measured speed (cores of one
     // machine need not be equally fast), separately for the grain pairs (contacts and walls) and for the passes over
     // the particles (totals, integration), since a thread's speed differs between the two kinds of work and each

@@ -591,6 +591,17 @@ void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
     rowStart[nSmall] = static_cast<std::uint32_t>(m);
     partner.resize(m), owner.resize(m), innerOf_.resize(m), spring.resize(m);
     if (rolling) rollSpring.resize(m);
+    // how far each block of rows reaches (the force pass's threads: which grains past a cut take no spill)
+    if (threads_ > 1) {
+        reachBefore.resize(nSmall + 1);
+        std::uint32_t reach = 0;
+        reachBefore[0] = 0;
+        for (std::uint32_t i = 0; i < nSmall; ++i) {
+            for (std::uint32_t q = rowStart[i]; q < rowStart[i + 1]; ++q) reach = std::max(reach, partner[q] + 1);
+            reachBefore[i + 1] = reach;
+        }
+    } else
+        reachBefore.clear();
 }
 
 void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplacement) {

@@ -69,6 +69,10 @@ public:
     // ---- grain half list (CSR over storage slots 0..nSmall-1) ----
     std::vector<std::uint32_t> rowStart, partner;
     std::vector<std::uint32_t> owner; ///< the row of each entry (the force loop runs over the entries, not the rows)
+    /// With several threads: reachBefore[r] is one past the largest partner of the rows before r (0 for r = 0), so
+    /// the grains from reachBefore[r] on take no contribution from those rows (nSmall + 1 places; empty on one
+    /// thread).
+    std::vector<std::uint32_t> reachBefore;
     std::vector<Vec3D> spring;
     std::vector<Vec3D> rollSpring; ///< rolling springs beside `spring` (empty unless `rolling`)
     std::uint32_t nSmall = 0;
