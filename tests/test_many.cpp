@@ -1074,14 +1074,18 @@ TEST_CASE("the contacts evaluated for output, and their elastic energy, are the 
 TEST_CASE("the contacts recorded for the files come in the same order whatever the number of threads") {
     // A recording pass (the steps before a .fstat frame or a restart file) records each thread's grain pairs and
     // large-particle pairs; the records, and so the files' contact order and the .ene sums over them, must not
-    // depend on how many threads shared the pass. A lattice of 1 210 overlapping grains (as above) and a 6 mm
-    // particle resting on its top in the middle, pressed in by gravity.
+    // depend on how many threads shared the pass. Nor must the wall contacts, which each thread records into the
+    // walls' lists for its grains. A lattice of 1 210 overlapping grains (as above) on a base and against a side
+    // wall, which the bottom and the last layer touch, and a 6 mm particle resting on its top in the middle,
+    // pressed in by gravity.
     auto run = [](int threads) {
         std::vector<std::array<double, 3>> out;
         Sim s;
         s.setup = [](Sim& q) {
             auto* sp = overlappingLattice(q);
             addParticle(q, sp, 6e-3, Vec3D(10e-3, 10e-3, 18e-3 + 1e-3 + 6e-3 - 5e-5), Vec3D(0, 0, -0.05));
+            q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, -0.98e-3), sp));
+            q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(1, 0, 0), Vec3D(20.98e-3, 0, 0), sp));
         };
         s.setGravity(Vec3D(0, 0, -9.8));
         s.setTimeStep(2e-6);
@@ -1091,15 +1095,24 @@ TEST_CASE("the contacts recorded for the files come in the same order whatever t
         s.afterStep = [&out](Sim& q) {
             if (q.getNumberOfTimeSteps() % 50 != 0) return;
             for (const PairRecord& r : q.getPairRecords()) out.push_back({double(r.idP), double(r.idI), r.fn});
+            // every contact in the files' order, the walls' after the pairs (wall index -1 - w)
+            for (const Interaction& c : q.interactionHandler.getInteractions())
+                if (c.getWallIndex() != -1) out.push_back({-1.0 - c.getWallIndex(), double(c.getP()->getId()), c.getNormalForce()});
         };
         s.solve();
         return out;
     };
     const auto one = run(1);
-    std::size_t large = 0;
-    for (const auto& r : one) large += r[0] == 1210 || r[1] == 1210;
-    MESSAGE(one.size() << " records, " << large << " of the large particle");
+    std::size_t large = 0, base = 0, side = 0;
+    for (const auto& r : one) {
+        large += r[0] == 1210 || r[1] == 1210;
+        base += r[0] == -1, side += r[0] == -2;
+    }
+    MESSAGE(one.size() << " records, " << large << " of the large particle, " << base << " with the base, " << side
+                       << " with the side wall");
     REQUIRE(large > 10);
+    REQUIRE(base > 400); // about 35 of each wall's grains touch it at each of the 20 recording steps
+    REQUIRE(side > 400);
     CHECK(run(2) == one);
     CHECK(run(3) == one);
 }
