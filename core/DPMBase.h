@@ -399,9 +399,9 @@ private:
     int passDoneThreads_ = 0;
     std::uint64_t forcePass_ = 0;
     // Load balance of the threaded loops: each thread's share of the work follows its measured speed (cores of one
-    // machine need not be equally fast), separately for the grain pairs (contacts and walls) and for the passes over
-    // the particles (totals, integration), since a thread's speed differs between the two kinds of work and each
-    // kind ends at its own barrier. The result does not depend on the split.
+    // machine need not be equally fast), separately for the force pass (its rows' contacts, walls and totals) and for
+    // the passes over the particles (integration), since a thread's speed differs between the two kinds of work and
+    // each kind ends at its own barrier. The result does not depend on the split.
     struct LoadShares {
         std::vector<double> speed; ///< smoothed work per second of each thread (relative)
         std::vector<double> cut;   ///< cumulative shares: thread t takes [cut[t], cut[t+1]) of the work
@@ -424,11 +424,12 @@ private:
         timers_.waits += most - mean;
         timers_.overhead += std::max(0.0, wall - most);
     }
-    LoadShares pairShares_;     ///< of the listed grain pairs
-    LoadShares particleShares_; ///< of the particles
+    LoadShares pairShares_;     ///< of the listed grain pairs (the force pass)
+    LoadShares particleShares_; ///< of the particles (the integration passes)
     /// The grain rows each thread handled in the last force pass, [rowCut_[t], rowCut_[t+1]) (its share of the
     /// listed pairs); the walls' and the large particles' contacts follow the same split (by the grain), so that a
-    /// thread writes only to the particles from its first row on (rows list later grains only).
+    /// thread writes only to the particles from its first row on (rows list later grains only). The totals follow
+    /// it too: a thread converts the particles it owns.
     std::vector<std::uint32_t> rowCut_;
     /// Thread t's block [begin, end) of the n particles when T threads share them (equal blocks until the shares
     /// are known).
