@@ -562,6 +562,20 @@ void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
         return anyFixed ? (rolling ? rows.run<true, true>(b, e) : rows.run<true, false>(b, e))
                         : (rolling ? rows.run<false, true>(b, e) : rows.run<false, false>(b, e));
     };
+    // With several threads, how far the rows reach (reachBefore, for the force pass): each block's running maximum
+    // of its rows' partners, beside its filtering (its entries from `from` on, `to` the end of its last row); the
+    // earlier blocks' maximum is taken in after the blocks are joined.
+    const bool reach = threads_ > 1;
+    if (reach) reachBefore.resize(nSmall + 1), reachBefore[0] = 0;
+    else reachBefore.clear();
+    auto reachRows = [&](std::uint32_t b, std::uint32_t e, std::size_t to) {
+        std::uint32_t most = 0;
+        for (std::uint32_t i = b; i < e; ++i) {
+            const std::size_t qe = i + 1 < e ? rowStart[i + 1] : to;
+            for (std::size_t q = rowStart[i]; q < qe; ++q) most = std::max(most, partner[q] + 1);
+            reachBefore[i + 1] = most;
+        }
+    };
     // Threads take contiguous blocks of rows; each block's entries then move down to follow the previous block's,
     // in block order: the same list, in the same order, as one thread makes.
     const int T = rowThreads(threads_, nSmall);
@@ -569,10 +583,15 @@ void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
     count.assign(T + 1, 0);
     if (T == 1) {
         count[1] = select(0, nSmall);
+        if (reach) reachRows(0, nSmall, count[1]);
     } else {
 #pragma omp parallel num_threads(T)
-        count[omp_get_thread_num() + 1] = select(blockStart(nSmall, omp_get_thread_num(), T),
-                                                 blockStart(nSmall, omp_get_thread_num() + 1, T));
+        {
+            const int u = omp_get_thread_num();
+            const std::uint32_t b = blockStart(nSmall, u, T), e = blockStart(nSmall, u + 1, T);
+            count[u + 1] = select(b, e);
+            if (reach) reachRows(b, e, outerStart_[b] + count[u + 1]);
+        }
         for (int u = 1; u <= T; ++u) {
             const std::uint32_t b = blockStart(nSmall, u - 1, T), e = blockStart(nSmall, u, T);
             const std::size_t src = outerStart_[b], dst = count[u - 1], k = count[u];
@@ -591,17 +610,11 @@ void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
     rowStart[nSmall] = static_cast<std::uint32_t>(m);
     partner.resize(m), owner.resize(m), innerOf_.resize(m), spring.resize(m);
     if (rolling) rollSpring.resize(m);
-    // how far each block of rows reaches (the force pass's threads: which grains past a cut take no spill)
-    if (threads_ > 1) {
-        reachBefore.resize(nSmall + 1);
-        std::uint32_t reach = 0;
-        reachBefore[0] = 0;
-        for (std::uint32_t i = 0; i < nSmall; ++i) {
-            for (std::uint32_t q = rowStart[i]; q < rowStart[i + 1]; ++q) reach = std::max(reach, partner[q] + 1);
-            reachBefore[i + 1] = reach;
+    if (reach)
+        for (int u = 1; u < T; ++u) {
+            const std::uint32_t b = blockStart(nSmall, u, T), e = blockStart(nSmall, u + 1, T), carry = reachBefore[b];
+            for (std::uint32_t i = b; i < e; ++i) reachBefore[i + 1] = std::max(reachBefore[i + 1], carry);
         }
-    } else
-        reachBefore.clear();
 }
 
 void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplacement) {

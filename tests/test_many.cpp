@@ -533,6 +533,16 @@ TEST_CASE("with rolling friction, trajectories are bit-identical whatever the nu
     CHECK(boxRun(17, 3e-3, rolling(3)).first == one);
 }
 
+namespace {
+/// reachBefore as its definition gives it: one past the largest partner of the rows before each row.
+std::vector<std::uint32_t> reachByDefinition(const NeighbourList& l) {
+    std::vector<std::uint32_t> out(l.nSmall + 1, 0);
+    for (std::uint32_t r = 1; r <= l.nSmall; ++r)
+        for (std::uint32_t q = 0; q < l.rowStart[r]; ++q) out[r] = std::max(out[r], l.partner[q] + 1);
+    return out;
+}
+} // namespace
+
 TEST_CASE("the threaded neighbour build and filtering list the same pairs in the same order, with the same springs") {
     Sim s;
     s.setup = [&](Sim& q) { fillBox(q, makeSpecies(1e-4, 0.8, sphereMass(2e-3), 0.4), 300, 1e-3, 3e-3, 0.04, 0.5, 0.01, 5); };
@@ -552,6 +562,9 @@ TEST_CASE("the threaded neighbour build and filtering list the same pairs in the
     REQUIRE(one.partner.size() > 1000); // 300 grains, about four partners each: a real list
     CHECK(three.rowStart == one.rowStart);
     CHECK(three.partner == one.partner);
+    // how far the rows reach (the force pass's threads wait for the grains within it): made by blocks of rows
+    CHECK(one.reachBefore.empty()); // one thread needs none
+    CHECK(three.reachBefore == reachByDefinition(three));
     // Fast grains (40 m/s: half the 4 mm skin in 25 steps) get their own lists, at most 14 with the large particle:
     // the large particles' pairs, built by blocks of listed particles on 3 threads, are those one thread lists, in
     // its order.
@@ -609,6 +622,10 @@ TEST_CASE("the threaded neighbour build and filtering list the same pairs in the
     three.update(P, walls, moved);
     REQUIRE(one.getNumberOfFullBuilds() == fullBefore); // filtered, not rebuilt
     REQUIRE(one.getNumberOfBuilds() == three.getNumberOfBuilds());
+    CHECK(three.reachBefore == reachByDefinition(three));
+    CHECK(three.reachBefore.back() > three.reachBefore[three.nSmall / 2]); // it grows: not one value for all rows
+    // (both checks fail if the blocks' own maxima are not joined with the earlier blocks': 42 of the 301 rows reach
+    // less by themselves than the rows before their block)
     CHECK(three.rowStart == one.rowStart);
     CHECK(three.partner == one.partner);
     CHECK(three.owner == one.owner);
