@@ -635,6 +635,7 @@ void DPMBase::computeOneTimeStep() {
 }
 
 void DPMBase::integrateBeforeForceComputation() {
+    checkThreads();
     auto& P = particleHandler;
     const std::size_t n = P.getNumberOfObjects();
     // velocity Verlet: half-kick with F(t) now, half after the force pass; symplectic Euler: the whole kick now, then
@@ -698,6 +699,7 @@ void DPMBase::integrateAfterForceComputation() {
 }
 
 void DPMBase::secondHalfKick() {
+    checkThreads();
     auto& P = particleHandler;
     const std::size_t n = P.getNumberOfObjects();
     const double h = integrator_ == Integrator::VELOCITY_VERLET ? 0.5 * dt_ : 0.0;
@@ -1160,6 +1162,7 @@ void DPMBase::evaluatePairRecords() const {
         if (T == 1 || L.nSmall < 1024) {
             rows(0, L.nSmall, records_);
         } else {
+            checkThreads(); // each block is one thread's: all of them must run
             evaluationRecords_.resize(T);
 #pragma omp parallel num_threads(T)
             {

@@ -294,7 +294,8 @@ private:
     /// Rolling resistance of every grain pair and wall contact (only when a pair type has rolling friction):
     /// torques into the thread-0 accumulators, energies into `d`.
     void addRollingResistance(FixedVec* tAcc, FixedTally& d);
-    /// Fails if the threaded passes could not get their threads (a solve inside a parallel region).
+    /// Fails if the threaded passes could not get their threads (a solve, a step or an evaluation of the contacts
+    /// inside a parallel region).
     void checkThreads() const;
     bool rollingEnabled_ = false;
     /// The rolling spring of a recorded pair, from the neighbour list (the record's own copy if the list does not

@@ -1088,6 +1088,40 @@ TEST_CASE("the contacts evaluated for output, and their elastic energy, are the 
     CHECK(one.elastic == one.viaInteractions); // the same terms in the same order
 }
 
+TEST_CASE("the contacts evaluated inside a parallel region, on several threads, stop with an error, not with a part") {
+    // A bed of 1 024 grains or more evaluates its contacts for output by blocks of rows on the threads; a nested
+    // region would fill only the first block. A lattice of 1 210 grains on two threads; a hook reads the elastic
+    // energy at step 20 (no output due: the records are evaluated then) inside a parallel region of its own.
+    std::string error;
+    double inside = -1, outside = -1;
+    Sim s;
+    s.setup = [](Sim& q) { overlappingLattice(q); };
+    s.setTimeStep(2e-6);
+    s.setTimeMax(1e-4);
+    s.setNumberOfOMPThreads(2);
+    s.afterStep = [&](Sim& q) {
+        if (q.getNumberOfTimeSteps() == 20) {
+#pragma omp parallel num_threads(2)
+            {
+#pragma omp single
+                try {
+                    inside = q.getElasticEnergy();
+                } catch (const Error& e) {
+                    error = e.what();
+                }
+            }
+        }
+        if (q.getNumberOfTimeSteps() == 20) outside = q.getElasticEnergy();
+    };
+    s.solve();
+#ifdef _OPENMP
+    CHECK(error == "number of threads 2 cannot be used inside an OpenMP parallel region (nested regions get one "
+                   "thread); call the solver outside it or set 1 thread");
+    CHECK(inside == -1);
+#endif
+    CHECK(outside > 0);
+}
+
 TEST_CASE("the contacts recorded for the files come in the same order whatever the number of threads") {
     // A recording pass (the steps before a .fstat frame or a restart file) records each thread's grain pairs and
     // large-particle pairs; the records, and so the files' contact order and the .ene sums over them, must not
