@@ -380,16 +380,16 @@ void DPMBase::setNumberOfOMPThreads(int n) {
 #ifdef _OPENMP
     // every threaded pass splits its work into exactly n blocks, so the runtime must give n threads: not fewer
     // through its thread limit (OMP_THREAD_LIMIT) or dynamic adjustment (OMP_DYNAMIC), which is switched off
-    const int runtimeLimit = omp_get_thread_limit();
-    const int limit = std::min(256, runtimeLimit);
-    if (n >= 1 && n > limit && runtimeLimit < 256)
-        fail("number of threads {} is out of range; allowed: [1, {}] (the OpenMP thread limit, OMP_THREAD_LIMIT)", n,
-             limit);
-    if (n > 1) omp_set_dynamic(0);
+    const int limit = std::min(256, omp_get_thread_limit());
+    const char* why = limit < 256 ? " (the OpenMP thread limit, OMP_THREAD_LIMIT)" : "";
 #else
     const int limit = 1;
+    const char* why = "";
 #endif
-    if (n < 1 || n > limit) fail("number of threads {} is out of range; allowed: [1, {}]", n, limit);
+    if (n < 1 || n > limit) fail("number of threads {} is out of range; allowed: [1, {}]{}", n, limit, why);
+#ifdef _OPENMP
+    if (n > 1) omp_set_dynamic(0);
+#endif
     threads_ = n;
 }
 
