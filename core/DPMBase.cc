@@ -1249,13 +1249,34 @@ double DPMBase::getElasticEnergy() const {
     std::vector<ContactParameters> table(static_cast<std::size_t>(ns) * ns);
     for (unsigned a = 0; a < ns; ++a)
         for (unsigned b = 0; b < ns; ++b) table[a * ns + b] = params(a, b);
-    double e = 0;
-    for (const PairRecord& r : getPairRecords()) {
-        const std::uint32_t a = P.slotOfId[r.idP], b = P.slotOfId[r.idI];
-        const double overlap = P.r[a] + P.r[b] - (P.x[a] - P.x[b]).getLength();
-        const ContactParameters& p = table[P.species[a] * ns + P.species[b]];
-        e += contactElasticEnergy(p, overlap, r.spring) + 0.5 * p.kr * pairRollingSpring(r).getLengthSquared();
+    // each pair's energy in blocks on the threads, then summed in record order: the same bits for any number of
+    // threads
+    const std::vector<PairRecord>& records = getPairRecords();
+    std::vector<double>& energy = energyScratch_;
+    energy.resize(records.size());
+    auto pairs = [&](std::size_t from, std::size_t to) {
+        for (std::size_t q = from; q < to; ++q) {
+            const PairRecord& r = records[q];
+            const std::uint32_t a = P.slotOfId[r.idP], b = P.slotOfId[r.idI];
+            const double overlap = P.r[a] + P.r[b] - (P.x[a] - P.x[b]).getLength();
+            const ContactParameters& p = table[P.species[a] * ns + P.species[b]];
+            energy[q] = contactElasticEnergy(p, overlap, r.spring) + 0.5 * p.kr * pairRollingSpring(r).getLengthSquared();
+        }
+    };
+    const std::size_t n = records.size();
+    const int T = n >= 1024 ? std::max(1, threads_) : 1;
+    if (T == 1) {
+        pairs(0, n);
+    } else {
+        checkThreads(); // each block is one thread's: all of them must run
+#pragma omp parallel num_threads(T)
+        {
+            const auto t = static_cast<std::size_t>(threadIndex());
+            pairs(n * t / T, n * (t + 1) / T);
+        }
     }
+    double e = 0;
+    for (const double x : energy) e += x;
     for (const BaseWall* w : wallHandler)
         for (const Interaction& c : w->getInteractions()) {
             const ContactParameters p = params(c.getP()->getSpeciesIndex(), w->getSpeciesIndex());
@@ -1307,32 +1328,61 @@ void DPMBase::writeFstatFrame() {
     // j = -1 - wallIndex with the wall's own normal (from the grain into the wall); pairs once from each side.
     const auto& P = particleHandler;
     fmt::memory_buffer b;
-    auto out = std::back_inserter(b);
-    fmt::format_to(out, "# {:.10g} 1\n# {} {} {} {} {} {}\n# {} {} 0 0 0 0\n", time_, min_.X, min_.Y, min_.Z, max_.X,
-                   max_.Y, max_.Z, P.getSmallestRadius(), P.getLargestRadius());
-    auto line = [&](unsigned i, int j, const Vec3D& c, double overlap, double dt, double fn, const Vec3D& ft,
-                    const Vec3D& n) {
+    fmt::format_to(std::back_inserter(b), "# {:.10g} 1\n# {} {} {} {} {} {}\n# {} {} 0 0 0 0\n", time_, min_.X, min_.Y,
+                   min_.Z, max_.X, max_.Y, max_.Z, P.getSmallestRadius(), P.getLargestRadius());
+    fStatFile.write(b.data(), b.size());
+    auto line = [&](fmt::memory_buffer& s, unsigned i, int j, const Vec3D& c, double overlap, double dt, double fn,
+                    const Vec3D& ft, const Vec3D& n) {
         const double ftl = ft.getLength();
         const Vec3D t = ftl > 0 ? ft / ftl : Vec3D{};
-        fmt::format_to(out, "{:.10g} {} {} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} "
-                            "{:.10g} {:.10g} {:.10g}\n",
+        fmt::format_to(std::back_inserter(s),
+                       "{:.10g} {} {} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} "
+                       "{:.10g} {:.10g} {:.10g}\n",
                        time_, i, j, c.X, c.Y, c.Z, overlap, dt, fn, ftl, n.X, n.Y, n.Z, t.X, t.Y, t.Z);
     };
-    if (!fstatWallsOnly_)
-        for (const PairRecord& r : getPairRecords()) {
-            const Interaction c = makePairInteraction(r);
-            const double dt = r.spring.getLength();
-            if (!c.getP()->isFixed())
-                line(r.idP, static_cast<int>(r.idI), c.getContactPoint(), c.getOverlap(), dt, r.fn, r.ft, c.getNormal());
-            if (!static_cast<const SphericalParticle*>(c.getI())->isFixed())
-                line(r.idI, static_cast<int>(r.idP), c.getContactPoint(), c.getOverlap(), dt, r.fn, -r.ft,
-                     -c.getNormal());
-        }
+    // the contacts in file order: the pairs' records, then each wall's contacts; formatted in blocks on the threads
+    // and written in block order, the same text for any number of threads
+    static const std::vector<PairRecord> none;
+    const std::vector<PairRecord>& pairs = fstatWallsOnly_ ? none : getPairRecords();
+    std::vector<Interaction>& walls = fstatWallContacts_;
+    std::vector<int> wallOf; // the wall index of each of them
+    walls.clear();
     for (const BaseWall* w : wallHandler)
-        for (const Interaction& c : w->getInteractions())
-            line(c.getP()->getId(), -1 - static_cast<int>(w->getIndex()), c.getContactPoint(), c.getOverlap(),
-                 c.getTangentialOverlap().getLength(), c.getNormalForce(), c.getTangentialForce(), -c.getNormal());
-    fStatFile.write(b.data(), b.size());
+        for (const Interaction& c : w->getInteractions()) walls.push_back(c), wallOf.push_back(static_cast<int>(w->getIndex()));
+    auto format = [&](std::size_t from, std::size_t to, fmt::memory_buffer& s) {
+        s.clear();
+        for (std::size_t u = from; u < to; ++u) {
+            if (u < pairs.size()) {
+                const PairRecord& r = pairs[u];
+                const Interaction c = makePairInteraction(r);
+                const double dt = r.spring.getLength();
+                if (!c.getP()->isFixed())
+                    line(s, r.idP, static_cast<int>(r.idI), c.getContactPoint(), c.getOverlap(), dt, r.fn, r.ft,
+                         c.getNormal());
+                if (!static_cast<const SphericalParticle*>(c.getI())->isFixed())
+                    line(s, r.idI, static_cast<int>(r.idP), c.getContactPoint(), c.getOverlap(), dt, r.fn, -r.ft,
+                         -c.getNormal());
+            } else {
+                const Interaction& c = walls[u - pairs.size()];
+                line(s, c.getP()->getId(), -1 - wallOf[u - pairs.size()], c.getContactPoint(), c.getOverlap(),
+                     c.getTangentialOverlap().getLength(), c.getNormalForce(), c.getTangentialForce(), -c.getNormal());
+            }
+        }
+    };
+    const std::size_t units = pairs.size() + walls.size();
+    const int T = units >= 512 ? std::max(1, threads_) : 1;
+    while (static_cast<int>(fstatText_.size()) < T) fstatText_.emplace_back();
+    if (T == 1) {
+        format(0, units, fstatText_[0]);
+    } else {
+        checkThreads(); // each block is one thread's: all of them must run
+#pragma omp parallel num_threads(T)
+        {
+            const auto t = static_cast<std::size_t>(threadIndex());
+            format(units * t / T, units * (t + 1) / T, fstatText_[t]);
+        }
+    }
+    for (int t = 0; t < T; ++t) fStatFile.write(fstatText_[t].data(), fstatText_[t].size());
     fStatFile.endFrame(step_);
 }
 
@@ -1447,21 +1497,28 @@ void DPMBase::writeRestartFile() {
 }
 
 void DPMBase::readRestartFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail("cannot open restart file '{}': {}", path, std::strerror(errno));
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string text = ss.str();
+    // one read into one buffer, checked and parsed in place (a 15 MB restart was copied four times before)
+    std::string text;
+    {
+        std::ifstream in(path, std::ios::binary | std::ios::ate);
+        if (!in) fail("cannot open restart file '{}': {}", path, std::strerror(errno));
+        const std::streamoff size = in.tellg();
+        if (size < 0) fail("cannot read restart file '{}': its size is unknown", path);
+        text.resize(static_cast<std::size_t>(size));
+        in.seekg(0);
+        if (!in.read(text.data(), size)) fail("cannot read restart file '{}': {}", path, std::strerror(errno));
+    }
     // the last line must be "end <checksum of everything before it>"
     const std::size_t endPos = text.rfind("\nend ");
     if (text.empty() || endPos == std::string::npos || text.back() != '\n')
         fail("restart file '{}' is truncated or not a restart file of this code (no final 'end' line)", path);
-    const std::string body = text.substr(0, endPos + 1);
-    const std::string sum = text.substr(endPos + 5, text.size() - endPos - 6);
+    const std::string_view body(text.data(), endPos + 1);
+    const std::string_view sum(text.data() + endPos + 5, text.size() - endPos - 6);
     if (sum != fmt::format("{:016x}", fnv1a(body)))
         fail("restart file '{}' is corrupt: its checksum {} does not match its content ({:016x})", path, sum,
              fnv1a(body));
-    std::istringstream is(body);
+    text.resize(endPos + 1); // the body, without a copy
+    std::istringstream is(std::move(text));
     parseRestart(is, path);
 }
 

@@ -26,6 +26,8 @@
 #include "Species.h"
 #include "Vec3D.h"
 
+#include <fmt/format.h>
+
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -388,6 +390,9 @@ private:
     /// A recording pass's large-particle pair records of each thread, and their places in the grouped order
     std::vector<std::vector<PairRecord>> bigRecords_;
     std::vector<std::vector<std::uint32_t>> bigRecordPlaces_;
+    std::vector<Interaction> fstatWallContacts_; ///< scratch of writeFstatFrame
+    std::vector<fmt::memory_buffer> fstatText_;  ///< writeFstatFrame's text of each thread's block of contacts
+    mutable std::vector<double> energyScratch_;  ///< getElasticEnergy's energy of each pair record
     mutable std::vector<std::vector<PairRecord>> evaluationRecords_; ///< evaluatePairRecords' buffers of threads 1..T-1
     std::vector<FixedTally> threadDiss_;
     /// Each thread's signal that its part of the force pass is done (the pass's number, forcePass_): a thread

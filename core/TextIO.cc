@@ -39,7 +39,11 @@ std::vector<std::string> tokenize(std::string_view line) {
 }
 
 double parseDouble(std::string_view s, std::string_view what) {
-    // from_chars does not take "inf"/"nan" spellings of every writer and rejects a leading '+'; strtod does both.
+    // from_chars first (correctly rounded, as strtod is: the same value, several times faster); it rejects a leading
+    // '+' and some writers' spellings of inf and nan, which strtod takes
+    double fast = 0;
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), fast);
+    if (r.ec == std::errc() && r.ptr == s.data() + s.size()) return fast;
     std::string tmp(s);
     char* end = nullptr;
     errno = 0;

@@ -9,8 +9,10 @@
 #include <doctest/doctest.h>
 #include <algorithm>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 using namespace dpm;
 using namespace dpm::test;
@@ -1086,6 +1088,55 @@ TEST_CASE("the contacts evaluated for output, and their elastic energy, are the 
     CHECK(three.elastic == one.elastic);
     CHECK(one.elastic > 0);
     CHECK(one.elastic == one.viaInteractions); // the same terms in the same order
+}
+
+TEST_CASE("the .fstat and .ene text is the same on 1, 2 and 3 threads") {
+    // writeFstatFrame formats its contacts (the pairs, then each wall's) in blocks on the threads and writes the
+    // blocks in order; getElasticEnergy evaluates each pair's energy on the threads and sums them in record order.
+    // Neither may change a character. The lattice of 1 210 overlapping grains on a base and against a side wall,
+    // a frame and an energy line every 25 steps of 200.
+    auto slurp = [](const std::string& path) {
+        std::ifstream in(path);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    auto run = [&](int threads) {
+        Sim s;
+        s.setup = [](Sim& q) {
+            auto* sp = overlappingLattice(q);
+            q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, -0.98e-3), sp));
+            q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(1, 0, 0), Vec3D(20.98e-3, 0, 0), sp));
+        };
+        s.setGravity(Vec3D(0, 0, -9.8));
+        s.setTimeStep(2e-6);
+        s.setTimeMax(4e-4);
+        s.setNumberOfOMPThreads(threads);
+        s.setName(Sim::tempDir() + "/text-" + std::to_string(threads));
+        for (File* f : {&s.fStatFile, &s.eneFile}) {
+            f->setFileType(FileType::ONE_FILE);
+            f->setSaveCount(25);
+        }
+        s.solve();
+        return std::array<std::string, 2>{slurp(s.fStatFile.finalName()), slurp(s.eneFile.finalName())};
+    };
+    const auto one = run(1);
+    std::size_t lines = 0, walls = 0; // contact lines; those with a wall (j = -1 or -2, the third column)
+    {
+        std::istringstream in(one[0]);
+        for (std::string l; std::getline(in, l);) {
+            if (l.empty() || l[0] == '#') continue;
+            std::istringstream f(l);
+            double time = 0;
+            long i = 0, j = 0;
+            f >> time >> i >> j;
+            ++lines, walls += j < 0;
+        }
+    }
+    MESSAGE(lines << " contact lines, " << walls << " with a wall");
+    REQUIRE(lines > 9 * 2 * 2000); // 9 frames of about 3 600 pairs (two lines each), and the walls' contacts
+    REQUIRE(walls > 9 * 50);      // about 35 grains touch each wall
+    REQUIRE(one[1].size() > 500);
+    CHECK(run(2) == one);
+    CHECK(run(3) == one);
 }
 
 TEST_CASE("the contacts evaluated inside a parallel region, on several threads, stop with an error, not with a part") {
