@@ -806,10 +806,7 @@ void DPMBase::computeAllForces(bool record) {
         rowCut_[T] = rows;
     }
     // a half list of grains of one species (the study's) gives batches of one parameter set, without a look-up
-    const std::uint32_t* species = P.species.data();
-    std::uint32_t speciesDiffer = 0; // a vectorised scan
-    for (std::uint32_t k = 1; k < L.nSmall; ++k) speciesDiffer |= species[k] ^ species[0];
-    const bool grainsOfOneSpecies = speciesDiffer == 0;
+    const bool grainsOfOneSpecies = L.grainSpecies != ~0u;
     const PairLawFunction law = pairLaw(); // may throw (DPM_SIMD): not inside the threaded region
     const WallLawFunction wallLawFn = wallLaw();
     std::chrono::steady_clock::time_point t2, t3;

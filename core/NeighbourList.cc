@@ -317,6 +317,11 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     p.reorder(perm, threads_, true); // and xRef = x
     radiiSeen_ = p.r;
     nSmall = static_cast<std::uint32_t>(ns);
+    {
+        std::uint32_t differ = 0; // a vectorised scan
+        for (std::uint32_t k = 1; k < nSmall; ++k) differ |= p.species[k] ^ p.species[0];
+        grainSpecies = nSmall > 0 && differ == 0 ? p.species[0] : ~0u;
+    }
     isBig_.assign(n, 0);
     for (std::size_t k = ns; k < n; ++k) isBig_[k] = 1;
     // the grains' cells follow them to their new slots (the positions did not change)

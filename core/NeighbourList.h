@@ -76,6 +76,9 @@ public:
     std::vector<Vec3D> spring;
     std::vector<Vec3D> rollSpring; ///< rolling springs beside `spring` (empty unless `rolling`)
     std::uint32_t nSmall = 0;
+    /// The grains' common species (slots 0..nSmall-1), or ~0u if they differ; set at each full build, which a change
+    /// of species asks for (SphericalParticle::setSpecies), so the force pass need not scan the grains every step.
+    std::uint32_t grainSpecies = ~0u;
     /// Keep rolling springs for every pair and wall contact (set by the engine when a species has rolling friction).
     bool rolling = false;
     // ---- large-particle pairs ----

@@ -973,6 +973,43 @@ TEST_CASE("grains of two species take each pair's stiffness: a batch mixing spec
     CHECK(p2->getForce().X == doctest::Approx(kAB * ov12).epsilon(1e-9));
 }
 
+TEST_CASE("a grain's species changed during a run takes effect at the next step") {
+    // The force pass takes one parameter set for the grain pairs when the grains are all of one species; whether
+    // they are is found at full neighbour-list builds, which setSpecies asks for. Three grains in a row of species A
+    // at rest, without gravity or damping; after 5 steps of 10 the last becomes species B (4x A's stiffness): at the
+    // end it feels k_AB o_12, not k_AA o_12 (a flag left from the start gives k_AA). Tolerance as above.
+    Sim s;
+    const double r = 1e-3, o01 = 1e-6, o12 = 2e-6;
+    SphericalParticle *p0 = nullptr, *p1 = nullptr, *p2 = nullptr;
+    const LinearViscoelasticSlidingFrictionSpecies *sa = nullptr, *sb = nullptr;
+    s.setup = [&](Sim& q) {
+        LinearViscoelasticSlidingFrictionSpecies a;
+        a.setDensity(1130);
+        a.setStiffness(1e3);
+        a.setDissipation(0);
+        LinearViscoelasticSlidingFrictionSpecies b = a;
+        b.setStiffness(4e3);
+        sa = q.speciesHandler.copyAndAddObject(a);
+        sb = q.speciesHandler.copyAndAddObject(b);
+        p0 = addParticle(q, sa, r, Vec3D(0, 0, 0));
+        p1 = addParticle(q, sa, r, Vec3D(2 * r - o01, 0, 0));
+        p2 = addParticle(q, sa, r, Vec3D(4 * r - o01 - o12, 0, 0));
+    };
+    s.beforeStep = [&](Sim& q) {
+        if (q.getNumberOfTimeSteps() == 5) p2->setSpecies(sb);
+    };
+    s.setGravity(Vec3D(0, 0, 0));
+    s.setTimeStep(1e-8);
+    s.setTimeMax(1e-7);
+    s.solve();
+    REQUIRE(s.getNumberOfTimeSteps() == 10);
+    const double kAB = s.speciesHandler.getMixedObject(sa, sb)->getStiffness();
+    const double ov01 = 2 * r - (p1->getPosition() - p0->getPosition()).getLength();
+    const double ov12 = 2 * r - (p2->getPosition() - p1->getPosition()).getLength();
+    CHECK(-p0->getForce().X == doctest::Approx(1e3 * ov01).epsilon(1e-9));
+    CHECK(p2->getForce().X == doctest::Approx(kAB * ov12).epsilon(1e-9));
+}
+
 TEST_CASE("the largest overlap of a pass is found relative to the smaller radius of each pair") {
     // A chain of 150 grains along x, radii alternating 1 mm and 0.6 mm, each overlapping the next by 0.1-10 um in a
     // scrambled order and one pair, in the third batch of the law, by 20 um. The pass's largest overlap relative to the
