@@ -874,8 +874,9 @@ bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& wal
     // partners' displacements since the large-particle build exceeds the large-particle skin. A grain has moved at
     // most travelledSinceBig_ + sinceRef since then.
     const std::size_t n = p.getNumberOfObjects();
-    double maxBig = 0;
-    for (std::size_t b = nSmall; b < n; ++b) maxBig = std::max(maxBig, (p.x[b] - bigRef_[b - nSmall]).getLength());
+    double maxBigSq = 0; // one square root: the same value (the root is monotonic and correctly rounded)
+    for (std::size_t b = nSmall; b < n; ++b) maxBigSq = std::max(maxBigSq, (p.x[b] - bigRef_[b - nSmall]).getLengthSquared());
+    const double maxBig = std::sqrt(maxBigSq);
     // A listed particle is in a wall's list when it came within its radius + the large-particle skin of the plane
     // at the large particles' build, so the lists last while its displacement (at most maxBig) plus the wall's
     // stays below that skin.
