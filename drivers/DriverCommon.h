@@ -3,7 +3,8 @@
 /// \file DriverCommon.h
 /// What every driver program shares: options from the command line and an ini file (--config), the effective options
 /// written next to the outputs, range checks with one-line errors, a small JSON writer, and main()'s error handling
-/// (a dpm::Error or a bad option prints "error: <message>" and exits with status 2).
+/// (a dpm::Error or a bad option prints "error: <message>" and exits with status 2), and where a run's time went.
+#include "core/DPMBase.h"
 #include "core/Error.h"
 
 #include <boost/program_options.hpp>
@@ -130,6 +131,21 @@ inline void makeOutputDirectory(const std::string& dir) {
 
 /// main() body wrapper: one-line error and exit status 2 for every failure; no output is left behind (the engine
 /// removes its partial files, this removes an output directory it created if that is empty).
+/// Where a timed run's steps went (DPMBase::setTiming): "forces 81.7 %, neighbour search 0.0 %, integration 12.1 %,
+/// walls 6.1 %, output 0.0 %", shares of the steps' wall-clock time.
+inline std::string timeShareText(const DPMBase::Timers& T) {
+    auto share = [&](double x) { return T.total > 0 ? 100.0 * x / T.total : 0.0; };
+    return fmt::format("forces {:.1f} %, neighbour search {:.1f} %, integration {:.1f} %, walls {:.1f} %, output {:.1f} %",
+                       share(T.forces), share(T.neighbours), share(T.integration), share(T.walls), share(T.output));
+}
+/// Of those shares, on several threads: "waiting for the slowest thread 3.4 %, starting and ending threaded passes
+/// 2.0 %".
+inline std::string threadShareText(const DPMBase::Timers& T) {
+    auto share = [&](double x) { return T.total > 0 ? 100.0 * x / T.total : 0.0; };
+    return fmt::format("waiting for the slowest thread {:.1f} %, starting and ending threaded passes {:.1f} %",
+                       share(T.waits), share(T.overhead));
+}
+
 inline int run(const std::function<int()>& body) {
     try {
         return body();

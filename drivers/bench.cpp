@@ -223,12 +223,8 @@ int main(int argc, char** argv) {
         fmt::print("base force {:.4f} N, weight {:.4f} N, kinetic energy {:.3g} J\n",
                    b.wallHandler.getObject(scene::BASE)->getNormalForce(), b.particleHandler.getMass() * b.scene.gravity,
                    b.getKineticEnergy());
-        fmt::print("time share: forces {:.1f} %, neighbour search {:.1f} %, integration {:.1f} %, walls {:.1f} %, output "
-                   "{:.1f} %\n",
-                   share(T.forces), share(T.neighbours), share(T.integration), share(T.walls), share(T.output));
-        if (threads > 1)
-            fmt::print("of which waiting for the slowest thread {:.1f} %, starting and ending threaded passes {:.1f} %\n",
-                       share(T.waits), share(T.overhead));
+        fmt::print("time share: {}\n", driver::timeShareText(T));
+        if (threads > 1) fmt::print("of which {}\n", driver::threadShareText(T));
         fmt::print("CPU time stolen by the hypervisor during the timed steps: {:.1f} % of the machine's\n", stealPct);
         // fingerprint of the final state (positions, velocities, spins by id): equal bits, equal physics
         std::uint64_t h = 1469598103934665603ULL;

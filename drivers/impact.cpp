@@ -299,6 +299,7 @@ int main(int argc, char** argv) {
         // the half-kicks merged between steps: the per-step log reads the projectile's velocity through its getter,
         // which adds a pending half-kick (DPMBase.h)
         sim.setFusedHalfKicks(true);
+        sim.setTiming(true); // a few clock readings a step: where the time went, printed below
         sim.solve();
         sim.log.commit();
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -308,6 +309,8 @@ int main(int argc, char** argv) {
                    "dx_max = {:.4g} m, v_impact = {:.4f} m/s; {:.1f} s wall-clock, {:.3g} particle-steps/s\n",
                    p.wallMass, p.v0, sim.wStar(), sim.fMax(), 1e3 * sim.peakAfterContact(), sim.dxMax(), sim.vImpact(),
                    wall, rate);
+        fmt::print("impact: time share: {}{}\n", driver::timeShareText(sim.getTimers()),
+                   threads > 1 ? "; of which " + driver::threadShareText(sim.getTimers()) : std::string());
         fmt::print("impact: against the paper (Fig. 6): W* {:.3f} N / 5 N = {:.2f}, F_base^max {:.2f} N / 60 N = {:.2f}\n",
                    sim.wStar(), sim.wStar() / 5, sim.fMax(), sim.fMax() / 60);
         driver::Json j;
