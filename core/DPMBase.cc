@@ -1499,6 +1499,9 @@ void DPMBase::readRestartFile(const std::string& path) {
     {
         std::ifstream in(path, std::ios::binary | std::ios::ate);
         if (!in) fail("cannot open restart file '{}': {}", path, std::strerror(errno));
+        // (a directory opens too, and reports a size of up to 2^63 bytes)
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(path, ec)) fail("cannot read restart file '{}': not a regular file", path);
         const std::streamoff size = in.tellg();
         if (size < 0) fail("cannot read restart file '{}': its size is unknown", path);
         text.resize(static_cast<std::size_t>(size));

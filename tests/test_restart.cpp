@@ -325,6 +325,13 @@ TEST_CASE("unreadable, truncated and corrupt restart files are refused") {
         CHECK_THROWS_WITH_AS(s.readRestartFile(write("empty.restart", "")), doctest::Contains("truncated"), Error);
     }
     {
+        // a directory opens as a stream and reports a size of up to 2^63 bytes: an error, not an allocation of that
+        fs::create_directories(dir + "/directory.restart");
+        Sim s;
+        CHECK_THROWS_WITH_AS(s.readRestartFile(dir + "/directory.restart"), doctest::Contains("not a regular file"),
+                             Error);
+    }
+    {
         Sim s;
         CHECK_NOTHROW(s.readRestartFile(dir + "/good.restart"));
         CHECK(s.particleHandler.getNumberOfObjects() == 200);
