@@ -939,45 +939,18 @@ TEST_CASE("a bed of two identical species gives the one-species bits (per-pair c
     CHECK(two == one);
 }
 
-TEST_CASE("grains of two species take each pair's stiffness: a batch mixing species pairs reads them per pair") {
-    // Three grains in a row, at rest, without gravity or damping: 0-1 of species A, 1-2 a mixed pair A-B (4x A's
-    // stiffness for B). The end grains feel k_AA o_01 and k_AB o_12. The grain loop takes one parameter set for a
-    // batch only when all grains are of one species; a batch holding both pairs with one set is off by k_AB / k_AA.
-    // Tolerance 1e-9 relative: the fixed-point force quantum and the overlap read from the positions after one step.
-    Sim s;
-    const double r = 1e-3, o01 = 1e-6, o12 = 2e-6;
-    SphericalParticle *p0 = nullptr, *p2 = nullptr, *p1 = nullptr;
-    const LinearViscoelasticSlidingFrictionSpecies *sa = nullptr, *sb = nullptr;
-    s.setup = [&](Sim& q) {
-        LinearViscoelasticSlidingFrictionSpecies a;
-        a.setDensity(1130);
-        a.setStiffness(1e3);
-        a.setDissipation(0);
-        LinearViscoelasticSlidingFrictionSpecies b = a;
-        b.setStiffness(4e3);
-        sa = q.speciesHandler.copyAndAddObject(a);
-        sb = q.speciesHandler.copyAndAddObject(b);
-        p0 = addParticle(q, sa, r, Vec3D(0, 0, 0));
-        p1 = addParticle(q, sa, r, Vec3D(2 * r - o01, 0, 0));
-        p2 = addParticle(q, sb, r, Vec3D(4 * r - o01 - o12, 0, 0));
-    };
-    s.setGravity(Vec3D(0, 0, 0));
-    s.setTimeStep(1e-8);
-    s.setTimeMax(1e-8);
-    s.solve();
-    const double kAB = s.speciesHandler.getMixedObject(sa, sb)->getStiffness();
-    REQUIRE(kAB == doctest::Approx(1.6e3)); // the harmonic mean
-    const double ov01 = 2 * r - (p1->getPosition() - p0->getPosition()).getLength();
-    const double ov12 = 2 * r - (p2->getPosition() - p1->getPosition()).getLength();
-    CHECK(-p0->getForce().X == doctest::Approx(1e3 * ov01).epsilon(1e-9));
-    CHECK(p2->getForce().X == doctest::Approx(kAB * ov12).epsilon(1e-9));
-}
-
-TEST_CASE("a grain's species changed during a run takes effect at the next step") {
-    // The force pass takes one parameter set for the grain pairs when the grains are all of one species; whether
-    // they are is found at full neighbour-list builds, which setSpecies asks for. Three grains in a row of species A
-    // at rest, without gravity or damping; after 5 steps of 10 the last becomes species B (4x A's stiffness): at the
-    // end it feels k_AB o_12, not k_AA o_12 (a flag left from the start gives k_AA). Tolerance as above.
+namespace {
+/// Three grains in a row, at rest, without gravity or damping, overlapping by o01 = 1 um and o12 = 2 um: the first two
+/// of species A (k = 1e3 N/m), the last of B (4x A's stiffness) from the start, or of A until the step `switchAt`
+/// begins (switchAt > 0), in `steps` steps of 1e-8 s. At the end the first grain should feel k_AA o_01 and the last
+/// k_AB o_12, read from the positions after the run.
+struct ThreeGrains {
+    double fFirst = 0, fLast = 0;           ///< -F_x of the first grain, F_x of the last
+    double expectFirst = 0, expectLast = 0; ///< k_AA o_01 and k_AB o_12
+    double kAB = 0;
+    std::uint64_t steps = 0;
+};
+ThreeGrains threeGrainsInARow(int steps, int switchAt) {
     Sim s;
     const double r = 1e-3, o01 = 1e-6, o12 = 2e-6;
     SphericalParticle *p0 = nullptr, *p1 = nullptr, *p2 = nullptr;
@@ -993,21 +966,45 @@ TEST_CASE("a grain's species changed during a run takes effect at the next step"
         sb = q.speciesHandler.copyAndAddObject(b);
         p0 = addParticle(q, sa, r, Vec3D(0, 0, 0));
         p1 = addParticle(q, sa, r, Vec3D(2 * r - o01, 0, 0));
-        p2 = addParticle(q, sa, r, Vec3D(4 * r - o01 - o12, 0, 0));
+        p2 = addParticle(q, switchAt > 0 ? sa : sb, r, Vec3D(4 * r - o01 - o12, 0, 0));
     };
     s.beforeStep = [&](Sim& q) {
-        if (q.getNumberOfTimeSteps() == 5) p2->setSpecies(sb);
+        if (switchAt > 0 && q.getNumberOfTimeSteps() == static_cast<std::uint64_t>(switchAt)) p2->setSpecies(sb);
     };
     s.setGravity(Vec3D(0, 0, 0));
     s.setTimeStep(1e-8);
-    s.setTimeMax(1e-7);
+    s.setTimeMax(steps * 1e-8);
     s.solve();
-    REQUIRE(s.getNumberOfTimeSteps() == 10);
-    const double kAB = s.speciesHandler.getMixedObject(sa, sb)->getStiffness();
-    const double ov01 = 2 * r - (p1->getPosition() - p0->getPosition()).getLength();
-    const double ov12 = 2 * r - (p2->getPosition() - p1->getPosition()).getLength();
-    CHECK(-p0->getForce().X == doctest::Approx(1e3 * ov01).epsilon(1e-9));
-    CHECK(p2->getForce().X == doctest::Approx(kAB * ov12).epsilon(1e-9));
+    ThreeGrains g;
+    g.kAB = s.speciesHandler.getMixedObject(sa, sb)->getStiffness();
+    g.fFirst = -p0->getForce().X, g.fLast = p2->getForce().X;
+    g.expectFirst = 1e3 * (2 * r - (p1->getPosition() - p0->getPosition()).getLength());
+    g.expectLast = g.kAB * (2 * r - (p2->getPosition() - p1->getPosition()).getLength());
+    g.steps = s.getNumberOfTimeSteps();
+    return g;
+}
+} // namespace
+
+TEST_CASE("grains of two species take each pair's stiffness: a batch mixing species pairs reads them per pair") {
+    // Three grains in a row: 0-1 of species A, 1-2 a mixed pair A-B (4x A's stiffness for B). The end grains feel
+    // k_AA o_01 and k_AB o_12. The grain loop takes one parameter set for a batch only when all grains are of one
+    // species; a batch holding both pairs with one set is off by k_AB / k_AA.
+    // Tolerance 1e-9 relative: the fixed-point force quantum and the overlap read from the positions after one step.
+    const ThreeGrains g = threeGrainsInARow(1, 0);
+    REQUIRE(g.kAB == doctest::Approx(1.6e3)); // the harmonic mean
+    CHECK(g.fFirst == doctest::Approx(g.expectFirst).epsilon(1e-9));
+    CHECK(g.fLast == doctest::Approx(g.expectLast).epsilon(1e-9));
+}
+
+TEST_CASE("a grain's species changed during a run takes effect at the next step") {
+    // The force pass takes one parameter set for the grain pairs when the grains are all of one species; whether
+    // they are is found at full neighbour-list builds, which setSpecies asks for. The three grains in a row all of
+    // species A; after 5 steps of 10 the last becomes species B: at the end it feels k_AB o_12, not k_AA o_12 (a flag
+    // left from the start gives k_AA). Tolerance as above.
+    const ThreeGrains g = threeGrainsInARow(10, 5);
+    REQUIRE(g.steps == 10);
+    CHECK(g.fFirst == doctest::Approx(g.expectFirst).epsilon(1e-9));
+    CHECK(g.fLast == doctest::Approx(g.expectLast).epsilon(1e-9));
 }
 
 TEST_CASE("the largest overlap of a pass is found relative to the smaller radius of each pair") {
@@ -1080,6 +1077,14 @@ const LinearViscoelasticSlidingFrictionSpecies* overlappingLattice(Sim& q) {
             }
     return sp;
 }
+/// That lattice on a base (z = -0.98 mm) and against a side wall (x = 20.98 mm), which the bottom layer and the last
+/// layer touch.
+const LinearViscoelasticSlidingFrictionSpecies* latticeOnWalls(Sim& q) {
+    auto* sp = overlappingLattice(q);
+    q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, -0.98e-3), sp));
+    q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(1, 0, 0), Vec3D(20.98e-3, 0, 0), sp));
+    return sp;
+}
 } // namespace
 
 TEST_CASE("the contacts evaluated for output, and their elastic energy, are the same on 1 and 3 threads") {
@@ -1138,11 +1143,7 @@ TEST_CASE("the .fstat and .ene text is the same on 1, 2 and 3 threads") {
     };
     auto run = [&](int threads) {
         Sim s;
-        s.setup = [](Sim& q) {
-            auto* sp = overlappingLattice(q);
-            q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, -0.98e-3), sp));
-            q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(1, 0, 0), Vec3D(20.98e-3, 0, 0), sp));
-        };
+        s.setup = [](Sim& q) { latticeOnWalls(q); };
         s.setGravity(Vec3D(0, 0, -9.8));
         s.setTimeStep(2e-6);
         s.setTimeMax(4e-4);
@@ -1221,10 +1222,8 @@ TEST_CASE("the contacts recorded for the files come in the same order whatever t
         std::vector<std::array<double, 3>> out;
         Sim s;
         s.setup = [](Sim& q) {
-            auto* sp = overlappingLattice(q);
+            auto* sp = latticeOnWalls(q);
             addParticle(q, sp, 6e-3, Vec3D(10e-3, 10e-3, 18e-3 + 1e-3 + 6e-3 - 5e-5), Vec3D(0, 0, -0.05));
-            q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, -0.98e-3), sp));
-            q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(1, 0, 0), Vec3D(20.98e-3, 0, 0), sp));
         };
         s.setGravity(Vec3D(0, 0, -9.8));
         s.setTimeStep(2e-6);
