@@ -328,6 +328,20 @@ inline int threadIndex() { return omp_get_thread_num(); }
 inline int threadIndex() { return 0; }
 #endif
 
+template <class F>
+void DPMBase::inEqualBlocks(std::size_t n, int T, F&& f) const {
+    if (T <= 1) {
+        f(0, std::size_t(0), n);
+        return;
+    }
+    checkThreads(); // each block is one thread's: all of them must run
+#pragma omp parallel num_threads(T)
+    {
+        const auto t = static_cast<std::size_t>(threadIndex());
+        f(static_cast<int>(t), n * t / T, n * (t + 1) / T);
+    }
+}
+
 // ------------------------------------------------------------------------------------------------------------------
 DPMBase::DPMBase() : particleHandler(this), wallHandler(this), interactionHandler(this) {
     particleHandler.setSpeciesHandler(&speciesHandler);
@@ -1155,23 +1169,15 @@ void DPMBase::evaluatePairRecords() const {
                 for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q)
                     one(i, L.partner[q], L.spring[q], L.rollSpring.empty() ? Vec3D{} : L.rollSpring[q], out);
         };
-        const int T = std::max(1, threads_);
-        if (T == 1 || L.nSmall < 1024) {
-            rows(0, L.nSmall, records_);
-        } else {
-            checkThreads(); // each block is one thread's: all of them must run
-            evaluationRecords_.resize(T);
-#pragma omp parallel num_threads(T)
-            {
-                const int t = threadIndex();
-                std::vector<PairRecord>& out = t == 0 ? records_ : evaluationRecords_[t];
-                if (t > 0) out.clear();
-                const std::uint64_t n = L.nSmall;
-                rows(static_cast<std::uint32_t>(n * t / T), static_cast<std::uint32_t>(n * (t + 1) / T), out);
-            }
-            for (int t = 1; t < T; ++t)
-                records_.insert(records_.end(), evaluationRecords_[t].begin(), evaluationRecords_[t].end());
-        }
+        const int T = L.nSmall >= 1024 ? std::max(1, threads_) : 1;
+        evaluationRecords_.resize(T);
+        inEqualBlocks(L.nSmall, T, [&](int t, std::size_t from, std::size_t to) {
+            std::vector<PairRecord>& out = t == 0 ? records_ : evaluationRecords_[t];
+            if (t > 0) out.clear();
+            rows(static_cast<std::uint32_t>(from), static_cast<std::uint32_t>(to), out);
+        });
+        for (int t = 1; t < T; ++t)
+            records_.insert(records_.end(), evaluationRecords_[t].begin(), evaluationRecords_[t].end());
     }
     for (const std::uint32_t q : L.bigByFirst) {
         const NeighbourList::BigPair& b = L.bigPairs[q];
@@ -1251,7 +1257,7 @@ double DPMBase::getElasticEnergy() const {
     const std::vector<PairRecord>& records = getPairRecords();
     std::vector<double>& energy = energyScratch_;
     energy.resize(records.size());
-    auto pairs = [&](std::size_t from, std::size_t to) {
+    auto pairs = [&](int, std::size_t from, std::size_t to) {
         for (std::size_t q = from; q < to; ++q) {
             const PairRecord& r = records[q];
             const std::uint32_t a = P.slotOfId[r.idP], b = P.slotOfId[r.idI];
@@ -1260,18 +1266,7 @@ double DPMBase::getElasticEnergy() const {
             energy[q] = contactElasticEnergy(p, overlap, r.spring) + 0.5 * p.kr * pairRollingSpring(r).getLengthSquared();
         }
     };
-    const std::size_t n = records.size();
-    const int T = n >= 1024 ? std::max(1, threads_) : 1;
-    if (T == 1) {
-        pairs(0, n);
-    } else {
-        checkThreads(); // each block is one thread's: all of them must run
-#pragma omp parallel num_threads(T)
-        {
-            const auto t = static_cast<std::size_t>(threadIndex());
-            pairs(n * t / T, n * (t + 1) / T);
-        }
-    }
+    inEqualBlocks(records.size(), records.size() >= 1024 ? std::max(1, threads_) : 1, pairs);
     double e = 0;
     for (const double x : energy) e += x;
     for (const BaseWall* w : wallHandler)
@@ -1342,11 +1337,11 @@ void DPMBase::writeFstatFrame() {
     static const std::vector<PairRecord> none;
     const std::vector<PairRecord>& pairs = fstatWallsOnly_ ? none : getPairRecords();
     std::vector<Interaction>& walls = fstatWallContacts_;
-    std::vector<int> wallOf; // the wall index of each of them
     walls.clear();
     for (const BaseWall* w : wallHandler)
-        for (const Interaction& c : w->getInteractions()) walls.push_back(c), wallOf.push_back(static_cast<int>(w->getIndex()));
-    auto format = [&](std::size_t from, std::size_t to, fmt::memory_buffer& s) {
+        for (const Interaction& c : w->getInteractions()) walls.push_back(c);
+    auto format = [&](int t, std::size_t from, std::size_t to) {
+        fmt::memory_buffer& s = fstatText_[t];
         s.clear();
         for (std::size_t u = from; u < to; ++u) {
             if (u < pairs.size()) {
@@ -1361,7 +1356,7 @@ void DPMBase::writeFstatFrame() {
                          -c.getNormal());
             } else {
                 const Interaction& c = walls[u - pairs.size()];
-                line(s, c.getP()->getId(), -1 - wallOf[u - pairs.size()], c.getContactPoint(), c.getOverlap(),
+                line(s, c.getP()->getId(), -1 - c.getWallIndex(), c.getContactPoint(), c.getOverlap(),
                      c.getTangentialOverlap().getLength(), c.getNormalForce(), c.getTangentialForce(), -c.getNormal());
             }
         }
@@ -1369,16 +1364,7 @@ void DPMBase::writeFstatFrame() {
     const std::size_t units = pairs.size() + walls.size();
     const int T = units >= 512 ? std::max(1, threads_) : 1;
     while (static_cast<int>(fstatText_.size()) < T) fstatText_.emplace_back();
-    if (T == 1) {
-        format(0, units, fstatText_[0]);
-    } else {
-        checkThreads(); // each block is one thread's: all of them must run
-#pragma omp parallel num_threads(T)
-        {
-            const auto t = static_cast<std::size_t>(threadIndex());
-            format(units * t / T, units * (t + 1) / T, fstatText_[t]);
-        }
-    }
+    inEqualBlocks(units, T, format);
     for (int t = 0; t < T; ++t) fStatFile.write(fstatText_[t].data(), fstatText_[t].size());
     fStatFile.endFrame(step_);
 }

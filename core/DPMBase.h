@@ -299,6 +299,10 @@ private:
     /// Fails if the threaded passes could not get their threads (a solve, a step or an evaluation of the contacts
     /// inside a parallel region).
     void checkThreads() const;
+    /// f(t, from, to) for T equal blocks [from, to) of [0, n), block t on thread t (T > 1 only inside no other
+    /// parallel region, checkThreads), or f(0, 0, n) when T is 1: the output passes (contact evaluation, .fstat
+    /// text, elastic energy), whose blocks their callers join in block order.
+    template <class F> void inEqualBlocks(std::size_t n, int T, F&& f) const;
     bool rollingEnabled_ = false;
     /// The rolling spring of a recorded pair, from the neighbour list (the record's own copy if the list does not
     /// hold the pair, e.g. just after reading a restart file).

@@ -129,23 +129,24 @@ inline void makeOutputDirectory(const std::string& dir) {
     if (!existed) createdDirectory() = dir;
 }
 
-/// main() body wrapper: one-line error and exit status 2 for every failure; no output is left behind (the engine
-/// removes its partial files, this removes an output directory it created if that is empty).
-/// Where a timed run's steps went (DPMBase::setTiming): "forces 81.7 %, neighbour search 0.0 %, integration 12.1 %,
-/// walls 6.1 %, output 0.0 %", shares of the steps' wall-clock time.
+/// A share of a timed run's steps' wall-clock time (DPMBase::setTiming), in per cent.
+inline double timeShare(const DPMBase::Timers& T, double x) { return T.total > 0 ? 100.0 * x / T.total : 0.0; }
+/// Where a timed run's steps went: "forces 81.7 %, neighbour search 0.0 %, integration 12.1 %, walls 6.1 %, output
+/// 0.0 %".
 inline std::string timeShareText(const DPMBase::Timers& T) {
-    auto share = [&](double x) { return T.total > 0 ? 100.0 * x / T.total : 0.0; };
     return fmt::format("forces {:.1f} %, neighbour search {:.1f} %, integration {:.1f} %, walls {:.1f} %, output {:.1f} %",
-                       share(T.forces), share(T.neighbours), share(T.integration), share(T.walls), share(T.output));
+                       timeShare(T, T.forces), timeShare(T, T.neighbours), timeShare(T, T.integration),
+                       timeShare(T, T.walls), timeShare(T, T.output));
 }
 /// Of those shares, on several threads: "waiting for the slowest thread 3.4 %, starting and ending threaded passes
 /// 2.0 %".
 inline std::string threadShareText(const DPMBase::Timers& T) {
-    auto share = [&](double x) { return T.total > 0 ? 100.0 * x / T.total : 0.0; };
     return fmt::format("waiting for the slowest thread {:.1f} %, starting and ending threaded passes {:.1f} %",
-                       share(T.waits), share(T.overhead));
+                       timeShare(T, T.waits), timeShare(T, T.overhead));
 }
 
+/// main() body wrapper: one-line error and exit status 2 for every failure; no output is left behind (the engine
+/// removes its partial files, this removes an output directory it created if that is empty).
 inline int run(const std::function<int()>& body) {
     try {
         return body();

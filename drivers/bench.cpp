@@ -211,7 +211,7 @@ int main(int argc, char** argv) {
         const auto bigBuilds = b.getNeighbourList().getNumberOfLargeParticleBuilds() - bigBefore - fullBuilds;
         const double memory = peakMemory();
         const double workingSet = stepWorkingSet(b);
-        auto share = [&](double x) { return 100.0 * x / T.total; };
+        auto share = [&](double x) { return driver::timeShare(T, x); };
         fmt::print("bed {} x {}x{}: {} particles, skin {:.3g} m (outer {:g} skins), cell {:.3g} m, {} neighbour pairs; {} "
                    "rebuilds ({} full) and {} projectile-list rebuilds in {} steps\n",
                    b.bedFile, b.tileX, b.tileY, n, b.getVerletSkin(), outer, b.getNeighbourList().getCellSize(),
