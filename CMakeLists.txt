@@ -44,7 +44,22 @@ add_library(dpm
   walls/MovableWall.cc
 )
 target_include_directories(dpm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dpm PUBLIC fmt::fmt OpenMP::OpenMP_CXX)
+# libgomp linked statically where GCC ships it (libgcc-12-dev on Debian), so that the engine's default spin of the
+# OpenMP threads (core/DPMBase.cc, defaultOpenMPSpin) is set before libgomp reads its environment: a shared libgomp
+# reads it before any constructor of the program runs
+execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgomp.a OUTPUT_VARIABLE DPM_LIBGOMP_A
+                OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND IS_ABSOLUTE "${DPM_LIBGOMP_A}" AND EXISTS "${DPM_LIBGOMP_A}")
+  set(DPM_STATIC_LIBGOMP ON)
+  find_package(Threads REQUIRED)
+  target_compile_options(dpm PUBLIC ${OpenMP_CXX_FLAGS})
+  target_link_libraries(dpm PUBLIC fmt::fmt "${DPM_LIBGOMP_A}" Threads::Threads ${CMAKE_DL_LIBS})
+else()
+  set(DPM_STATIC_LIBGOMP OFF)
+  message(STATUS "libgomp.a not found: OpenMP linked as a shared library; its threads spin as long as libgomp's "
+                 "default (set GOMP_SPINCOUNT=3000 when the cores are shared)")
+  target_link_libraries(dpm PUBLIC fmt::fmt OpenMP::OpenMP_CXX)
+endif()
 # Lets the compiler vectorise the contact-law loop (sqrt without errno, selects computed on both sides); neither flag
 # changes a computed value: IEEE operations stay IEEE operations, in the same order.
 target_compile_options(dpm PRIVATE -fno-math-errno -fno-trapping-math)

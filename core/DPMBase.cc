@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -389,6 +390,19 @@ Integrator integratorFromString(const std::string& s) {
     if (s == "EXPLICIT_EULER" || s == "explicit-euler") return Integrator::EXPLICIT_EULER;
     fail("unknown integrator '{}' (verlet, euler, explicit-euler)", s);
 }
+
+// How long libgomp's idle threads spin before they sleep. Its default (300 000 spins when neither OMP_WAIT_POLICY
+// nor GOMP_SPINCOUNT is set; about 5 ms on the Zen 5 VM, 18 ns a spin) keeps a thread spinning while the one it
+// waits for is not running: a two-thread run beside another two-thread job on two cores took 5-10x as long as
+// alone. 3 000 spins (about 50 us there) still cover the gaps between a step's threaded passes, so on free cores
+// the throughput is the same (docs/performance.md). libgomp reads its environment in its own constructor; this
+// one has a higher priority and so runs first when libgomp is linked into the program (CMakeLists.txt links it
+// statically for that). A user's OMP_WAIT_POLICY or GOMP_SPINCOUNT is left as set.
+namespace {
+__attribute__((constructor(101))) void defaultOpenMPSpin() {
+    if (!std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT")) setenv("GOMP_SPINCOUNT", "3000", 0);
+}
+} // namespace
 
 void DPMBase::setNumberOfOMPThreads(int n) {
 #ifdef _OPENMP

@@ -8,6 +8,7 @@
 #include "core/Error.h"
 
 #include <boost/program_options.hpp>
+#include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -143,6 +144,15 @@ inline std::string timeShareText(const DPMBase::Timers& T) {
 inline std::string threadShareText(const DPMBase::Timers& T) {
     return fmt::format("waiting for the slowest thread {:.1f} %, starting and ending threaded passes {:.1f} %",
                        timeShare(T, T.waits), timeShare(T, T.overhead));
+}
+
+/// How OpenMP's idle threads wait, as the environment sets it: "GOMP_SPINCOUNT=3000" (the engine's default, set
+/// before libgomp starts; core/DPMBase.cc) or the user's OMP_WAIT_POLICY / GOMP_SPINCOUNT.
+inline std::string openmpWaitText() {
+    std::string s;
+    for (const char* name : {"OMP_WAIT_POLICY", "GOMP_SPINCOUNT"})
+        if (const char* v = std::getenv(name)) s += fmt::format("{}{}={}", s.empty() ? "" : ", ", name, v);
+    return s.empty() ? "libgomp's default" : s;
 }
 
 /// main() body wrapper: one-line error and exit status 2 for every failure; no output is left behind (the engine

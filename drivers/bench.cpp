@@ -224,7 +224,7 @@ int main(int argc, char** argv) {
                    b.wallHandler.getObject(scene::BASE)->getNormalForce(), b.particleHandler.getMass() * b.scene.gravity,
                    b.getKineticEnergy());
         fmt::print("time share: {}\n", driver::timeShareText(T));
-        if (threads > 1) fmt::print("of which {}\n", driver::threadShareText(T));
+        if (threads > 1) fmt::print("of which {}; idle OpenMP threads: {}\n", driver::threadShareText(T), driver::openmpWaitText());
         fmt::print("CPU time stolen by the hypervisor during the timed steps: {:.1f} % of the machine's\n", stealPct);
         // fingerprint of the final state (positions, velocities, spins by id): equal bits, equal physics
         std::uint64_t h = 1469598103934665603ULL;

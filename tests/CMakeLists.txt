@@ -46,6 +46,19 @@ cli_error(impact_thread_limit "number of threads 2 is out of range; allowed: \\[
           ${CMAKE_COMMAND} -E env OMP_THREAD_LIMIT=1 $<TARGET_FILE:impact> --threads 2
           --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out ${T}/impact_thread_limit)
 
+# OpenMP's idle threads spin about 50 us (GOMP_SPINCOUNT=3000, set by the engine before libgomp reads its environment)
+# rather than libgomp's 300 000 spins, unless the user sets OMP_WAIT_POLICY or GOMP_SPINCOUNT; libgomp prints what it
+# uses with OMP_DISPLAY_ENV=verbose. Fails when libgomp reads its environment before the engine's constructor runs
+# (a shared libgomp), or when the engine overrides the user's setting.
+if(DPM_STATIC_LIBGOMP)
+  add_test(NAME openmp_spin_default COMMAND ${CMAKE_COMMAND} -E env --unset=OMP_WAIT_POLICY --unset=GOMP_SPINCOUNT
+           OMP_DISPLAY_ENV=verbose $<TARGET_FILE:bench> --help)
+  set_tests_properties(openmp_spin_default PROPERTIES PASS_REGULAR_EXPRESSION "GOMP_SPINCOUNT = '3000'")
+  add_test(NAME openmp_spin_user COMMAND ${CMAKE_COMMAND} -E env --unset=GOMP_SPINCOUNT OMP_WAIT_POLICY=passive
+           OMP_DISPLAY_ENV=verbose $<TARGET_FILE:impact> --help)
+  set_tests_properties(openmp_spin_user PROPERTIES PASS_REGULAR_EXPRESSION "GOMP_SPINCOUNT = '0'")
+endif()
+
 # A fill killed after a checkpoint and resumed ends bit-identical to an uninterrupted one.
 add_test(NAME fill_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fill_resume.sh $<TARGET_FILE:fill> ${T}/fill_resume)
 
