@@ -418,7 +418,23 @@ void DPMBase::setNumberOfOMPThreads(int n) {
 #ifdef _OPENMP
     if (n > 1) omp_set_dynamic(0);
 #endif
-    threads_ = n;
+    threads_ = requestedThreads_ = n;
+    governor_.reset(n);
+}
+
+void DPMBase::chooseThreads(double stepSeconds) {
+    const double sync = stepSync_;
+    stepSync_ = 0;
+    if (requestedThreads_ <= 1) return;
+    const int before = threads_;
+    if (threadSwitchEvery_ > 0) {
+        if (step_ % threadSwitchEvery_ == 0) threads_ = threads_ == 1 ? requestedThreads_ : 1;
+    } else if (adaptThreads_) {
+        governor_.step(stepSeconds, sync);
+        threads_ = governor_.threads();
+    }
+    if (threads_ != before) ++threadSwitches_;
+    if (threads_ < requestedThreads_) ++reducedThreadSteps_;
 }
 
 void DPMBase::checkThreads() const {
@@ -648,13 +664,13 @@ void DPMBase::computeOneTimeStep() {
     time_ += dt_;
     ++step_;
     auto t4 = clock::now();
+    auto s = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
     if (timing_) {
-        auto s = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
         timers_.output += s(t0, t1);
         timers_.integration += s(t1, t2) + s(t3, t4);
         timers_.total += s(t0, t4);
-        (void)t3;
     }
+    chooseThreads(s(t1, t4)); // the step without its output
     if (energyCheckEvery_ > 0 && step_ % energyCheckEvery_ == 0) {
         completePendingKick();
         checkEnergy();

@@ -24,6 +24,7 @@
 #include "ParticleHandler.h"
 #include "RNG.h"
 #include "Species.h"
+#include "ThreadGovernor.h"
 #include "Vec3D.h"
 
 #include <fmt/format.h>
@@ -237,8 +238,23 @@ public:
     /// Each threaded pass needs all n threads: n must not exceed the OpenMP thread limit (OMP_THREAD_LIMIT), the
     /// runtime's dynamic adjustment is switched off, and a run on several threads must not be solved from inside
     /// a parallel region (each is an error).
+    /// With n > 1 the step's passes drop to one thread while the cores are shared with other work, and return to n
+    /// when that is faster again (ThreadGovernor; off with setThreadAdaptation(false)).
     void setNumberOfOMPThreads(int n);
-    int getNumberOfOMPThreads() const { return threads_; }
+    int getNumberOfOMPThreads() const { return requestedThreads_; }
+    /// Threads the next step's passes use: getNumberOfOMPThreads(), or one while the cores are shared.
+    int getActiveThreads() const { return threads_; }
+    /// Whether the passes may drop to one thread on shared cores (default true).
+    void setThreadAdaptation(bool b) {
+        adaptThreads_ = b;
+        threads_ = requestedThreads_;
+        governor_.reset(requestedThreads_);
+    }
+    /// Steps computed on fewer threads than requested, and how often the count changed.
+    std::uint64_t getReducedThreadSteps() const { return reducedThreadSteps_; }
+    std::uint64_t getThreadSwitches() const { return threadSwitches_; }
+    /// For tests: alternate between one thread and the requested count every k steps (0: off), whatever the timings.
+    void setThreadSwitchEvery(unsigned k) { threadSwitchEvery_ = k; }
 
     SpeciesHandler speciesHandler;
     ParticleHandler particleHandler;
@@ -386,7 +402,15 @@ private:
             return *this;
         }
     };
-    int threads_ = 1;
+    int threads_ = 1;          ///< the passes' threads now (requestedThreads_, or 1 while the cores are shared)
+    int requestedThreads_ = 1; ///< setNumberOfOMPThreads
+    bool adaptThreads_ = true;
+    unsigned threadSwitchEvery_ = 0;
+    ThreadGovernor governor_;
+    double stepSync_ = 0; ///< this step's threaded passes' time beyond their threads' mean working time [s]
+    std::uint64_t reducedThreadSteps_ = 0, threadSwitches_ = 0;
+    /// After a step: the threads of the next one (governor_, or the test's alternation).
+    void chooseThreads(double stepSeconds);
     std::vector<OverlapRecord> threadOverlap_;
     std::vector<ForceSpill> spill_;  ///< of each thread but the last: its contributions outside its own rows
     std::vector<FixedVec> rollingT_; ///< the rolling torques of a threaded pass (thread 0 computes all of them)
@@ -426,11 +450,14 @@ private:
         }
         std::vector<double> pass; ///< each thread's working time in the last threaded pass [s]
     };
-    /// Adds a threaded pass's waits and overhead to the timers (`wall`: the pass's time) [s].
+    /// Adds a threaded pass's waits and overhead to the step's synchronisation time (for governor_) and to the
+    /// timers (`wall`: the pass's time) [s].
     void timePass(const LoadShares& s, double wall) {
-        if (!timing_ || s.pass.empty()) return;
+        if (s.pass.empty()) return;
         double most = 0, mean = 0;
         for (double x : s.pass) most = std::max(most, x), mean += x / static_cast<double>(s.pass.size());
+        stepSync_ += std::max(0.0, wall - mean);
+        if (!timing_) return;
         timers_.waits += most - mean;
         timers_.overhead += std::max(0.0, wall - most);
     }

@@ -146,6 +146,15 @@ inline std::string threadShareText(const DPMBase::Timers& T) {
                        timeShare(T, T.waits), timeShare(T, T.overhead));
 }
 
+/// On several threads: how many steps the passes ran on one thread because the cores were shared (ThreadGovernor),
+/// e.g. "one thread in 61 % of the steps, 3 changes of the thread count (cores shared)", or "no step on fewer threads".
+/// `steps`: the steps this process computed.
+inline std::string reducedThreadsText(const DPMBase& sim, std::uint64_t steps) {
+    if (sim.getReducedThreadSteps() == 0) return "no step on fewer threads";
+    return fmt::format("one thread in {:.0f} % of the steps, {} changes of the thread count (cores shared)",
+                       steps > 0 ? 100.0 * double(sim.getReducedThreadSteps()) / double(steps) : 0.0,
+                       sim.getThreadSwitches());
+}
 /// How OpenMP's idle threads wait, as the environment sets it: "GOMP_SPINCOUNT=3000" (the engine's default, set
 /// before libgomp starts; core/DPMBase.cc) or the user's OMP_WAIT_POLICY / GOMP_SPINCOUNT.
 inline std::string openmpWaitText() {

@@ -131,6 +131,7 @@ int main(int argc, char** argv) {
         Bench b;
         unsigned steps = 5000, warmup = 200, settle = 0;
         int threads = 1;
+        bool adaptThreads = false;
         double skin = 0, projectile = 0, v0 = 10, liggghts = 0, outer = 3;
         std::vector<unsigned> tile;
         std::string csv;
@@ -140,6 +141,9 @@ int main(int argc, char** argv) {
             "bed file, columns x y z r [m]")("steps", po::value(&steps)->default_value(steps), "timed steps")(
             "warmup", po::value(&warmup)->default_value(warmup), "untimed steps before (after --settle)")(
             "threads", po::value(&threads)->default_value(1), "threads of the force loop")(
+            "adapt-threads", po::bool_switch(&adaptThreads),
+            "let the passes drop to one thread while the cores are shared, as the other programs do (default: all "
+            "--threads at every step, the figure asked for)")(
             "skin", po::value(&skin)->default_value(0), "Verlet skin [m] (0: 0.1 x mean diameter)")(
             "outer-skin", po::value(&outer)->default_value(3), "the outer neighbour list's skin, in skins (1: full rebuilds only)")(
             "reduced-mass-damping", po::bool_switch(&b.scene.reducedMassDamping), "damping per pair, Eq. 4 (as LIGGGHTS)")(
@@ -152,6 +156,7 @@ int main(int argc, char** argv) {
         po::variables_map vm;
         if (!driver::parseOptions(argc, argv, opts, vm)) return 0;
         b.setNumberOfOMPThreads(threads);
+        b.setThreadAdaptation(adaptThreads);
         if (steps == 0) fail("--steps must be >= 1");
         if (!tile.empty()) {
             if (tile.size() != 2 || tile[0] == 0 || tile[1] == 0) fail("--tile needs two counts >= 1 (NX NY)");
@@ -224,7 +229,9 @@ int main(int argc, char** argv) {
                    b.wallHandler.getObject(scene::BASE)->getNormalForce(), b.particleHandler.getMass() * b.scene.gravity,
                    b.getKineticEnergy());
         fmt::print("time share: {}\n", driver::timeShareText(T));
-        if (threads > 1) fmt::print("of which {}; idle OpenMP threads: {}\n", driver::threadShareText(T), driver::openmpWaitText());
+        if (threads > 1)
+            fmt::print("of which {}; idle OpenMP threads: {}; {}\n", driver::threadShareText(T), driver::openmpWaitText(),
+                       driver::reducedThreadsText(b, b.getNumberOfTimeSteps()));
         fmt::print("CPU time stolen by the hypervisor during the timed steps: {:.1f} % of the machine's\n", stealPct);
         // fingerprint of the final state (positions, velocities, spins by id): equal bits, equal physics
         std::uint64_t h = 1469598103934665603ULL;

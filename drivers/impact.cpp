@@ -310,7 +310,9 @@ int main(int argc, char** argv) {
                    p.wallMass, p.v0, sim.wStar(), sim.fMax(), 1e3 * sim.peakAfterContact(), sim.dxMax(), sim.vImpact(),
                    wall, rate);
         fmt::print("impact: time share: {}{}\n", driver::timeShareText(sim.getTimers()),
-                   threads > 1 ? "; of which " + driver::threadShareText(sim.getTimers()) : std::string());
+                   threads > 1 ? "; of which " + driver::threadShareText(sim.getTimers()) + "; " +
+                                     driver::reducedThreadsText(sim, sim.getNumberOfTimeSteps() - step0)
+                               : std::string());
         fmt::print("impact: against the paper (Fig. 6): W* {:.3f} N / 5 N = {:.2f}, F_base^max {:.2f} N / 60 N = {:.2f}\n",
                    sim.wStar(), sim.wStar() / 5, sim.fMax(), sim.fMax() / 60);
         driver::Json j;

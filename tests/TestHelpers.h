@@ -20,6 +20,9 @@ public:
     Sim() {
         for (File* f : {&dataFile, &fStatFile, &eneFile, &restartFile}) f->setFileType(FileType::NO_FILE);
         setName(tempDir() + "/sim");
+        // the threaded passes run on every thread a test asks for, even when ctest's parallel jobs share the cores
+        // (ThreadGovernor would drop them to one); the governor's own tests switch it back on
+        setThreadAdaptation(false);
     }
     static std::string tempDir() {
         static std::string d = [] {

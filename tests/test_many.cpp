@@ -490,6 +490,60 @@ TEST_CASE("trajectories are bit-identical whatever the number of threads") {
     CHECK(builds > 20);
     CHECK(boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(2), s.setVerletSkin(2e-5); }).first == one);
     CHECK(boxRun(13, 3e-3, [](Sim& s) { s.setNumberOfOMPThreads(3), s.setVerletSkin(2e-5); }).first == one);
+    // the engine may change the passes' thread count between any two steps (ThreadGovernor, on shared cores): the
+    // count alternated every k steps, across rebuilds, filterings and the large particle's list rebuilds
+    for (int threads : {2, 3})
+        for (unsigned k : {1u, 3u, 7u}) {
+            CAPTURE(threads);
+            CAPTURE(k);
+            std::uint64_t switches = 0;
+            CHECK(boxRun(13, 3e-3, [&](Sim& s) {
+                      s.setNumberOfOMPThreads(threads), s.setVerletSkin(2e-5), s.setThreadSwitchEvery(k);
+                      s.afterStep = [&](Sim& q) { switches = q.getThreadSwitches(); };
+                  }).first == one);
+            CHECK(switches > 100);
+        }
+}
+
+TEST_CASE("the thread governor drops to one thread on shared cores, returns when they are free, and holds on free ones") {
+    using G = ThreadGovernor;
+    auto run = [](G& g, std::uint32_t steps, double full, double fullSync, double one) {
+        for (std::uint32_t i = 0; i < steps; ++i)
+            g.threads() > 1 ? g.step(full, fullSync) : g.step(one, 0.0);
+    };
+    G g;
+    g.reset(2);
+    CHECK(g.threads() == 2);
+    // free cores: 5 % of the step in the passes' waits, two threads twice as fast as one: no probe, ever
+    run(g, 100000, 1.0, 0.05, 2.0);
+    CHECK(g.threads() == 2);
+    CHECK(g.switches() == 0);
+    // a slow spell that is not sharing: the waits pass the trigger, but one thread is slower: back to two after
+    // one probe
+    g.reset(2);
+    run(g, G::window + G::probeSettle + G::probeSteps + 1, 1.0, 0.4, 1.8);
+    CHECK(g.threads() == 2);
+    CHECK(g.switches() == 2);
+    // shared cores: 60 % waits, two threads slower than one: one thread after a window and a probe
+    g.reset(2);
+    run(g, G::window + G::probeSettle + G::probeSteps, 3.0, 1.8, 1.5);
+    CHECK(g.threads() == 1);
+    // still shared at the hold's end: the return is tried and fails, and the next hold is twice as long
+    run(g, G::firstHold + G::probeSettle + G::probeSteps, 3.0, 1.8, 1.5);
+    CHECK(g.threads() == 1);
+    run(g, G::firstHold + 10, 3.0, 1.8, 1.5);
+    CHECK(g.threads() == 1); // within the doubled hold
+    // the other work ends: at the next try two threads are faster, and stay
+    run(g, G::firstHold + G::probeSettle + G::probeSteps, 1.0, 0.05, 2.0);
+    CHECK(g.threads() == 2);
+    run(g, 100000, 1.0, 0.05, 2.0);
+    CHECK(g.threads() == 2);
+    // one requested thread: nothing to decide
+    G single;
+    single.reset(1);
+    run(single, 1000, 1.0, 0.9, 0.5);
+    CHECK(single.threads() == 1);
+    CHECK(single.switches() == 0);
 }
 
 TEST_CASE("a run on several threads solved inside a parallel region stops with an error, not with half the work") {
