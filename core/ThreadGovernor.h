@@ -9,9 +9,10 @@
 // On all the threads, it watches the share of the steps' time that the threaded passes spend beyond their threads'
 // mean working time (their waits, their start and end): 2-6 % on free cores, 40-60 % on shared ones. Past
 // `suspectShare` over a window of steps it times a few steps on one thread, and stays on one thread if those are
-// faster than the window's steps were. After a hold it times the full count again and returns to it if that is
-// faster; each failed return doubles the hold. Free cores never reach the trigger, so the decision costs nothing
-// there but two clock readings a step.
+// faster than the window's steps were; if they are not (a slow spell of the host rather than shared cores), it
+// waits a hold before it looks again, and each such probe doubles that hold. On one thread, after a hold it times
+// the full count again and returns to it if that is faster; each failed return doubles the hold. Free cores never
+// reach the trigger, so the decision costs nothing there but two clock readings a step.
 
 #include <algorithm>
 #include <cstdint>
@@ -31,7 +32,8 @@ public:
     void reset(int requested) {
         requested_ = std::max(1, requested);
         phase_ = Phase::Full;
-        hold_ = firstHold;
+        hold_ = cooldownHold_ = firstHold;
+        cooldown_ = 0;
         clear();
     }
     /// Threads for the next step.
@@ -46,6 +48,10 @@ public:
         ++steps_;
         switch (phase_) {
         case Phase::Full:
+            if (cooldown_ > 0) { // after a probe that one thread lost
+                --cooldown_, steps_ = 0;
+                return;
+            }
             time_ += seconds, sync_ += sync;
             if (steps_ < window) return;
             if (time_ > 0 && sync_ > suspectShare * time_) {
@@ -61,6 +67,8 @@ public:
                 oneStep_ = time_ / (steps_ - probeSettle);
                 enter(Phase::One);
             } else {
+                cooldown_ = cooldownHold_;
+                cooldownHold_ = std::min(2 * cooldownHold_, longestHold);
                 enter(Phase::Full);
             }
             return;
@@ -74,7 +82,7 @@ public:
         case Phase::ProbeFull:
             if (!timed(seconds, probeSteps)) return;
             if (time_ / (steps_ - probeSettle) < oneStep_) {
-                hold_ = firstHold;
+                hold_ = cooldownHold_ = firstHold;
                 enter(Phase::Full);
             } else {
                 hold_ = std::min(2 * hold_, longestHold);
@@ -100,7 +108,9 @@ private:
     }
     int requested_ = 1;
     Phase phase_ = Phase::Full;
-    std::uint32_t hold_ = firstHold;
+    std::uint32_t hold_ = firstHold;         ///< steps on one thread before the next return is tried
+    std::uint32_t cooldownHold_ = firstHold; ///< steps on all threads without a look after a lost probe
+    std::uint32_t cooldown_ = 0;             ///< of those, left
     std::uint32_t steps_ = 0, timedSteps_ = 0;
     double time_ = 0, sync_ = 0;
     double fullStep_ = 0, oneStep_ = 0; ///< mean step time on all the threads, on one [s]

@@ -524,6 +524,15 @@ TEST_CASE("the thread governor drops to one thread on shared cores, returns when
     run(g, G::window + G::probeSettle + G::probeSteps + 1, 1.0, 0.4, 1.8);
     CHECK(g.threads() == 2);
     CHECK(g.switches() == 2);
+    // ... and no new probe for a hold, then one, after which the hold doubles: a spell that lasts costs the probes'
+    // steps on one thread, 144 of every 4 400 steps or fewer
+    run(g, G::firstHold - 1, 1.0, 0.4, 1.8);
+    CHECK(g.switches() == 2);
+    run(g, 1 + G::window + G::probeSettle + G::probeSteps, 1.0, 0.4, 1.8);
+    CHECK(g.switches() == 4);
+    CHECK(g.threads() == 2);
+    run(g, 2 * G::firstHold, 1.0, 0.4, 1.8);
+    CHECK(g.switches() == 4);
     // shared cores: 60 % waits, two threads slower than one: one thread after a window and a probe
     g.reset(2);
     run(g, G::window + G::probeSettle + G::probeSteps, 3.0, 1.8, 1.5);
