@@ -420,6 +420,12 @@ void DPMBase::setNumberOfOMPThreads(int n) {
 #endif
     threads_ = requestedThreads_ = n;
     governor_.reset(n);
+    // DPM_ADAPT_THREADS=0 keeps every thread at every step (tests that must run on n threads, benchmarks)
+    if (const char* a = std::getenv("DPM_ADAPT_THREADS")) {
+        const std::string v(a);
+        if (v != "0" && v != "1") fail("DPM_ADAPT_THREADS='{}' must be 0 (every thread at every step) or 1 (the default)", v);
+        adaptThreads_ = v == "1";
+    }
 }
 
 void DPMBase::chooseThreads(double stepSeconds) {

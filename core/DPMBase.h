@@ -239,7 +239,8 @@ public:
     /// runtime's dynamic adjustment is switched off, and a run on several threads must not be solved from inside
     /// a parallel region (each is an error).
     /// With n > 1 the step's passes drop to one thread while the cores are shared with other work, and return to n
-    /// when that is faster again (ThreadGovernor; off with setThreadAdaptation(false)).
+    /// when that is faster again (ThreadGovernor; off with setThreadAdaptation(false) or the environment variable
+    /// DPM_ADAPT_THREADS=0, read here).
     void setNumberOfOMPThreads(int n);
     int getNumberOfOMPThreads() const { return requestedThreads_; }
     /// Threads the next step's passes use: getNumberOfOMPThreads(), or one while the cores are shared.

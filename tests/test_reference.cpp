@@ -92,7 +92,10 @@ TEST_CASE("the reference impact gives the same bits on one and two threads, its 
     // dissipation summed in double per thread, the energy error differed in its last digits (0.009305177249208575
     // against ...207515 for this run). 1 ms after the peak keeps the test short.
     const std::string one = runImpact("threads-1", "--after-peak 0.001 --threads 1");
+    // every step on two threads, even while ctest's other jobs share the cores (the engine would drop to one)
+    ::setenv("DPM_ADAPT_THREADS", "0", 1);
     const std::string two = runImpact("threads-2", "--after-peak 0.001 --threads 2");
+    ::unsetenv("DPM_ADAPT_THREADS");
     auto text = [](const std::string& f) {
         std::ifstream in(f, std::ios::binary);
         REQUIRE(in);
