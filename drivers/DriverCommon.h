@@ -147,13 +147,21 @@ inline std::string threadShareText(const DPMBase::Timers& T) {
 }
 
 /// On several threads: how many steps the passes ran on one thread because the cores were shared (ThreadGovernor),
-/// e.g. "one thread in 61 % of the steps, 3 changes of the thread count (cores shared)", or "no step on fewer threads".
+/// e.g. "one thread in 61 % of the steps (tried, and kept while faster, when the passes waited long), 3 changes of
+/// the thread count", or "no step on fewer threads".
 /// `steps`: the steps this process computed.
 inline std::string reducedThreadsText(const DPMBase& sim, std::uint64_t steps) {
     if (sim.getReducedThreadSteps() == 0) return "no step on fewer threads";
-    return fmt::format("one thread in {:.0f} % of the steps, {} changes of the thread count (cores shared)",
+    return fmt::format("one thread in {:.0f} % of the steps (tried, and kept while faster, when the passes waited "
+                       "long), {} change{} of the thread count",
                        steps > 0 ? 100.0 * double(sim.getReducedThreadSteps()) / double(steps) : 0.0,
-                       sim.getThreadSwitches());
+                       sim.getThreadSwitches(), sim.getThreadSwitches() == 1 ? "" : "s");
+}
+/// After a run on several threads: "<program>: threads: one thread in ... (cores shared)" or "... no step on fewer
+/// threads"; nothing on one thread.
+inline void printThreadUse(const char* program, const DPMBase& sim, std::uint64_t steps) {
+    if (sim.getNumberOfOMPThreads() > 1)
+        fmt::print("{}: {} threads: {}\n", program, sim.getNumberOfOMPThreads(), reducedThreadsText(sim, steps));
 }
 /// How OpenMP's idle threads wait, as the environment sets it: "GOMP_SPINCOUNT=3000" (the engine's default, set
 /// before libgomp starts; core/DPMBase.cc) or the user's OMP_WAIT_POLICY / GOMP_SPINCOUNT.

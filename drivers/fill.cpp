@@ -198,6 +198,7 @@ int main(int argc, char** argv) {
         fmt::print("fill: {} after {:.4f} s ({} steps); N = {}; wall-clock {:.1f} s, {:.3g} particle-steps/s\n",
                    fill.isSettled() ? "settled" : "NOT settled", fill.getTime(), fill.getNumberOfTimeSteps(),
                    P.getNumberOfObjects(), wall, steps * P.getNumberOfObjects() / wall);
+        driver::printThreadUse("fill", fill, fill.getNumberOfTimeSteps() - step0);
         driver::Json j;
         j.add("settled", fill.isSettled()).add("t_s", fill.getTime()).add("steps", static_cast<double>(fill.getNumberOfTimeSteps()));
         scene::summariseBed(fill, p, "fill", j);

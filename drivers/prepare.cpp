@@ -211,6 +211,7 @@ int main(int argc, char** argv) {
         const double steps = static_cast<double>(prep.getNumberOfTimeSteps() - step0);
         fmt::print("prepare: {} after {:.4f} s of protocol; wall-clock {:.1f} s\n", prep.isDone() ? "settled" : "NOT settled",
                    prep.getTime() - t0sim, wall);
+        driver::printThreadUse("prepare", prep, prep.getNumberOfTimeSteps() - step0);
         driver::Json j;
         j.add("settled", prep.isDone()).add("t_s", prep.getTime()).add("base_z_m",
                                                                        prep.wallHandler.getObject(scene::BASE)->getPosition().Z);

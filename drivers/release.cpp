@@ -164,6 +164,7 @@ int main(int argc, char** argv) {
                    "{:.1f} s\n",
                    r.p.wallMass, r.isAtRest() ? "at rest" : "NOT at rest", r.getTime() - r.releaseTime(),
                    r.displacement(), r.maxDisplacement(), wall);
+        driver::printThreadUse("release", r, r.getNumberOfTimeSteps() - step0);
         driver::Json j;
         j.add("at_rest", r.isAtRest())
             .add("t_release_s", r.getTime() - r.releaseTime())
