@@ -11,8 +11,9 @@
 // `suspectShare` over a window of steps it times a few steps on one thread, and stays on one thread if those are
 // faster than the window's steps were; if they are not (a slow spell of the host rather than shared cores), it
 // waits a hold before it looks again, and each such probe doubles that hold. On one thread, after a hold it times
-// the full count again and returns to it if that is faster; each failed return doubles the hold. Free cores never
-// reach the trigger, so the decision costs nothing there but two clock readings a step.
+// the full count again and returns to it if that is faster; each failed return doubles the hold. On free cores the
+// reference impact never reaches the trigger; a small system's short steps can (a fill of 3 000 grains probed three
+// times in 45 000 steps and kept both threads), which costs the probes' steps on one thread.
 
 #include <algorithm>
 #include <cstdint>

@@ -146,7 +146,7 @@ inline std::string threadShareText(const DPMBase::Timers& T) {
                        timeShare(T, T.waits), timeShare(T, T.overhead));
 }
 
-/// On several threads: how many steps the passes ran on one thread because the cores were shared (ThreadGovernor),
+/// On several threads: how many steps the passes ran on one thread, probing or while the cores were shared (ThreadGovernor),
 /// e.g. "one thread in 61 % of the steps (tried, and kept while faster, when the passes waited long), 3 changes of
 /// the thread count", or "no step on fewer threads".
 /// `steps`: the steps this process computed.
@@ -157,8 +157,8 @@ inline std::string reducedThreadsText(const DPMBase& sim, std::uint64_t steps) {
                        steps > 0 ? 100.0 * double(sim.getReducedThreadSteps()) / double(steps) : 0.0,
                        sim.getThreadSwitches(), sim.getThreadSwitches() == 1 ? "" : "s");
 }
-/// After a run on several threads: "<program>: threads: one thread in ... (cores shared)" or "... no step on fewer
-/// threads"; nothing on one thread.
+/// After a run on several threads: "<program>: 2 threads: one thread in ..." or "<program>: 2 threads: no step on
+/// fewer threads"; nothing on one thread.
 inline void printThreadUse(const char* program, const DPMBase& sim, std::uint64_t steps) {
     if (sim.getNumberOfOMPThreads() > 1)
         fmt::print("{}: {} threads: {}\n", program, sim.getNumberOfOMPThreads(), reducedThreadsText(sim, steps));

@@ -62,6 +62,7 @@ endif()
 cli_error(impact_adapt_threads "DPM_ADAPT_THREADS='yes' must be 0 \\(every thread at every step\\) or 1 \\(the default\\)"
           ${CMAKE_COMMAND} -E env DPM_ADAPT_THREADS=yes $<TARGET_FILE:impact> --threads 2
           --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out ${T}/impact_adapt_threads)
+
 # A fill killed after a checkpoint and resumed ends bit-identical to an uninterrupted one.
 add_test(NAME fill_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fill_resume.sh $<TARGET_FILE:fill> ${T}/fill_resume)
 

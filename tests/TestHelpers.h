@@ -21,7 +21,7 @@ public:
         for (File* f : {&dataFile, &fStatFile, &eneFile, &restartFile}) f->setFileType(FileType::NO_FILE);
         setName(tempDir() + "/sim");
         // the threaded passes run on every thread a test asks for, even when ctest's parallel jobs share the cores
-        // (ThreadGovernor would drop them to one); the governor's own tests switch it back on
+        // (ThreadGovernor would drop them to one); the governor's decisions are tested on the class itself
         setThreadAdaptation(false);
     }
     static std::string tempDir() {
