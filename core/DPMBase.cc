@@ -2,6 +2,7 @@
 #include "DPMBase.h"
 
 #include "ContactLaw.h"
+#include "FormatG10.h"
 #include "PairBatch.h"
 #include "Error.h"
 #include "TextIO.h"
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -1359,14 +1361,27 @@ void DPMBase::writeFstatFrame() {
     fmt::format_to(std::back_inserter(b), "# {:.10g} 1\n# {} {} {} {} {} {}\n# {} {} 0 0 0 0\n", time_, min_.X, min_.Y,
                    min_.Z, max_.X, max_.Y, max_.Z, P.getSmallestRadius(), P.getLargestRadius());
     fStatFile.write(b.data(), b.size());
+    // each line: "{:.10g} {} {} " and 13 x "{:.10g}", written by formatG10 (the same characters as fmt, faster)
+    char timeText[32];
+    const std::size_t timeLength = static_cast<std::size_t>(formatG10(timeText, time_) - timeText);
     auto line = [&](fmt::memory_buffer& s, unsigned i, int j, const Vec3D& c, double overlap, double dt, double fn,
                     const Vec3D& ft, const Vec3D& n) {
         const double ftl = ft.getLength();
         const Vec3D t = ftl > 0 ? ft / ftl : Vec3D{};
-        fmt::format_to(std::back_inserter(s),
-                       "{:.10g} {} {} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} "
-                       "{:.10g} {:.10g} {:.10g}\n",
-                       time_, i, j, c.X, c.Y, c.Z, overlap, dt, fn, ftl, n.X, n.Y, n.Z, t.X, t.Y, t.Z);
+        char b[512]; // 2 integers and 14 numbers of at most 24 characters
+        char* p = b;
+        std::memcpy(p, timeText, timeLength);
+        p += timeLength;
+        *p++ = ' ';
+        p = std::to_chars(p, p + 16, i).ptr;
+        *p++ = ' ';
+        p = std::to_chars(p, p + 16, j).ptr;
+        for (double x : {c.X, c.Y, c.Z, overlap, dt, fn, ftl, n.X, n.Y, n.Z, t.X, t.Y, t.Z}) {
+            *p++ = ' ';
+            p = formatG10(p, x);
+        }
+        *p++ = '\n';
+        s.append(b, p);
     };
     // the contacts in file order: the pairs' records, then each wall's contacts; formatted in blocks on the threads
     // and written in block order, the same text for any number of threads

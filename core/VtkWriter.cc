@@ -3,6 +3,7 @@
 
 #include "DPMBase.h"
 #include "File.h"
+#include "FormatG10.h"
 
 #include <algorithm>
 #include <cmath>
@@ -60,7 +61,12 @@ void vectorArray(Buf& b, const char* name, const std::vector<Vec3D>& v) {
 }
 void scalarArray(Buf& b, const char* name, const std::vector<double>& v) {
     fmt::format_to(std::back_inserter(b), "<DataArray type=\"Float64\" Name=\"{}\" format=\"ascii\">\n", name);
-    for (double q : v) fmt::format_to(std::back_inserter(b), "{:.10g}\n", q);
+    for (double q : v) {
+        char t[32];
+        char* e = formatG10(t, q); // fmt's "{:.10g}", faster
+        *e++ = '\n';
+        b.append(t, e);
+    }
     fmt::format_to(std::back_inserter(b), "</DataArray>\n");
 }
 /// Vertex cells, one per point.

@@ -3,7 +3,8 @@
 # paraview: opens the VTK output in Debian's ParaView (ctest -L paraview).
 find_package(doctest REQUIRED)
 add_executable(unit_tests main.cpp test_collisions.cpp test_friction.cpp test_many.cpp test_restart.cpp
-               test_movable_wall.cpp test_readers.cpp test_stability.cpp)
+               test_movable_wall.cpp test_readers.cpp test_stability.cpp
+               test_format.cpp)
 target_link_libraries(unit_tests PRIVATE dpm dpm_analysis doctest::doctest)
 target_sources(unit_tests PRIVATE test_fits.cpp)
 add_test(NAME unit COMMAND unit_tests)
