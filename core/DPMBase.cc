@@ -914,6 +914,7 @@ void DPMBase::computeAllForces(bool record) {
         threadDiss_[t] = d;
         threadOverlap_[t] = {o.ratio, o.idP, o.idI, o.wall};
         if (t == 0) t3 = clock::now();
+        if (spill) spill->publish();
         if (T > 1) passDone_[t].pass.store(pass, std::memory_order_release);
         // totals: the integer sums of this thread's particles (the grains of its rows; the last thread's also the
         // large particles), back to double, plus gravity
@@ -955,7 +956,7 @@ void DPMBase::computeAllForces(bool record) {
                 }
             waited = std::chrono::duration<double>(clock::now() - waitFrom).count();
             for (int u = 0; u < t; ++u)
-                for (const ForceSpill::Entry& e : spill_[u].entries) {
+                for (const ForceSpill::Entry& e : spill_[u].published) {
                     if (e.j < qBegin || e.j >= qEnd) continue;
                     for (int c = 0; c < 3; ++c) {
                         P.fAcc[e.j][c] += e.f[c];
