@@ -882,12 +882,28 @@ void DPMBase::computeAllForces(bool record) {
         std::vector<PairRecord>* bigRec = record ? &bigRecords_[t] : nullptr;
         std::vector<std::uint32_t>* bigPlaces = record ? &bigRecordPlaces_[t] : nullptr;
         if (record) bigRec->clear(), bigPlaces->clear();
+        // the rows [rowCut_[t], uncheckedTo) reach no grain beyond the thread's own (reachBefore is a running
+        // maximum: one past the largest partner of all the rows before; the last thread owns every grain)
+        std::uint32_t uncheckedTo = rowCut_[t];
+        if (t == T - 1)
+            uncheckedTo = rowCut_[t + 1];
+        else if (L.reachBefore.size() == L.nSmall + 1u) {
+            const auto from = L.reachBefore.begin() + rowCut_[t], to = L.reachBefore.begin() + rowCut_[t + 1] + 1;
+            const auto past = std::upper_bound(from, to, k.ownTo); // the first place beyond ownTo
+            if (past != from) uncheckedTo = static_cast<std::uint32_t>(past - L.reachBefore.begin()) - 1;
+        }
         // particle pairs: grains from the half list, then the large-particle pairs
         auto pairs = [&](auto recordTag) {
             constexpr bool R = decltype(recordTag)::value;
-            // (a row's own grain is always this thread's; its partners too when one thread does the whole pass)
-            if (T > 1) grainRows<R, true>(k, L, rowCut_[t], rowCut_[t + 1], L.spring.data(), d, o, rec);
-            else grainRows<R, false>(k, L, rowCut_[t], rowCut_[t + 1], L.spring.data(), d, o, rec);
+            // (a row's own grain is always this thread's; so are its partners when one thread does the whole pass,
+            // and in the rows before uncheckedTo, whose partners all come before the thread's last owned grain: the
+            // check costs 2.5 % of the rows' time, and only the rows next to the next thread's need it)
+            if (T > 1) {
+                grainRows<R, false>(k, L, rowCut_[t], uncheckedTo, L.spring.data(), d, o, rec);
+                grainRows<R, true>(k, L, uncheckedTo, rowCut_[t + 1], L.spring.data(), d, o, rec);
+            } else {
+                grainRows<R, false>(k, L, rowCut_[t], rowCut_[t + 1], L.spring.data(), d, o, rec);
+            }
             // the large-particle pairs of this thread's grains (a pair of two large particles: the last thread's)
             largeParticlePairs<R>(k, L, rowCut_[t], t == T - 1 ? ~0u : rowCut_[t + 1], d, o, bigRec, bigPlaces);
         };
