@@ -85,8 +85,8 @@ struct OverlapRecord {
 
 /// One thread's fixed-point contributions to particles outside its own block of rows (a partner beyond its last row,
 /// a large particle), when threads share the force pass: the thread that owns the particle adds them after the
-/// barrier. The entries are compact, in order of first use (the owner reads their published copy in one sweep); the entry
-/// array is sized once, so adding to it never allocates and the pointers into it stay valid.
+/// barrier. The entries are compact, in order of first use (the owner reads their published copy in one sweep); the
+/// entry array is sized once, so adding to it never allocates and the pointers into it stay valid.
 struct ForceSpill {
     struct Entry {
         FixedVec f, t;
@@ -96,7 +96,7 @@ struct ForceSpill {
     /// The entries as the owners read them: `entries` copied in one sequential burst when the thread's pairs are
     /// done (publish). Lines that another core read in the last pass must be taken back from it before they are
     /// written again, a round trip between the cores (315-420 ns on the 2-vCPU VM); scattered among the pairs,
-    /// those writes stalled the thread's rows next to the cut (+15 us a step on the bed), while the burst overlaps them.
+    /// those writes stalled the thread's rows next to the cut (+15 us a step on the bed); the burst overlaps them.
     std::vector<Entry> published;
     std::vector<std::uint32_t> at; ///< per particle: 1 + its entry, or 0
     void resize(std::size_t n) {
