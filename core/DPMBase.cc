@@ -895,15 +895,11 @@ void DPMBase::computeAllForces(bool record) {
         // particle pairs: grains from the half list, then the large-particle pairs
         auto pairs = [&](auto recordTag) {
             constexpr bool R = decltype(recordTag)::value;
-            // (a row's own grain is always this thread's; so are its partners when one thread does the whole pass,
-            // and in the rows before uncheckedTo, whose partners all come before the thread's last owned grain: the
-            // check costs 2.5 % of the rows' time, and only the rows next to the next thread's need it)
-            if (T > 1) {
-                grainRows<R, false>(k, L, rowCut_[t], uncheckedTo, L.spring.data(), d, o, rec);
-                grainRows<R, true>(k, L, uncheckedTo, rowCut_[t + 1], L.spring.data(), d, o, rec);
-            } else {
-                grainRows<R, false>(k, L, rowCut_[t], rowCut_[t + 1], L.spring.data(), d, o, rec);
-            }
+            // (a row's own grain is always this thread's; so are its partners in the rows before uncheckedTo, all of
+            // them when one thread does the whole pass: the check costs 2.5 % of the rows' time, and only the rows
+            // next to the next thread's need it)
+            grainRows<R, false>(k, L, rowCut_[t], uncheckedTo, L.spring.data(), d, o, rec);
+            grainRows<R, true>(k, L, uncheckedTo, rowCut_[t + 1], L.spring.data(), d, o, rec);
             // the large-particle pairs of this thread's grains (a pair of two large particles: the last thread's)
             largeParticlePairs<R>(k, L, rowCut_[t], t == T - 1 ? ~0u : rowCut_[t + 1], d, o, bigRec, bigPlaces);
         };
