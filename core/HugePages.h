@@ -27,4 +27,14 @@ void reserveOnHugePages(std::vector<V>& v, std::size_t n) {
     v.swap(b);
 }
 
+/// Replaces v by n value-initialised elements in a new buffer, on huge pages where it spans some.
+template <class V>
+void renewOnHugePages(std::vector<V>& v, std::size_t n) {
+    std::vector<V> b;
+    b.reserve(n);
+    adviseHugePages(b.data(), n * sizeof(V));
+    b.resize(n);
+    v.swap(b);
+}
+
 } // namespace dpm
