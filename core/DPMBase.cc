@@ -217,6 +217,7 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
             // prefetch the partner a few pairs ahead (large beds do not fit the caches)
             const std::uint32_t ahead = L.partner[std::min(q + 12, qLast)];
             __builtin_prefetch(&k.x[ahead]);
+            __builtin_prefetch(&k.r[ahead]);
             __builtin_prefetch(&k.v[ahead]);
             __builtin_prefetch(&k.w[ahead]);
             __builtin_prefetch(&k.fAcc[ahead], 1);
