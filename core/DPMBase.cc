@@ -285,6 +285,15 @@ void wallContacts(const Kernel& k, WallLawFunction law, BaseWall& w, int wi, std
         int nt = 0;
         for (; q < qe && nt < B; ++q) {
             const std::uint32_t j = l.slot[q];
+            // prefetch the grain a few entries ahead: a wall's grains lie apart in large beds
+            const std::uint32_t ahead = l.slot[std::min(q + 8, qe - 1)];
+            __builtin_prefetch(&k.x[ahead]);
+            __builtin_prefetch(&k.r[ahead]);
+            __builtin_prefetch(&k.v[ahead]);
+            __builtin_prefetch(&k.w[ahead]);
+            __builtin_prefetch(&k.invM[ahead]);
+            __builtin_prefetch(&k.fAcc[ahead], 1);
+            __builtin_prefetch(&k.tAcc[ahead], 1);
             const Vec3D x = k.x[j], v = k.v[j], spin = k.w[j];
             const double overlap = k.r[j] - Vec3D::dot(pl.point - x, pl.normal);
             qs[nt] = static_cast<std::uint32_t>(q), ts[nt] = k.sp[j] * k.nsp + ws;
