@@ -134,8 +134,10 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
               Vec3D* const* sp, FixedTally& dOut, OverlapTally& oOut, std::vector<PairRecord>* rec) {
     // (1b) gather the touching pairs' data (their species pairs only if the grains are not all of one species)
     std::uint32_t ts[PairBatch::B];
-    const std::uint32_t t0 = nt > 0 ? k.sp[is[0]] * k.nsp + k.sp[js[0]] : 0;
     const bool oneSpecies = OneSpecies && k.grainsOfOneSpecies;
+    // (the grains of one species: the pair's from the first grain alone, whose data are at hand; the partner's
+    // species would be a load from anywhere in a large bed, once per batch)
+    const std::uint32_t t0 = nt > 0 ? k.sp[is[0]] * k.nsp + k.sp[oneSpecies ? is[0] : js[0]] : 0;
     bool uniform = true;
     for (int c = 0; c < nt; ++c) {
         const std::uint32_t a = is[c], j = js[c];
