@@ -54,7 +54,7 @@ struct Kernel {
     const ContactParameters* table;
     unsigned nsp;
     bool perMass; ///< whether any species pair's damping uses the reduced mass (else the law needs no masses)
-    bool grainsOfOneSpecies; ///< whether the grains (the half list's rows) are all of one species
+    std::uint32_t grainPair; ///< the species pair of two grains (the half list's rows) if all are of one species, else ~0u
     double dt, invqF, invqT;
     PairLawFunction law; ///< the batch contact law for this processor (chosen outside the threaded region)
     /// Where the contact force and torque on particle j accumulate: the shared arrays if this thread owns it, else
@@ -134,10 +134,10 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
               Vec3D* const* sp, FixedTally& dOut, OverlapTally& oOut, std::vector<PairRecord>* rec) {
     // (1b) gather the touching pairs' data (their species pairs only if the grains are not all of one species)
     std::uint32_t ts[PairBatch::B];
-    const bool oneSpecies = OneSpecies && k.grainsOfOneSpecies;
-    // (the grains of one species: the pair's from the first grain alone, whose data are at hand; the partner's
-    // species would be a load from anywhere in a large bed, once per batch)
-    const std::uint32_t t0 = nt > 0 ? k.sp[is[0]] * k.nsp + k.sp[oneSpecies ? is[0] : js[0]] : 0;
+    const bool oneSpecies = OneSpecies && k.grainPair != ~0u;
+    // (grains of one species: their pair without a look-up; the species of the batch's grains would be loads from
+    // anywhere in a large bed, once per batch)
+    const std::uint32_t t0 = oneSpecies ? k.grainPair : nt > 0 ? k.sp[is[0]] * k.nsp + k.sp[js[0]] : 0;
     bool uniform = true;
     for (int c = 0; c < nt; ++c) {
         const std::uint32_t a = is[c], j = js[c];
@@ -870,7 +870,7 @@ void DPMBase::computeAllForces(bool record) {
         rowCut_[T] = rows;
     }
     // a half list of grains of one species (the study's) gives batches of one parameter set, without a look-up
-    const bool grainsOfOneSpecies = L.grainSpecies != ~0u;
+    const std::uint32_t grainPair = L.grainSpecies != ~0u ? L.grainSpecies * nSpecies_ + L.grainSpecies : ~0u;
     const PairLawFunction law = pairLaw(); // may throw (DPM_SIMD): not inside the threaded region
     const WallLawFunction wallLawFn = wallLaw();
     std::chrono::steady_clock::time_point t2, t3;
@@ -885,7 +885,7 @@ void DPMBase::computeAllForces(bool record) {
         if (spill) spill->clear(); // its entries were added to their particles in the last pass
         Kernel k{P.x.data(), P.v.data(), P.w.data(), P.r.data(), P.invM.data(), P.species.data(), P.id.data(),
                  P.fAcc.data(), P.tAcc.data(), t == T - 1 ? static_cast<std::uint32_t>(n) : rowCut_[t + 1],
-                 spill, table_.data(), nSpecies_, perMassDamping_, grainsOfOneSpecies, dt_, invqF_, invqT_, law};
+                 spill, table_.data(), nSpecies_, perMassDamping_, grainPair, dt_, invqF_, invqT_, law};
         FixedTally d; // thread-local: one shared cache line would bounce between the threads at every contact
         OverlapTally o;
         std::vector<PairRecord>* rec = record ? (t == 0 ? &records_ : &threadRecords_[t]) : nullptr;
