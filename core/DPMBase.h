@@ -162,6 +162,9 @@ public:
     double getVerletSkin() const { return neighbours_.getSkin(); }
     /// The outer neighbour list's skin, in skins (NeighbourList::setOuterSkinFactor; 1: full rebuilds only).
     void setVerletOuterSkinFactor(double f) { neighbours_.setOuterSkinFactor(f); }
+    /// The cells' order in wide boxes (NeighbourList::setCellColumns): layers of more than layerCells cells are cut
+    /// into columns of about columnCells cells in cross-section.
+    void setCellColumns(std::size_t layerCells, std::size_t columnCells) { neighbours_.setCellColumns(layerCells, columnCells); }
     /// Print a progress line at most every `seconds` of wall-clock time (0 = never).
     void setProgressInterval(double seconds) { progressInterval_ = seconds; }
     /// Record particle-pair contact forces in every force pass (otherwise only when an output needs them).

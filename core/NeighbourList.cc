@@ -262,14 +262,15 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
         };
         const bool alongX = n_[0] >= n_[1]; // the layers' axis: the longer horizontal one
         const std::uint64_t nLayers = alongX ? n_[0] : n_[1], nAcross = alongX ? n_[1] : n_[0];
-        // A box whose layers hold more than 1 000 cells (some 3 500 grains of the study's bed, 0.5 MB of their
-        // state: two layers no longer fit a core's 1 MB cache) is cut into columns of about 200 cells in
+        // A box whose layers hold more than 1 000 cells (setCellColumns; some 3 500 grains of the study's bed, 0.5
+        // MB of their state: two layers no longer fit a core's 1 MB cache) is cut into columns of about 200 cells in
         // cross-section: across, into strips, and along the layers' axis into as many layers as a strip is wide.
         // The columns come one after the other (all strips of the first layers, then of the next), each layer by
         // layer, so a column's layer and the next stay in the core's cache; and the threads' blocks, cut where
         // the columns of two rows of them meet, still meet mostly along a layer. (The 100x bed's layers hold 1 690
         // cells: 6 % faster so; the 10x bed's 546 and the shared bed's 169 are one column.)
-        const std::uint64_t strips = nAcross * n_[2] > 1000 ? nAcross * n_[2] / 200 : 1;
+        const std::uint64_t layerCells = nAcross * n_[2];
+        const std::uint64_t strips = layerCells > columnLayerCells_ ? std::max<std::uint64_t>(1, std::min<std::uint64_t>(nAcross, layerCells / columnCells_)) : 1;
         const std::uint64_t rows = strips == 1 ? 1 : std::max<std::uint64_t>(1, nLayers * strips / nAcross);
         std::vector<std::pair<std::uint64_t, std::uint32_t>> code(nCells);
         for (std::size_t c = 0; c < nCells; ++c) {

@@ -12,7 +12,8 @@
 ///   last filtering, plus the two since, reach the outer skin, or a wall has moved more than the outer skin minus
 ///   the largest grain displacement. At each full build the particles are re-ordered by cell: layer by layer
 ///   across the longer horizontal axis, each layer along a Morton (space-filling) curve, so neighbours sit close in
-///   memory and the threads' blocks of rows meet along a plane.
+///   memory and the threads' blocks of rows meet along a plane (in a box whose layers hold more than 1 000 cells,
+///   column by column of about 200 cells in cross-section, each column layer by layer).
 /// - Particles much larger than the grains (radius > 1.5 x the median; the projectile), and grains that would cross
 ///   half the skin within 50 steps at their speed and acceleration of the last step (ejecta, and the grains a
 ///   projectile is about to throw), are kept out of the cells: each gets its own list from the cells its reach
@@ -27,6 +28,8 @@
 #include "../walls/BaseWall.h"
 #include "ParticleHandler.h"
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -55,6 +58,13 @@ public:
     /// springs carried by position in the outer list. 1: every rebuild is a full one.
     void setOuterSkinFactor(double f) { outerFactor_ = f; }
     double getOuterSkinFactor() const { return outerFactor_; }
+    /// The cells' order in a wide box: a box whose layers hold more than layerCells cells is cut into columns of
+    /// about columnCells cells in cross-section, each layer by layer (defaults 1000 and 200: two layers of 1000
+    /// cells of the study's bed, some 7 000 grains, outgrow a 1 MB L2 cache; a column's 200 do not). The same
+    /// physics for any values; they take effect at the next full build.
+    void setCellColumns(std::size_t layerCells, std::size_t columnCells) {
+        columnLayerCells_ = layerCells, columnCells_ = std::max<std::size_t>(1, columnCells), rankOf_.clear();
+    }
     /// The time step, which sets the speed above which a grain counts as fast.
     void setTimeStep(double dt) { dt_ = dt; }
     /// Threads of the rebuild (pair build, filtering, spring history, re-ordering, wall lists); the list is the same
@@ -147,6 +157,7 @@ private:
 
     double skin_ = 0, bigSkin_ = 0, cell_ = 0, dt_ = 0;
     double outerFactor_ = 3, outerSkin_ = 0;
+    std::size_t columnLayerCells_ = 1000, columnCells_ = 200; ///< setCellColumns
     // the outer list (CSR over the grain slots, as the list), and the outer entry of each entry of the list
     std::vector<std::uint32_t> outerStart_, outerPartner_, innerOf_, oldInnerOf_;
     std::vector<Vec3D> oldSpring_, oldRoll_; ///< scratch of filterGrainPairs
