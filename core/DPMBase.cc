@@ -178,6 +178,16 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
     oOut = o;
 }
 
+/// Prefetches what a contact of particle j reads (position, radius, velocity, spin) and writes (its accumulators).
+inline void prefetchParticle(const Kernel& k, std::uint32_t j) {
+    __builtin_prefetch(&k.x[j]);
+    __builtin_prefetch(&k.r[j]);
+    __builtin_prefetch(&k.v[j]);
+    __builtin_prefetch(&k.w[j]);
+    __builtin_prefetch(&k.fAcc[j], 1);
+    __builtin_prefetch(&k.tAcc[j], 1);
+}
+
 /// (1a) of one listed pair (i, j), given x_i and r_i: its separation into slot nt of the batch, and its spring, whose
 /// own slot is cleared (runBatch writes a touching pair's back; a separated pair's history ends). Returns whether the
 /// pair touches: the caller keeps it by advancing nt, without a branch (whether a listed pair touches is
@@ -217,13 +227,7 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
         for (; q < qEnd && nt < B; ++q) {
             const std::uint32_t i = L.owner[q], j = L.partner[q];
             // prefetch the partner a few pairs ahead (large beds do not fit the caches)
-            const std::uint32_t ahead = L.partner[std::min(q + 12, qLast)];
-            __builtin_prefetch(&k.x[ahead]);
-            __builtin_prefetch(&k.r[ahead]);
-            __builtin_prefetch(&k.v[ahead]);
-            __builtin_prefetch(&k.w[ahead]);
-            __builtin_prefetch(&k.fAcc[ahead], 1);
-            __builtin_prefetch(&k.tAcc[ahead], 1);
+            prefetchParticle(k, L.partner[std::min(q + 12, qLast)]);
             nt += stagePair(k, b, nt, i, j, k.x[i], k.r[i], springs[q], is, js, sp);
         }
         runBatch<Record, true, false, Shared>(k, b, nt, is, js, sp, d, o, rec);
@@ -289,13 +293,8 @@ void wallContacts(const Kernel& k, WallLawFunction law, BaseWall& w, int wi, std
             const std::uint32_t j = l.slot[q];
             // prefetch the grain a few entries ahead: a wall's grains lie apart in large beds
             const std::uint32_t ahead = l.slot[std::min(q + 8, qe - 1)];
-            __builtin_prefetch(&k.x[ahead]);
-            __builtin_prefetch(&k.r[ahead]);
-            __builtin_prefetch(&k.v[ahead]);
-            __builtin_prefetch(&k.w[ahead]);
+            prefetchParticle(k, ahead);
             __builtin_prefetch(&k.invM[ahead]);
-            __builtin_prefetch(&k.fAcc[ahead], 1);
-            __builtin_prefetch(&k.tAcc[ahead], 1);
             const Vec3D x = k.x[j], v = k.v[j], spin = k.w[j];
             const double overlap = k.r[j] - Vec3D::dot(pl.point - x, pl.normal);
             qs[nt] = static_cast<std::uint32_t>(q), ts[nt] = k.sp[j] * k.nsp + ws;

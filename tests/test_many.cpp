@@ -440,6 +440,14 @@ void withRollingFriction(Sim& s) {
         sp->setRollingDissipation(0.4 * sp->getDissipation());
     };
 }
+/// The cells' order tests' bed: 4000 grains of radius 1-1.5 mm at rest in a 6 cm box, solved for two steps (its
+/// neighbour list built).
+void solveOrderBox(Sim& s) {
+    s.setup = [&](Sim& q) { fillBox(q, makeSpecies(1e-4, 0.8, sphereMass(1.25e-3), 0.4), 4000, 1e-3, 1.5e-3, 0.06, 0, 0, 3); };
+    s.setTimeStep(2e-6);
+    s.setTimeMax(4e-6);
+    s.solve();
+}
 } // namespace
 
 TEST_CASE("trajectories are bit-identical whatever the Verlet skin (list history and particle ordering)") {
@@ -523,12 +531,9 @@ TEST_CASE("cut into columns, the cells' order keeps partners nearer in storage, 
     // columns). The few pairs across two rows of columns lie farther (the 90th percentile: 650 against 411), here
     // where a row is two layers thick; in the 100x bed a row is sixteen. Bound: 0.7 of the layers' distance.
     Sim s;
-    s.setup = [&](Sim& q) { fillBox(q, makeSpecies(1e-4, 0.8, sphereMass(1.25e-3), 0.4), 4000, 1e-3, 1.5e-3, 0.06, 0, 0, 3); };
-    s.setTimeStep(2e-6);
-    s.setTimeMax(4e-6);
-    s.solve();
+    solveOrderBox(s);
     std::vector<BaseWall*> walls(s.wallHandler.begin(), s.wallHandler.end());
-    const auto medianGap = [&](std::size_t layerCells, std::set<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
+    const auto threeQuarterGap = [&](std::size_t layerCells, std::set<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
         NeighbourList l = s.getNeighbourList();
         l.setSkin(1e-3);
         l.setCellColumns(layerCells, 20);
@@ -544,7 +549,7 @@ TEST_CASE("cut into columns, the cells' order keeps partners nearer in storage, 
         return gaps[gaps.size() * 3 / 4];
     };
     std::set<std::pair<std::uint32_t, std::uint32_t>> layered, columns;
-    const std::uint32_t layers = medianGap(1000, layered), cut = medianGap(50, columns);
+    const std::uint32_t layers = threeQuarterGap(1000, layered), cut = threeQuarterGap(50, columns);
     MESSAGE("three quarters of the listed pairs lie within " << layers << " slots in layers, " << cut << " in columns");
     CHECK(columns == layered); // the same pairs
     CHECK(cut < 0.6 * layers);
@@ -767,10 +772,7 @@ TEST_CASE("the cells' order makes two threads' blocks of rows meet along a plane
     // before the eighteenth session, spreads them over the second block: measured with it, 202 grains, 99 % of them
     // within 0.80 of the block, against 110 within 0.21 with layers. The bound, 40 % of the block, lies between.
     Sim s;
-    s.setup = [&](Sim& q) { fillBox(q, makeSpecies(1e-4, 0.8, sphereMass(1.25e-3), 0.4), 4000, 1e-3, 1.5e-3, 0.06, 0, 0, 3); };
-    s.setTimeStep(2e-6);
-    s.setTimeMax(4e-6);
-    s.solve();
+    solveOrderBox(s);
     std::vector<BaseWall*> walls(s.wallHandler.begin(), s.wallHandler.end());
     NeighbourList l = s.getNeighbourList();
     l.setSkin(1e-3); // many candidates per row: every grain near the cut has partners across it
