@@ -271,7 +271,7 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
         // cells: 6 % faster so; the 10x bed's 546 and the shared bed's 169 are one column.)
         const std::uint64_t layerCells = nAcross * n_[2];
         const std::uint64_t strips = layerCells > columnLayerCells_ ? std::max<std::uint64_t>(1, std::min<std::uint64_t>(nAcross, layerCells / columnCells_)) : 1;
-        const std::uint64_t rows = strips == 1 ? 1 : std::max<std::uint64_t>(1, nLayers * strips / nAcross);
+        const std::uint64_t rows = std::max<std::uint64_t>(1, nLayers * strips / nAcross);
         std::vector<std::pair<std::uint64_t, std::uint32_t>> code(nCells);
         for (std::size_t c = 0; c < nCells; ++c) {
             const std::uint64_t cx = c % n_[0], cy = (c / n_[0]) % n_[1], cz = c / (static_cast<std::size_t>(n_[0]) * n_[1]);

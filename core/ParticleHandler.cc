@@ -28,7 +28,6 @@ SphericalParticle* ParticleHandler::copyAndAddObject(const SphericalParticle& p)
     t.emplace_back();
     fAcc.push_back({0, 0, 0});
     tAcc.push_back({0, 0, 0});
-    accumulatorsOnHugePages_ = false; // the arrays may have moved
     r.push_back(p.getRadius());
     m.push_back(p.getMass());
     invM.push_back(0);
@@ -129,8 +128,7 @@ double ParticleHandler::getHighestPositionZ() const {
 template <class V>
 void ParticleHandler::permute(std::vector<V>& a, const std::vector<std::uint32_t>& perm) {
     // The new array on huge pages where it spans some (HugePages.h). Every array is made anew here at each full
-    // neighbour-list build, the first included, so all of them are on huge pages from then on (the accumulators,
-    // zero at a build, are made anew once in reorder instead).
+    // neighbour-list build, the first included, so all of them are on huge pages from then on.
     std::vector<V> tmp;
     renewOnHugePages(tmp, a.size());
     for (std::size_t k = 0; k < perm.size(); ++k) tmp[k] = a[perm[k]];
@@ -138,10 +136,6 @@ void ParticleHandler::permute(std::vector<V>& a, const std::vector<std::uint32_t
 }
 
 void ParticleHandler::reorder(const std::vector<std::uint32_t>& perm, int threads, bool resetReference) {
-    auto zero = [](const std::vector<FixedVec>& a) {
-        return std::all_of(a.begin(), a.end(), [](const FixedVec& q) { return (q[0] | q[1] | q[2]) == 0; });
-    };
-    const bool accumulators = !(zero(fAcc) && zero(tAcc));
     // the arrays are independent: threads take them in turns (the larger ones first)
     auto task = [&](int a) {
         switch (a) {
@@ -150,10 +144,10 @@ void ParticleHandler::reorder(const std::vector<std::uint32_t>& perm, int thread
         case 2: permute(w, perm); break;
         case 3: permute(f, perm); break;
         case 4: permute(t, perm); break;
-        // zero accumulators (as after every force pass) need no permutation, but are made anew once on huge pages:
-        // the force loop adds into them at every pair's partner, anywhere in the arrays
-        case 5: if (accumulators) permute(fAcc, perm); else if (!accumulatorsOnHugePages_) renewOnHugePages(fAcc, fAcc.size()); break;
-        case 6: if (accumulators) permute(tAcc, perm); else if (!accumulatorsOnHugePages_) renewOnHugePages(tAcc, tAcc.size()); break;
+        // the accumulators too, though zero after every force pass: made anew, they are on huge pages as well (the
+        // force loop adds into them at every pair's partner, anywhere in the arrays)
+        case 5: permute(fAcc, perm); break;
+        case 6: permute(tAcc, perm); break;
         case 7: if (!resetReference) permute(xRef, perm); break;
         case 8: permute(r, perm); break;
         case 9: permute(m, perm); break;
@@ -167,7 +161,6 @@ void ParticleHandler::reorder(const std::vector<std::uint32_t>& perm, int thread
     constexpr int tasks = 15;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads)) if (threads > 1)
     for (int a = 0; a < tasks; ++a) task(a);
-    accumulatorsOnHugePages_ = true;
     if (resetReference) {
         if (xRef.size() != x.size() || !referenceOnHugePages_) { // made anew the first time, as permute does
             renewOnHugePages(xRef, x.size());

@@ -96,7 +96,6 @@ private:
     friend class DPMBase;
     double pendingHalfKick_ = 0;
     bool referenceOnHugePages_ = false; ///< xRef was made on huge pages by reorder(..., resetReference)
-    bool accumulatorsOnHugePages_ = false; ///< fAcc and tAcc were made on huge pages by reorder, and not moved since
     template <class V> void permute(std::vector<V>& a, const std::vector<std::uint32_t>& perm);
 };
 
