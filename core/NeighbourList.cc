@@ -1,11 +1,9 @@
 // SPDX-License-Identifier: MIT
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 #include "NeighbourList.h"
 
 #include "Error.h"
 #include "HugePages.h"
+#include "PairBatch.h"
 
 #include <algorithm>
 #include <array>
@@ -43,21 +41,6 @@ void countingSort(std::size_t count, std::size_t keys, Key key, std::vector<std:
     next.assign(start.begin(), start.end() - 1);
     for (std::size_t q = 0; q < count; ++q) order[next[key(q)]++] = static_cast<std::uint32_t>(q);
 }
-/// The 26 neighbour cells. A grain's row lists the later grains of its own cell and every grain of the neighbour
-/// cells that come later in the cells' order: each pair once, always from its earlier grain (j > i), so that a
-/// thread handling a block of rows writes only to the grains from its first row on.
-struct Offset {
-    int x, y, z;
-};
-constexpr auto neighbourOffsets = [] {
-    std::array<Offset, 26> o{};
-    int k = 0;
-    for (int z = -1; z <= 1; ++z)
-        for (int y = -1; y <= 1; ++y)
-            for (int x = -1; x <= 1; ++x)
-                if (x || y || z) o[k++] = {x, y, z};
-    return o;
-}();
 } // namespace
 
 std::vector<std::uint32_t> NeighbourList::bigSlots() const {
@@ -357,104 +340,6 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     p.needsRebuild = false;
 }
 
-namespace {
-/// Appends to `out` (from index 0 on) the half-list partners of the grain rows [begin, end) and sets rowStart[i] to
-/// each row's start in `out`; returns the number of partners. Without a branch per candidate: whether a candidate is
-/// kept is unpredictable.
-struct RowBuilder {
-    const double *xs, *ys, *zs, *rs; ///< the grains' coordinates and radii, one array each (by slot)
-    const std::vector<std::uint8_t>& fixed;
-    bool anyFixed; ///< whether any grain is fixed (two fixed grains make no pair)
-    const std::vector<std::uint32_t>& cellOf;
-    const std::vector<std::uint32_t>& cellStart;
-    const std::vector<std::uint32_t>& rankOf;
-    const int* n;
-    double skin;
-
-    /// Appends the candidates j in [jb, je) within r_i + r_j + skin of grain i to o from o[m] on; returns the new m.
-    /// Two candidates at a time (SSE2, the x86-64 baseline), with the operations of the scalar test in its order:
-    /// the same pairs.
-    template <bool AnyFixed>
-    std::size_t within(std::uint32_t i, std::uint32_t jb, std::uint32_t je, std::uint32_t* o, std::size_t m) const {
-        const double xi = xs[i], yi = ys[i], zi = zs[i], ri = rs[i];
-        const bool fi = AnyFixed && fixed[i] != 0;
-        std::uint32_t j = jb;
-#if defined(__SSE2__)
-        const __m128d X = _mm_set1_pd(xi), Y = _mm_set1_pd(yi), Z = _mm_set1_pd(zi), R = _mm_set1_pd(ri),
-                      S = _mm_set1_pd(skin);
-        for (; j + 1 < je; j += 2) {
-            const __m128d dx = _mm_sub_pd(X, _mm_loadu_pd(xs + j)), dy = _mm_sub_pd(Y, _mm_loadu_pd(ys + j)),
-                          dz = _mm_sub_pd(Z, _mm_loadu_pd(zs + j));
-            const __m128d d2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
-            const __m128d reach = _mm_add_pd(_mm_add_pd(R, _mm_loadu_pd(rs + j)), S);
-            int keep = _mm_movemask_pd(_mm_cmplt_pd(d2, _mm_mul_pd(reach, reach)));
-            if constexpr (AnyFixed) keep &= ~((fi & (fixed[j] != 0)) | (fi & (fixed[j + 1] != 0)) << 1);
-            o[m] = j;
-            m += keep & 1;
-            o[m] = j + 1;
-            m += keep >> 1;
-        }
-#endif
-        for (; j < je; ++j) {
-            const double dx = xi - xs[j], dy = yi - ys[j], dz = zi - zs[j];
-            const double reach = ri + rs[j] + skin;
-            const bool keep = (dx * dx + dy * dy + dz * dz < reach * reach) & !(fi & (AnyFixed && fixed[j] != 0));
-            o[m] = j;
-            m += keep;
-        }
-        return m;
-    }
-
-    std::size_t operator()(std::uint32_t begin, std::uint32_t end, std::vector<std::uint32_t>& out,
-                           std::uint32_t* rowStart) const {
-        // slot ranges of the own cell and of the later neighbour cells, recomputed only when the cell changes
-        // (slots are sorted by cell); a range that starts where the one before it ends is joined to it (the same
-        // candidates in the same order)
-        std::uint32_t rangeBegin[27], rangeEnd[27];
-        int ranges = 0;
-        std::uint32_t lastCell = ~0u, candidates = 0;
-        std::size_t m = 0;
-        for (std::uint32_t i = begin; i < end; ++i) {
-            rowStart[i] = static_cast<std::uint32_t>(m);
-            const std::uint32_t c = cellOf[i];
-            if (c != lastCell) {
-                lastCell = c;
-                const int cx = static_cast<int>(c % n[0]);
-                const int cy = static_cast<int>((c / n[0]) % n[1]);
-                const int cz = static_cast<int>(c / (static_cast<std::size_t>(n[0]) * n[1]));
-                ranges = 1;
-                rangeEnd[0] = cellStart[rankOf[c] + 1]; // own cell: the later slots, begin set per particle
-                candidates = rangeEnd[0] - cellStart[rankOf[c]];
-                const std::uint32_t own = rankOf[c];
-                for (const auto& o : neighbourOffsets) {
-                    const int nx = cx + o.x, ny = cy + o.y, nz = cz + o.z;
-                    if (nx < 0 || ny < 0 || nz < 0 || nx >= n[0] || ny >= n[1] || nz >= n[2]) continue;
-                    const std::size_t nc = nx + static_cast<std::size_t>(n[0]) * (ny + static_cast<std::size_t>(n[1]) * nz);
-                    const std::uint32_t rc = rankOf[nc];
-                    if (rc < own || cellStart[rc] == cellStart[rc + 1]) continue; // earlier cells list this pair
-                    candidates += cellStart[rc + 1] - cellStart[rc];
-                    if (cellStart[rc] == rangeEnd[ranges - 1]) {
-                        rangeEnd[ranges - 1] = cellStart[rc + 1];
-                        continue;
-                    }
-                    rangeBegin[ranges] = cellStart[rc], rangeEnd[ranges] = cellStart[rc + 1];
-                    ++ranges;
-                }
-            }
-            rangeBegin[0] = i + 1;
-            if (m + candidates > out.size()) { // room for every candidate
-                reserveOnHugePages(out, 2 * (m + candidates));
-                out.resize(2 * (m + candidates));
-            }
-            std::uint32_t* o = out.data();
-            for (int g = 0; g < ranges; ++g)
-                m = anyFixed ? within<true>(i, rangeBegin[g], rangeEnd[g], o, m)
-                             : within<false>(i, rangeBegin[g], rangeEnd[g], o, m);
-        }
-        return m;
-    }
-};
-} // namespace
 
 void NeighbourList::buildGrainPairs(ParticleHandler& p) {
     auto& rowStart = outerStart_;
@@ -463,9 +348,24 @@ void NeighbourList::buildGrainPairs(ParticleHandler& p) {
     // the grains' coordinates side by side (the radii are already), for the candidate tests two at a time
     for (auto* a : {&soaX_, &soaY_, &soaZ_}) a->resize(nSmall);
     for (std::uint32_t k = 0; k < nSmall; ++k) soaX_[k] = p.x[k].X, soaY_[k] = p.x[k].Y, soaZ_[k] = p.x[k].Z;
-    const bool anyFixed = anyFixedGrain(p, nSmall);
-    const RowBuilder rows{soaX_.data(), soaY_.data(), soaZ_.data(), p.r.data(), p.fixed, anyFixed, cellOf_,
-                          cellStart_, rankOf_, n_, outerSkin_};
+    // (a grain's row lists the later grains of its own cell and every grain of the neighbour cells that come later
+    // in the cells' order: each pair once, always from its earlier grain (j > i), so that a thread handling a block
+    // of rows writes only to the grains from its first row on)
+    const CellRowsInput in{soaX_.data(), soaY_.data(), soaZ_.data(), p.r.data(),
+                           anyFixedGrain(p, nSmall) ? p.fixed.data() : nullptr, cellOf_.data(), cellStart_.data(),
+                           rankOf_.data(), {n_[0], n_[1], n_[2]}, outerSkin_};
+    const CellRowsFunction search = cellRows();
+    // rows [b, e) into out from its start; returns the number of partners (out grows while a row's candidates do
+    // not fit)
+    auto rows = [&](std::uint32_t b, std::uint32_t e, std::vector<std::uint32_t>& out, std::uint32_t* starts) {
+        std::size_t m = 0;
+        out.resize(out.capacity()); // (the room of the last build)
+        while ((b = search(in, b, e, out.data(), out.size(), m, starts)) < e) {
+            reserveOnHugePages(out, 2 * out.size() + 4096);
+            out.resize(out.capacity());
+        }
+        return m;
+    };
     // Threads take contiguous blocks of rows (at least 64 each); thread 0 writes into `partner`, the others into
     // their own buffers, appended in block order: the same list, in the same order, as one thread builds.
     const int T = rowThreads(threads_, nSmall);

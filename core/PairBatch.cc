@@ -13,13 +13,14 @@ struct Variant {
     const char* name;
     PairLawFunction law;
     WallLawFunction wall;
+    CellRowsFunction rows;
     bool (*supported)();
 };
 const Variant variants[] = {
-    {"avx512", pairLawAvx512, wallLawAvx512,
+    {"avx512", pairLawAvx512, wallLawAvx512, cellRowsAvx512,
      [] { return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq"); }},
-    {"avx2", pairLawAvx2, wallLawAvx2, [] { return static_cast<bool>(__builtin_cpu_supports("avx2")); }},
-    {"sse2", pairLawSse2, wallLawSse2, [] { return true; }},
+    {"avx2", pairLawAvx2, wallLawAvx2, cellRowsAvx2, [] { return static_cast<bool>(__builtin_cpu_supports("avx2")); }},
+    {"sse2", pairLawSse2, wallLawSse2, cellRowsSse2, [] { return true; }},
 };
 
 const Variant* find(const char* name) {
@@ -46,6 +47,7 @@ const Variant*& current() {
 
 PairLawFunction pairLaw() { return current()->law; }
 WallLawFunction wallLaw() { return current()->wall; }
+CellRowsFunction cellRows() { return current()->rows; }
 void setPairLaw(const char* name) { current() = choose(name); }
 const char* pairLawName() { return current()->name; }
 bool pairLawSupported(const char* name) { return find(name)->supported(); }

@@ -1156,6 +1156,83 @@ TEST_CASE("the largest overlap of a pass is found relative to the smaller radius
     CHECK(m.ratio == doctest::Approx(best).epsilon(1e-6));
 }
 
+TEST_CASE("the cells' candidate search keeps exactly the pairs within reach, the same in every SIMD variant") {
+    // The full build's search (CellRowsInput in core/PairBatch.h) on a grid of 4 x 3 x 5 unit cells in a shuffled
+    // order, with grains sorted by it: radii 0.1-0.3 and a skin of 0.3, so every pair within reach (r_i + r_j + skin
+    // <= 0.9) lies in one cell or two neighbouring ones and the search must find all of them (brute force), each once
+    // from its earlier slot. Some grains are fixed (two fixed grains make no pair); cells hold 0 to about 12 grains,
+    // so the vector loops' tails of every length occur. Every variant gives the pairs in the SSE2 one's order, also
+    // when its output buffer runs out of room and the search resumes.
+    RNG rng(20261222);
+    const int n[3] = {4, 3, 5};
+    const int cells = n[0] * n[1] * n[2];
+    std::vector<std::uint32_t> rankOf(cells);
+    for (int c = 0; c < cells; ++c) rankOf[c] = static_cast<std::uint32_t>(c);
+    for (int c = cells - 1; c > 0; --c) std::swap(rankOf[c], rankOf[static_cast<int>(rng.getRandomNumber(0, c + 1))]);
+    struct Grain {
+        double x, y, z, r;
+        std::uint32_t cell;
+        std::uint8_t fixed;
+    };
+    std::vector<Grain> g(400);
+    for (auto& q : g) {
+        q = {rng.getRandomNumber(0, n[0]), rng.getRandomNumber(0, n[1]), rng.getRandomNumber(0, n[2]),
+             rng.getRandomNumber(0.1, 0.3), 0, static_cast<std::uint8_t>(rng.getRandomNumber() < 0.1)};
+        q.cell = static_cast<std::uint32_t>(int(q.x) + n[0] * (int(q.y) + n[1] * int(q.z)));
+    }
+    std::stable_sort(g.begin(), g.end(), [&](const Grain& a, const Grain& b) { return rankOf[a.cell] < rankOf[b.cell]; });
+    const auto N = static_cast<std::uint32_t>(g.size());
+    std::vector<double> xs(N), ys(N), zs(N), rs(N);
+    std::vector<std::uint32_t> cellOf(N), cellStart(cells + 1, 0);
+    std::vector<std::uint8_t> fixed(N);
+    for (std::uint32_t k = 0; k < N; ++k) {
+        xs[k] = g[k].x, ys[k] = g[k].y, zs[k] = g[k].z, rs[k] = g[k].r, cellOf[k] = g[k].cell, fixed[k] = g[k].fixed;
+        ++cellStart[rankOf[g[k].cell] + 1];
+    }
+    for (int c = 0; c < cells; ++c) cellStart[c + 1] += cellStart[c];
+    const double skin = 0.3;
+    const CellRowsInput in{xs.data(), ys.data(), zs.data(), rs.data(), fixed.data(), cellOf.data(), cellStart.data(),
+                           rankOf.data(), {n[0], n[1], n[2]}, skin};
+    // rows as lists of partners; cap: the output's first room (it grows by half when the search stops short)
+    auto search = [&](std::size_t cap) {
+        std::vector<std::uint32_t> out(cap), rowStart(N + 1);
+        std::size_t m = 0;
+        int stops = 0;
+        for (std::uint32_t b = 0; (b = cellRows()(in, b, N, out.data(), out.size(), m, rowStart.data())) < N; ++stops)
+            out.resize(out.size() + out.size() / 2);
+        rowStart[N] = static_cast<std::uint32_t>(m);
+        std::vector<std::vector<std::uint32_t>> rows(N);
+        for (std::uint32_t i = 0; i < N; ++i) rows[i].assign(out.begin() + rowStart[i], out.begin() + rowStart[i + 1]);
+        return std::pair{rows, stops};
+    };
+    std::size_t expected = 0, fixedPairsSkipped = 0, wrong = 0;
+    setPairLaw("sse2");
+    const auto base = search(1 << 16).first;
+    for (std::uint32_t i = 0; i < N; ++i)
+        for (std::uint32_t j = 0; j < N; ++j) {
+            const double dx = xs[i] - xs[j], dy = ys[i] - ys[j], dz = zs[i] - zs[j], reach = rs[i] + rs[j] + skin;
+            const bool within = i != j && dx * dx + dy * dy + dz * dz < reach * reach;
+            const bool listed = std::count(base[std::min(i, j)].begin(), base[std::min(i, j)].end(), std::max(i, j)) == 1;
+            if (within && fixed[i] && fixed[j]) fixedPairsSkipped += i < j;
+            wrong += listed != (within && !(fixed[i] && fixed[j]));
+            expected += i < j && listed;
+        }
+    CHECK(wrong == 0);
+    CHECK(expected > 1000); // about 4 500 pairs; a few dozen of two fixed grains skipped
+    CHECK(fixedPairsSkipped > 10);
+    for (const char* v : {"sse2", "avx2", "avx512"}) {
+        if (!pairLawSupported(v)) {
+            MESSAGE("this processor has no " << std::string(v) << ": not compared");
+            continue;
+        }
+        setPairLaw(v);
+        const auto [rows, stops] = search(64);
+        CHECK_MESSAGE(rows == base, v);
+        CHECK_MESSAGE(stops > 3, v); // the resumption was exercised
+    }
+    setPairLaw("auto");
+}
+
 TEST_CASE("trajectories are bit-identical whatever the SIMD variant of the contact law") {
     // The batch law is compiled for SSE2, AVX2 and AVX-512 (core/PairBatch.h) from one source, without fused
     // multiply-adds: each lane performs the same IEEE operations, so every variant this processor runs agrees with
