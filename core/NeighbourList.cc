@@ -409,9 +409,10 @@ struct FilterRows {
     double skin;
     std::uint32_t *rowStart, *partner, *owner, *innerOf;
     Vec3D *spring, *rollSpring;
+    std::uint32_t* reachBefore; ///< with Reach: the block's running maximum of its kept partners + 1, by row + 1
 
     /// Returns the number of entries kept.
-    template <bool AnyFixed, bool Roll>
+    template <bool AnyFixed, bool Roll, bool Reach>
     std::size_t run(std::uint32_t b, std::uint32_t e) const {
         // v where keep is set, else +0 (a bit mask: no branch)
         auto masked = [](const Vec3D& v, std::uint64_t keep) {
@@ -431,6 +432,7 @@ struct FilterRows {
         std::size_t m = base;
         // the previous list's first entry of the block
         std::size_t old = std::lower_bound(oi, oi + oldCount, base) - oi;
+        std::uint32_t most = 0; // (Reach) one past the largest kept partner of the block's rows so far
         for (std::uint32_t i = b; i < e; ++i) {
             rowStart[i] = static_cast<std::uint32_t>(m);
             const Vec3D xi = xs[i];
@@ -449,7 +451,9 @@ struct FilterRows {
                 if constexpr (Roll) rollSpring[m] = masked(oldRoll[old], hadMask);
                 m += keep;
                 old += had;
+                if constexpr (Reach) most = std::max(most, (j + 1) & (0u - static_cast<std::uint32_t>(keep)));
             }
+            if constexpr (Reach) reachBefore[i + 1] = most;
         }
         return m - base;
     }
@@ -474,28 +478,22 @@ void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
     partner.resize(outer), owner.resize(outer), innerOf_.resize(outer), spring.resize(outer);
     if (rolling) reserveOnHugePages(rollSpring, outer), rollSpring.resize(outer);
     else rollSpring.clear();
+    // With several threads, how far the rows reach (reachBefore, for the force pass): each block's running maximum
+    // of its rows' partners, beside its filtering; the earlier blocks' maximum is taken in after the blocks are joined.
+    const bool reach = threads_ > 1;
+    if (reach) reachBefore.resize(nSmall + 1), reachBefore[0] = 0;
+    else reachBefore.clear();
     const bool anyFixed = anyFixedGrain(p, nSmall);
     const FilterRows rows{outerStart_.data(), outerPartner_.data(), oldInnerOf_.data(), oldInnerOf_.size() - 1,
                           p.x.data(), p.r.data(), p.fixed.data(), oldSpring_.data(), rolling ? oldRoll_.data() : nullptr,
                           skin_, rowStart.data(), partner.data(), owner.data(), innerOf_.data(), spring.data(),
-                          rolling ? rollSpring.data() : nullptr};
+                          rolling ? rollSpring.data() : nullptr, reach ? reachBefore.data() : nullptr};
     auto select = [&](std::uint32_t b, std::uint32_t e) {
-        return anyFixed ? (rolling ? rows.run<true, true>(b, e) : rows.run<true, false>(b, e))
-                        : (rolling ? rows.run<false, true>(b, e) : rows.run<false, false>(b, e));
-    };
-    // With several threads, how far the rows reach (reachBefore, for the force pass): each block's running maximum
-    // of its rows' partners, beside its filtering (its entries from `from` on, `to` the end of its last row); the
-    // earlier blocks' maximum is taken in after the blocks are joined.
-    const bool reach = threads_ > 1;
-    if (reach) reachBefore.resize(nSmall + 1), reachBefore[0] = 0;
-    else reachBefore.clear();
-    auto reachRows = [&](std::uint32_t b, std::uint32_t e, std::size_t to) {
-        std::uint32_t most = 0;
-        for (std::uint32_t i = b; i < e; ++i) {
-            const std::size_t qe = i + 1 < e ? rowStart[i + 1] : to;
-            for (std::size_t q = rowStart[i]; q < qe; ++q) most = std::max(most, partner[q] + 1);
-            reachBefore[i + 1] = most;
-        }
+        auto run = [&]<bool AnyFixed, bool Roll>() {
+            return reach ? rows.run<AnyFixed, Roll, true>(b, e) : rows.run<AnyFixed, Roll, false>(b, e);
+        };
+        return anyFixed ? (rolling ? run.template operator()<true, true>() : run.template operator()<true, false>())
+                        : (rolling ? run.template operator()<false, true>() : run.template operator()<false, false>());
     };
     // Threads take contiguous blocks of rows; each block's entries then move down to follow the previous block's,
     // in block order: the same list, in the same order, as one thread makes.
@@ -504,14 +502,12 @@ void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
     count.assign(T + 1, 0);
     if (T == 1) {
         count[1] = select(0, nSmall);
-        if (reach) reachRows(0, nSmall, count[1]);
     } else {
 #pragma omp parallel num_threads(T)
         {
             const int u = omp_get_thread_num();
             const std::uint32_t b = blockStart(nSmall, u, T), e = blockStart(nSmall, u + 1, T);
             count[u + 1] = select(b, e);
-            if (reach) reachRows(b, e, outerStart_[b] + count[u + 1]);
         }
         for (int u = 1; u <= T; ++u) {
             const std::uint32_t b = blockStart(nSmall, u - 1, T), e = blockStart(nSmall, u, T);

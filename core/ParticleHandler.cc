@@ -7,10 +7,26 @@
 #include "Species.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
+#include <type_traits>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace dpm {
+
+namespace {
+int threadNumber() {
+#ifdef _OPENMP
+    return omp_get_thread_num();
+#else
+    return 0;
+#endif
+}
+} // namespace
 
 void ParticleHandler::completePendingKick() {
     if (pendingHalfKick_ != 0 && owner_) owner_->completePendingKick();
@@ -126,40 +142,65 @@ double ParticleHandler::getHighestPositionZ() const {
 }
 
 template <class V>
-void ParticleHandler::permute(std::vector<V>& a, const std::vector<std::uint32_t>& perm) {
-    // The new array on huge pages where it spans some (HugePages.h). Every array is made anew here at each full
-    // neighbour-list build, the first included, so all of them are on huge pages from then on.
-    std::vector<V> tmp;
-    renewOnHugePages(tmp, a.size());
+void ParticleHandler::permute(std::vector<V>& a, const std::vector<std::uint32_t>& perm, const void*& renewed,
+                              std::vector<double>& scratch) {
+    if (a.data() != renewed) {
+        // A buffer reorder() did not make (the first build, or an array that has grown since): made anew, on huge
+        // pages where it spans some (HugePages.h), so that every array is on them from its first build on.
+        std::vector<V> tmp;
+        renewOnHugePages(tmp, a.size());
+        for (std::size_t k = 0; k < perm.size(); ++k) tmp[k] = a[perm[k]];
+        a.swap(tmp);
+        renewed = a.data();
+        return;
+    }
+    // Else in place, through the thread's scratch: allocating the new arrays at every build cost more than the
+    // copy back, most on two threads (the threads' allocations and page faults queue for the process's memory map:
+    // the re-ordering took 0.48 ms on two threads against 0.30 on one, 0.30 so).
+    static_assert(std::is_trivially_copyable_v<V> && alignof(V) <= alignof(double));
+    const std::size_t words = (a.size() * sizeof(V) + sizeof(double) - 1) / sizeof(double);
+    if (scratch.size() < words) scratch.resize(words);
+    V* tmp = reinterpret_cast<V*>(scratch.data());
     for (std::size_t k = 0; k < perm.size(); ++k) tmp[k] = a[perm[k]];
-    a.swap(tmp);
+    std::copy_n(tmp, a.size(), a.data());
 }
 
 void ParticleHandler::reorder(const std::vector<std::uint32_t>& perm, int threads, bool resetReference) {
     // the arrays are independent: threads take them in turns (the larger ones first)
+    const int T = std::max(1, threads);
+    if (permuteScratch_.size() < static_cast<std::size_t>(T)) permuteScratch_.resize(T);
     auto task = [&](int a) {
+        const void*& renewed = renewed_[a];
+        std::vector<double>& scratch = permuteScratch_[threadNumber()];
         switch (a) {
-        case 0: permute(x, perm); break;
-        case 1: permute(v, perm); break;
-        case 2: permute(w, perm); break;
-        case 3: permute(f, perm); break;
-        case 4: permute(t, perm); break;
-        // the accumulators too, though zero after every force pass: made anew, they are on huge pages as well (the
-        // force loop adds into them at every pair's partner, anywhere in the arrays)
-        case 5: permute(fAcc, perm); break;
-        case 6: permute(tAcc, perm); break;
-        case 7: if (!resetReference) permute(xRef, perm); break;
-        case 8: permute(r, perm); break;
-        case 9: permute(m, perm); break;
-        case 10: permute(invM, perm); break;
-        case 11: permute(invI, perm); break;
-        case 12: permute(species, perm); break;
-        case 13: permute(id, perm); break;
-        default: permute(fixed, perm); break;
+        case 0: permute(x, perm, renewed, scratch); break;
+        case 1: permute(v, perm, renewed, scratch); break;
+        case 2: permute(w, perm, renewed, scratch); break;
+        case 3: permute(f, perm, renewed, scratch); break;
+        case 4: permute(t, perm, renewed, scratch); break;
+        // The accumulators are zero between force passes (each pass zeroes them as it converts them), so there is
+        // nothing to move; but an array reorder() did not make is made anew, on huge pages (the force loop adds into
+        // them at every pair's partner, anywhere in the arrays).
+        case 5:
+            assert(std::all_of(fAcc.begin(), fAcc.end(), [](const FixedVec& q) { return q == FixedVec{0, 0, 0}; }));
+            if (fAcc.data() != renewed) permute(fAcc, perm, renewed, scratch);
+            break;
+        case 6:
+            assert(std::all_of(tAcc.begin(), tAcc.end(), [](const FixedVec& q) { return q == FixedVec{0, 0, 0}; }));
+            if (tAcc.data() != renewed) permute(tAcc, perm, renewed, scratch);
+            break;
+        case 7: if (!resetReference) permute(xRef, perm, renewed, scratch); break;
+        case 8: permute(r, perm, renewed, scratch); break;
+        case 9: permute(m, perm, renewed, scratch); break;
+        case 10: permute(invM, perm, renewed, scratch); break;
+        case 11: permute(invI, perm, renewed, scratch); break;
+        case 12: permute(species, perm, renewed, scratch); break;
+        case 13: permute(id, perm, renewed, scratch); break;
+        default: permute(fixed, perm, renewed, scratch); break;
         }
     };
     constexpr int tasks = 15;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads)) if (threads > 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(T) if (T > 1)
     for (int a = 0; a < tasks; ++a) task(a);
     if (resetReference) {
         if (xRef.size() != x.size() || !referenceOnHugePages_) { // made anew the first time, as permute does

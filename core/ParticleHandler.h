@@ -96,7 +96,13 @@ private:
     friend class DPMBase;
     double pendingHalfKick_ = 0;
     bool referenceOnHugePages_ = false; ///< xRef was made on huge pages by reorder(..., resetReference)
-    template <class V> void permute(std::vector<V>& a, const std::vector<std::uint32_t>& perm);
+    /// The buffer each array reorder() permutes was given when reorder() last made it anew (by task), and each
+    /// thread's scratch for the permutations done in place (kept between builds: no allocation at a build).
+    std::array<const void*, 15> renewed_{};
+    std::vector<std::vector<double>> permuteScratch_;
+    template <class V>
+    void permute(std::vector<V>& a, const std::vector<std::uint32_t>& perm, const void*& renewed,
+                 std::vector<double>& scratch);
 };
 
 } // namespace dpm
