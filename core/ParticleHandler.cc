@@ -154,9 +154,9 @@ void ParticleHandler::permute(std::vector<V>& a, const std::vector<std::uint32_t
         renewed = a.data();
         return;
     }
-    // Else in place, through the thread's scratch: allocating the new arrays at every build cost more than the
-    // copy back, most on two threads (the threads' allocations and page faults queue for the process's memory map:
-    // the re-ordering took 0.48 ms on two threads against 0.30 on one, 0.30 so).
+    // Else in place, through the thread's scratch: new arrays at every build cost more than the copy back, most on
+    // two threads, whose allocations queue for the process's memory map (the shared bed's re-ordering took 0.48 ms
+    // on two threads that way, 0.30 ms in place; 0.31 and 0.30 ms on one).
     static_assert(std::is_trivially_copyable_v<V> && alignof(V) <= alignof(double));
     const std::size_t words = (a.size() * sizeof(V) + sizeof(double) - 1) / sizeof(double);
     if (scratch.size() < words) scratch.resize(words);
