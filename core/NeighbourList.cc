@@ -340,12 +340,11 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     p.needsRebuild = false;
 }
 
-
 void NeighbourList::buildGrainPairs(ParticleHandler& p) {
     auto& rowStart = outerStart_;
     auto& partner = outerPartner_;
     rowStart.assign(nSmall + 1, 0);
-    // the grains' coordinates side by side (the radii are already), for the candidate tests two at a time
+    // the grains' coordinates side by side (the radii are already), for the candidate tests several at a time
     for (auto* a : {&soaX_, &soaY_, &soaZ_}) a->resize(nSmall);
     for (std::uint32_t k = 0; k < nSmall; ++k) soaX_[k] = p.x[k].X, soaY_[k] = p.x[k].Y, soaZ_[k] = p.x[k].Z;
     // (a grain's row lists the later grains of its own cell and every grain of the neighbour cells that come later
