@@ -182,13 +182,12 @@ void ParticleHandler::reorder(const std::vector<std::uint32_t>& perm, int thread
         // nothing to move; but an array reorder() did not make is made anew, on huge pages (the force loop adds into
         // them at every pair's partner, anywhere in the arrays).
         case 5:
-            assert(std::all_of(fAcc.begin(), fAcc.end(), [](const FixedVec& q) { return q == FixedVec{0, 0, 0}; }));
-            if (fAcc.data() != renewed) permute(fAcc, perm, renewed, scratch);
+        case 6: {
+            std::vector<FixedVec>& acc = a == 5 ? fAcc : tAcc;
+            assert(std::all_of(acc.begin(), acc.end(), [](const FixedVec& q) { return q == FixedVec{0, 0, 0}; }));
+            if (acc.data() != renewed) permute(acc, perm, renewed, scratch);
             break;
-        case 6:
-            assert(std::all_of(tAcc.begin(), tAcc.end(), [](const FixedVec& q) { return q == FixedVec{0, 0, 0}; }));
-            if (tAcc.data() != renewed) permute(tAcc, perm, renewed, scratch);
-            break;
+        }
         case 7: if (!resetReference) permute(xRef, perm, renewed, scratch); break;
         case 8: permute(r, perm, renewed, scratch); break;
         case 9: permute(m, perm, renewed, scratch); break;
@@ -203,9 +202,9 @@ void ParticleHandler::reorder(const std::vector<std::uint32_t>& perm, int thread
 #pragma omp parallel for schedule(dynamic, 1) num_threads(T) if (T > 1)
     for (int a = 0; a < tasks; ++a) task(a);
     if (resetReference) {
-        if (xRef.size() != x.size() || !referenceOnHugePages_) { // made anew the first time, as permute does
+        if (xRef.size() != x.size() || xRef.data() != renewed_[7]) { // made anew, as permute does
             renewOnHugePages(xRef, x.size());
-            referenceOnHugePages_ = true;
+            renewed_[7] = xRef.data();
         }
         xRef.assign(x.begin(), x.end());
     }

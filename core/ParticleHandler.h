@@ -95,9 +95,9 @@ private:
     DPMBase* owner_ = nullptr;
     friend class DPMBase;
     double pendingHalfKick_ = 0;
-    bool referenceOnHugePages_ = false; ///< xRef was made on huge pages by reorder(..., resetReference)
-    /// The buffer each array reorder() permutes was given when reorder() last made it anew (by task), and each
-    /// thread's scratch for the permutations done in place (kept between builds: no allocation at a build).
+    /// The buffer each array reorder() permutes was given when reorder() last made it anew (by task; xRef's also
+    /// when reorder() resets it), and each thread's scratch for the permutations done in place (kept between
+    /// builds: no allocation at a build).
     std::array<const void*, 15> renewed_{};
     std::vector<std::vector<double>> permuteScratch_;
     template <class V>
