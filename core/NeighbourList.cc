@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -109,7 +110,17 @@ void NeighbourList::saveBigHistory(const ParticleHandler& p) {
             savedBig_.push_back({p.id[b.i], p.id[b.j], b.spring, b.rollSpring});
 }
 
+namespace {
+/// Adds the time from its making to its end to a total (a build's wall-clock time; also when it throws).
+struct AddElapsed {
+    double& total;
+    std::chrono::steady_clock::time_point from = std::chrono::steady_clock::now();
+    ~AddElapsed() { total += std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count(); }
+};
+} // namespace
+
 void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& walls) {
+    const AddElapsed timer{fullSeconds_};
     ++builds_;
     ++fullBuilds_;
     const std::size_t n = p.getNumberOfObjects();
@@ -767,6 +778,7 @@ bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& wal
     }
     const bool filtered = D12 >= skin_;
     if (filtered) { // the force loop's list from the outer one; the grains' displacements count from here
+        const AddElapsed timer{filterSeconds_};
         ++builds_;
         filterGrainPairs(p, true);
         Displacements sinceFull;
@@ -794,6 +806,7 @@ bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& wal
     bool bigDue = maxBig + std::max(travelledSinceBig_ + sinceRef, maxBig) >= bigSkin_;
     for (const BaseWall* w : walls) bigDue |= (w->getPosition() - w->list.tailBuiltAt).getLength() + maxBig >= bigSkin_;
     if (n > nSmall && bigDue) {
+        const AddElapsed timer{bigSeconds_};
         saveBigHistory(p);
         buildBigPairs(p, travelledGrain_ + sinceRef); // the grains' cells are those of the full build
         buildWallTails(p, walls);

@@ -123,6 +123,11 @@ public:
     /// Full rebuilds (the outer list, the cells, the wall lists and the large particles' lists).
     std::uint64_t getNumberOfFullBuilds() const { return fullBuilds_; }
     std::uint64_t getNumberOfLargeParticleBuilds() const { return bigBuilds_; }
+    /// Wall-clock time [s] spent in the full builds, in the filterings between them, and in the listed particles'
+    /// own rebuilds between full builds (two clock readings per build: for the benchmark's breakdown).
+    double getFullBuildSeconds() const { return fullSeconds_; }
+    double getFilteringSeconds() const { return filterSeconds_; }
+    double getLargeParticleBuildSeconds() const { return bigSeconds_; }
     double getCellSize() const { return cell_; }
     std::size_t getNumberOfPairs() const { return partner.size() + bigPairs.size(); }
 
@@ -197,6 +202,7 @@ private:
     std::vector<Saved> savedWall_, pendingWall_;
     std::vector<Saved> tailScratch_; ///< scratch of buildWallTails: a wall's old entries of listed particles (idA = slot)
     std::uint64_t builds_ = 0, bigBuilds_ = 0, fullBuilds_ = 0;
+    double fullSeconds_ = 0, filterSeconds_ = 0, bigSeconds_ = 0;
     int threads_ = 1;
     std::vector<std::vector<std::uint32_t>> blockBuffers_; ///< partners of the row blocks of threads 1..T-1
     std::vector<std::vector<BigPair>> bigParts_;          ///< pairs of the listed particles of threads 1..T-1

@@ -178,9 +178,11 @@ int main(int argc, char** argv) {
         b.setFusedHalfKicks(true);
         b.initialiseSolve();
         b.computeTimeSteps(settle + warmup);
+        const SphericalParticle* thrown = nullptr;
         if (projectile > 0) {
             // run until the projectile touches the bed, then time the impact
             SphericalParticle* p = b.addProjectile(projectile, v0);
+            thrown = p;
             const double m = p->getMass();
             for (unsigned s = 0; s < 100000; ++s) {
                 b.computeOneTimeStep();
@@ -191,6 +193,18 @@ int main(int argc, char** argv) {
         const auto buildsBefore = b.getNeighbourList().getNumberOfBuilds();
         const auto bigBefore = b.getNeighbourList().getNumberOfLargeParticleBuilds();
         const auto fullBefore = b.getNeighbourList().getNumberOfFullBuilds();
+        const double fullSecondsBefore = b.getNeighbourList().getFullBuildSeconds(),
+                     filterSecondsBefore = b.getNeighbourList().getFilteringSeconds(),
+                     bigSecondsBefore = b.getNeighbourList().getLargeParticleBuildSeconds();
+        // the grains' summed speed (the projectile apart): integrated over the timed steps, the path the grains
+        // travel, which any Verlet list must follow by re-listing a grain each time it has moved a part of the skin
+        auto grainSpeeds = [&] {
+            double sum = 0;
+            for (const auto* q : b.particleHandler)
+                if (q != thrown) sum += q->getVelocity().getLength();
+            return sum;
+        };
+        double grainPath = 0, speedsBefore = grainSpeeds();
         // timed in 20 chunks: between two, untimed, the contacts are counted (their number swings by a factor of
         // several within a few hundred steps of a bed this lightly loaded, so the last step alone says little)
         const unsigned chunks = std::min(20u, steps);
@@ -198,9 +212,13 @@ int main(int argc, char** argv) {
         const auto stealBefore = cpuSteal();
         for (unsigned c = 0; c < chunks; ++c) {
             const auto t0 = std::chrono::steady_clock::now();
-            b.computeTimeSteps(std::uint64_t(steps) * (c + 1) / chunks - std::uint64_t(steps) * c / chunks);
+            const std::uint64_t chunk = std::uint64_t(steps) * (c + 1) / chunks - std::uint64_t(steps) * c / chunks;
+            b.computeTimeSteps(chunk);
             wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             contactSum += b.interactionHandler.getNumberOfObjects();
+            const double speeds = grainSpeeds(); // trapezoids over the chunks
+            grainPath += 0.5 * (speedsBefore + speeds) * b.getTimeStep() * double(chunk);
+            speedsBefore = speeds;
         }
         const auto stealAfter = cpuSteal();
         // the share of the machine's CPU time the hypervisor gave to others meanwhile: a shared host slows the run
@@ -214,6 +232,15 @@ int main(int argc, char** argv) {
         const auto builds = b.getNeighbourList().getNumberOfBuilds() - buildsBefore;
         const auto fullBuilds = b.getNeighbourList().getNumberOfFullBuilds() - fullBefore;
         const auto bigBuilds = b.getNeighbourList().getNumberOfLargeParticleBuilds() - bigBefore - fullBuilds;
+        const auto& list = b.getNeighbourList();
+        const double fullMs = fullBuilds ? 1e3 * (list.getFullBuildSeconds() - fullSecondsBefore) / fullBuilds : 0.0;
+        const double filterMs = builds > fullBuilds
+                                    ? 1e3 * (list.getFilteringSeconds() - filterSecondsBefore) / double(builds - fullBuilds)
+                                    : 0.0;
+        const double bigMs = bigBuilds ? 1e3 * (list.getLargeParticleBuildSeconds() - bigSecondsBefore) / bigBuilds : 0.0;
+        // re-listings of a grain each time it has moved half the skin: what a list with per-grain rebuilds would
+        // need at the least (one that rebuilds everything at once pays for every grain at each build)
+        const double relistings = grainPath / (0.5 * list.getSkin());
         const double memory = peakMemory();
         const double workingSet = stepWorkingSet(b);
         auto share = [&](double x) { return driver::timeShare(T, x); };
@@ -221,6 +248,11 @@ int main(int argc, char** argv) {
                    "rebuilds ({} full) and {} projectile-list rebuilds in {} steps\n",
                    b.bedFile, b.tileX, b.tileY, n, b.getVerletSkin(), outer, b.getNeighbourList().getCellSize(),
                    b.getNeighbourList().getNumberOfPairs(), builds, fullBuilds, bigBuilds, steps);
+        fmt::print("search: full builds {:.3f} ms each ({:.0f} ns per particle), filterings {:.3f} ms each, the listed "
+                   "particles' own builds {:.3f} ms each; the grains travelled {:.4g} m over the timed steps (their "
+                   "summed speed at the 20 chunks' ends), {:.0f} re-listings per 1000 steps of a grain each time it "
+                   "has moved half the skin\n",
+                   fullMs, 1e6 * fullMs / n, filterMs, bigMs, grainPath, 1000 * relistings / steps);
         fmt::print("contacts per particle {:.3f} at the end, {:.3f} on average over the timed steps (pairs counted "
                    "once, walls included); peak memory {:.0f} bytes per particle; a step's working set {:.0f} bytes "
                    "per particle, {:.1f} MB\n",
@@ -251,15 +283,16 @@ int main(int argc, char** argv) {
                 out << "N,threads,tile_x,tile_y,projectile_m,steps,particle_steps_per_s,ratio_liggghts,forces_pct,"
                        "neighbours_pct,integration_pct,walls_pct,output_pct,contacts_per_particle,rebuilds,"
                        "projectile_rebuilds,bytes_per_particle,simd,contacts_mean_per_particle,steal_pct,waits_pct,overhead_pct,full_rebuilds,"
-                       "working_set_bytes_per_particle\n";
+                       "working_set_bytes_per_particle,skin_m,grain_path_m,full_build_ms,filtering_ms,listed_build_ms\n";
             out << fmt::format("{},{},{},{},{},{},{:.4e},{},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.3f},{},{},{:.0f},{},"
-                               "{:.3f},{:.1f},{:.1f},{:.1f},{},{:.0f}\n",
+                               "{:.3f},{:.1f},{:.1f},{:.1f},{},{:.0f},{:.4g},{:.5g},{:.4f},{:.4f},{:.4f}\n",
                                n,
                                threads, b.tileX, b.tileY, projectile, steps, rate,
                                liggghts > 0 ? fmt::format("{:.3f}", rate / liggghts) : "", share(T.forces),
                                share(T.neighbours), share(T.integration), share(T.walls), share(T.output), contacts / n,
                                builds, bigBuilds, memory / n, pairLawName(), contactsMean / n, stealPct,
-                               share(T.waits), share(T.overhead), fullBuilds, workingSet / n);
+                               share(T.waits), share(T.overhead), fullBuilds, workingSet / n, list.getSkin(), grainPath,
+                               fullMs, filterMs, bigMs);
         }
         fmt::print("bench: N={} steps={} threads={} -> {:.3e} particle-timesteps/s\n", n, steps, threads, rate);
         return 0;

@@ -106,12 +106,44 @@ for t, bed in ((1, bed1), (2, bed2)):
         ok &= abs(m - 1) <= 0.2
         mem = med(float(r['bytes_per_particle']) for r in wide.values())
         cells.append(f"{t} thread{'s' if t > 1 else ''}, {f}x: {100 * m:.0f} % ({fmt(per)}), {mem:.0f} B/grain")
-out.append(f"| cost linear in N: within 20 % of the bed at 10x and 100x | {'; '.join(cells)} | "
-           f"{'yes' if ok else 'no'} |")
+out.append(f"| cost linear in N: within 20 % of the bed at 10x and 100x | {'; '.join(cells) or 'not run'} | "
+           f"{('yes' if ok else 'no') if cells else 'not run'} |")
 if decomposed:
     out.append("")
     out.append("The 40 mm goal's fit applied to the cost without the neighbour search (bench's neighbours_pct "
                "removed from every run), medians of the rounds: " + "; ".join(decomposed) + ".")
+# The least any Verlet list pays for the grains' motion: a grain re-listed each time it has moved half the skin (the
+# grains' path from their summed speed), at this code's cost per particle of a full build (which also re-orders,
+# carries the springs and makes the wall lists). The 40 mm impact's re-listings beyond the 5 mm one's, at that cost,
+# against the 40 mm impact's cost per particle-step.
+if all(r.get('grain_path_m') and r.get('full_build_ms') for r in rows):
+    bounds = []
+    for t in (1, 2):
+        p5, p40 = case(t, projectile=0.005), case(t, projectile=0.04)
+        per, parts = [], []
+        for k in p40:
+            if k not in p5:
+                continue
+            a, b = p40[k], p5[k]
+            relist = {n: float(x['grain_path_m']) / (0.5 * float(x['skin_m'])) / int(x['steps']) for n, x in
+                      (('40', a), ('5', b))}
+            perGrain = float(a['full_build_ms']) * 1e-3 / int(a['N'])  # s per particle re-listed
+            extra = (relist['40'] - relist['5']) * perGrain / int(a['N'])  # s per particle-step
+            per.append(extra * rate(a))
+            parts.append((relist['40'], relist['5'], 1e9 * perGrain, float(a['full_build_ms']),
+                          float(a['filtering_ms']), float(a['listed_build_ms'])))
+        if per:
+            m = lambda i: med(x[i] for x in parts)
+            bounds.append(f"{t} thread{'s' if t > 1 else ''}: {100 * med(per):+.1f} % ({signed(per)}); "
+                          f"{m(0):.0f} against {m(1):.0f} re-listings per step, {m(2):.0f} ns per particle (40 mm: full "
+                          f"builds {m(3):.2f} ms, filterings {m(4):.2f} ms, the listed particles' own builds {m(5):.2f} "
+                          f"ms each)")
+    if bounds:
+        out.append("")
+        out.append("The least a Verlet list pays for the 40 mm impact's grain motion beyond the 5 mm one's (a grain "
+                   "re-listed only when it has itself moved half the skin, at this code's cost per particle of a "
+                   "full build; the grains' path from their summed speed), in % of the 40 mm impact's cost, medians "
+                   "of the rounds: " + "; ".join(bounds) + ".")
 if len(sys.argv) > 3:
     # per round: the two copies' sum over the one-thread run alone, and the two threads' share of that sum
     together = {}

@@ -15,7 +15,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 python3 - "$work/bench.csv" "$work/lig.csv" <<'PY'
 import sys
 rows = ["N,threads,projectile_m,steps,particle_steps_per_s,contacts_mean_per_particle,bytes_per_particle,"
-        "neighbours_pct,rebuilds,build,round"]
+        "neighbours_pct,rebuilds,skin_m,grain_path_m,full_build_ms,filtering_ms,listed_build_ms,build,round"]
 for rnd, slow in ((1, 1.0), (2, 0.8)):
     for t, speed in ((1, 1.0), (2, 1.9)):
         # (N, projectile, ns per particle-step, contacts, neighbour search %, rebuilds per 1000 steps)
@@ -23,8 +23,12 @@ for rnd, slow in ((1, 1.0), (2, 0.8)):
                  (12569, 0.04, 209 if t == 1 else 190 * 0.99, 2.0, 100 * 9.9 / 209, 27),
                  (125680, 0, 200 / 0.85, 2.4, 0, 0), (1256800, 0, 200 / (0.9 if t == 1 else 0.75), 2.3, 0, 0)]
         for n, p, ns, c, search, builds in cases:
-            rows.append(f"{n},{t},{p},1000,{1e9 / ns * speed * slow:.6e},{c},1000,{search!r},{builds},default,{rnd}")
-            rows.append(f"{n},{t},{p},1000,1,{c},1000,0,0,sse2,{rnd}")  # other builds are not evaluated
+            # the grains' path: 60 re-listings per step at half a 0.5 mm skin for 40 mm, 5 for 5 mm; a full build
+            # 200 ns per particle (250 in the slower round)
+            path = {0.04: 60, 0.005: 5}.get(p, 0) * 1000 * 0.25e-3
+            search_cols = f"0.0005,{path},{200e-9 * n * 1e3 / slow:.6f},0.3,0.4"
+            rows.append(f"{n},{t},{p},1000,{1e9 / ns * speed * slow:.6e},{c},1000,{search!r},{builds},{search_cols},default,{rnd}")
+            rows.append(f"{n},{t},{p},1000,1,{c},1000,0,0,{search_cols},sse2,{rnd}")  # other builds are not evaluated
 open(sys.argv[1], "w").write("\n".join(rows) + "\n")
 open(sys.argv[2], "w").write("round,processes,particle_steps_per_s\n1,1,2e6\n1,2,3.8e6\n2,1,1.6e6\n2,2,3.04e6\n")
 PY
@@ -48,6 +52,12 @@ echo "$search" | grep -qF "1 thread: +10.0 % beyond the contacts (+10.0, +10.0) 
 echo "$search" | grep -qF "2 threads: -1.0 % beyond the contacts (-1.0, -1.0) without the neighbour search" ||
   fail "two threads without the neighbour search: 179.2 ns against 181"
 echo "$search" | grep -qF "(27.0 against 16.0 rebuilds per 1000 steps, full ones and filterings)" || fail "rebuilds per 1000 steps"
+# the least a Verlet list pays for the 40 mm impact's motion: 55 re-listings per step beyond the 5 mm impact's at 200
+# ns per particle (250 ns in the slower round, which also runs 20 % slower): 55 x 200 ns / 12 569 = 0.875 ns per
+# particle-step, 0.4 % of 209 ns (one thread) and 0.9 % of 99 ns (two threads)
+least=$(line "The least a Verlet list pays")
+echo "$least" | grep -qF "1 thread: +0.4 % (+0.4, +0.4); 60 against 5 re-listings per step" || fail "one thread: +0.4 %"
+echo "$least" | grep -qF "2 threads: +0.9 % (+0.9, +0.9)" || fail "two threads: +0.9 %"
 linear=$(line "cost linear in N")
 echo "$linear" | grep -qF "2 threads, 100x: 75 %" || fail "two threads, 100x at 75 %"
 echo "$linear" | grep -qF "| no |" || fail "75 % is outside 20 %"
