@@ -81,8 +81,6 @@ public:
         Vec3D builtAt;                     ///< wall position when the list was built
         Vec3D tailBuiltAt;                 ///< wall position when its listed particles' part was built
     } list;
-    FixedVec forceAcc{}, torqueAcc{};
-    std::int64_t normalAcc = 0, compressiveAcc = 0;
     void setResults(const Vec3D& f, const Vec3D& t, double fn, double fnc, unsigned contacts) {
         force_ = f; torque_ = t; normalForce_ = fn; compressiveNormalForce_ = fnc; contacts_ = contacts;
     }
