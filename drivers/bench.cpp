@@ -250,7 +250,7 @@ int main(int argc, char** argv) {
                    b.getNeighbourList().getNumberOfPairs(), builds, fullBuilds, bigBuilds, steps);
         fmt::print("search: full builds {:.3f} ms each ({:.0f} ns per particle), filterings {:.3f} ms each, the listed "
                    "particles' own builds {:.3f} ms each; the grains travelled {:.4g} m over the timed steps (their "
-                   "summed speed at the 20 chunks' ends), {:.0f} re-listings per 1000 steps of a grain each time it "
+                   "summed speed at the start and the ends of the timed chunks), {:.0f} re-listings per 1000 steps of a grain each time it "
                    "has moved half the skin\n",
                    fullMs, 1e6 * fullMs / n, filterMs, bigMs, grainPath, 1000 * relistings / steps);
         fmt::print("contacts per particle {:.3f} at the end, {:.3f} on average over the timed steps (pairs counted "
