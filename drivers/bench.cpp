@@ -234,10 +234,11 @@ int main(int argc, char** argv) {
         const auto bigBuilds = b.getNeighbourList().getNumberOfLargeParticleBuilds() - bigBefore - fullBuilds;
         const auto& list = b.getNeighbourList();
         const double fullMs = fullBuilds ? 1e3 * (list.getFullBuildSeconds() - fullSecondsBefore) / fullBuilds : 0.0;
-        const double filterMs = builds > fullBuilds
-                                    ? 1e3 * (list.getFilteringSeconds() - filterSecondsBefore) / double(builds - fullBuilds)
-                                    : 0.0;
-        const double bigMs = bigBuilds ? 1e3 * (list.getLargeParticleBuildSeconds() - bigSecondsBefore) / bigBuilds : 0.0;
+        const double filterMs =
+            builds > fullBuilds ? 1e3 * (list.getFilteringSeconds() - filterSecondsBefore) / double(builds - fullBuilds)
+                                : 0.0;
+        const double bigMs =
+            bigBuilds ? 1e3 * (list.getLargeParticleBuildSeconds() - bigSecondsBefore) / bigBuilds : 0.0;
         // re-listings of a grain each time it has moved half the skin: what a list with per-grain rebuilds would
         // need at the least (one that rebuilds everything at once pays for every grain at each build)
         const double relistings = grainPath / (0.5 * list.getSkin());
@@ -250,8 +251,8 @@ int main(int argc, char** argv) {
                    b.getNeighbourList().getNumberOfPairs(), builds, fullBuilds, bigBuilds, steps);
         fmt::print("search: full builds {:.3f} ms each ({:.0f} ns per particle), filterings {:.3f} ms each, the listed "
                    "particles' own builds {:.3f} ms each; the grains travelled {:.4g} m over the timed steps (their "
-                   "summed speed at the start and the ends of the timed chunks), {:.0f} re-listings per 1000 steps of a grain each time it "
-                   "has moved half the skin\n",
+                   "summed speed at the start and the ends of the timed chunks), {:.0f} re-listings per 1000 steps "
+                   "of a grain each time it has moved half the skin\n",
                    fullMs, 1e6 * fullMs / n, filterMs, bigMs, grainPath, 1000 * relistings / steps);
         fmt::print("contacts per particle {:.3f} at the end, {:.3f} on average over the timed steps (pairs counted "
                    "once, walls included); peak memory {:.0f} bytes per particle; a step's working set {:.0f} bytes "
