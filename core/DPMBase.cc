@@ -6,6 +6,7 @@
 #include "PairBatch.h"
 #include "Error.h"
 #include "TextIO.h"
+#include "ThreadIndex.h"
 #include "VtkWriter.h"
 
 #include <algorithm>
@@ -337,9 +338,6 @@ void wallContacts(const Kernel& k, WallLawFunction law, BaseWall& w, int wi, std
 
 #ifdef _OPENMP
 #include <omp.h>
-inline int threadIndex() { return omp_get_thread_num(); }
-#else
-inline int threadIndex() { return 0; }
 #endif
 
 template <class F>

@@ -4,6 +4,7 @@
 #include "Error.h"
 #include "HugePages.h"
 #include "PairBatch.h"
+#include "ThreadIndex.h"
 
 #include <algorithm>
 #include <array>
@@ -12,12 +13,6 @@
 #include <cmath>
 #include <functional>
 #include <limits>
-
-#ifdef _OPENMP
-#include <omp.h>
-#else
-inline int omp_get_thread_num() { return 0; }
-#endif
 
 namespace dpm {
 
@@ -74,7 +69,7 @@ void NeighbourList::saveHistory(const ParticleHandler& p, const std::vector<Base
     at.assign(T + 1, 0);
 #pragma omp parallel num_threads(T) if (T > 1)
     {
-        const int t = omp_get_thread_num();
+        const int t = threadIndex();
         const std::uint32_t b = blockStart(rows, t, T), e = blockStart(rows, t + 1, T);
         std::size_t m = 0;
         if (rows > 0)
@@ -187,7 +182,7 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     std::array<Extent, 64> extents{};
 #pragma omp parallel num_threads(TB) if (TB > 1)
     {
-        const int t = omp_get_thread_num();
+        const int t = threadIndex();
         Extent e;
         for (std::uint32_t k = blockStart(n32, t, TB); k < blockStart(n32, t + 1, TB); ++k) {
             if (big(k)) continue;
@@ -292,7 +287,7 @@ void NeighbourList::build(ParticleHandler& p, const std::vector<BaseWall*>& wall
     std::array<std::uint32_t, 65> bigBefore{}; // listed particles of the earlier blocks
 #pragma omp parallel num_threads(TB) if (TB > 1)
     {
-        const int t = omp_get_thread_num();
+        const int t = threadIndex();
         const std::uint32_t b = blockStart(n32, t, TB), e = blockStart(n32, t + 1, TB);
         std::uint32_t* mine = count.data() + static_cast<std::size_t>(t) * nCells;
         std::uint32_t listed = 0;
@@ -386,7 +381,7 @@ void NeighbourList::buildGrainPairs(ParticleHandler& p) {
         std::vector<std::size_t> size(T + 1, 0);
 #pragma omp parallel num_threads(T)
         {
-            const int t = omp_get_thread_num();
+            const int t = threadIndex();
             const std::uint32_t b = blockStart(nSmall, t, T), e = blockStart(nSmall, t + 1, T);
             size[t + 1] = rows(b, e, t == 0 ? partner : blockBuffers_[t], rowStart.data());
 #pragma omp barrier
@@ -515,7 +510,7 @@ void NeighbourList::filterGrainPairs(const ParticleHandler& p, bool carry) {
     } else {
 #pragma omp parallel num_threads(T)
         {
-            const int u = omp_get_thread_num();
+            const int u = threadIndex();
             const std::uint32_t b = blockStart(nSmall, u, T), e = blockStart(nSmall, u + 1, T);
             count[u + 1] = select(b, e);
         }
@@ -629,7 +624,7 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
         bigParts_.resize(T);
 #pragma omp parallel num_threads(T)
         {
-            const int t = omp_get_thread_num();
+            const int t = threadIndex();
             std::vector<BigPair>& out = t == 0 ? grouped : bigParts_[t];
             if (t > 0) out.clear();
             for (std::size_t b = nSmall + blockStart(listed, t, T); b < nSmall + blockStart(listed, t + 1, T); ++b)

@@ -5,6 +5,7 @@
 #include "Error.h"
 #include "HugePages.h"
 #include "Species.h"
+#include "ThreadIndex.h"
 
 #include <algorithm>
 #include <cassert>
@@ -12,21 +13,7 @@
 #include <limits>
 #include <type_traits>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 namespace dpm {
-
-namespace {
-int threadNumber() {
-#ifdef _OPENMP
-    return omp_get_thread_num();
-#else
-    return 0;
-#endif
-}
-} // namespace
 
 void ParticleHandler::completePendingKick() {
     if (pendingHalfKick_ != 0 && owner_) owner_->completePendingKick();
@@ -171,7 +158,7 @@ void ParticleHandler::reorder(const std::vector<std::uint32_t>& perm, int thread
     if (permuteScratch_.size() < static_cast<std::size_t>(T)) permuteScratch_.resize(T);
     auto task = [&](int a) {
         const void*& renewed = renewed_[a];
-        std::vector<double>& scratch = permuteScratch_[threadNumber()];
+        std::vector<double>& scratch = permuteScratch_[threadIndex()];
         switch (a) {
         case 0: permute(x, perm, renewed, scratch); break;
         case 1: permute(v, perm, renewed, scratch); break;
