@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "DPMBase.h"
 
-#include "ContactLaw.h"
+#include "contact/ContactLaw.h"
 #include "FormatG10.h"
 #include "PairBatch.h"
 #include "Error.h"
@@ -116,8 +116,7 @@ void setParameters(Batch& b, const ContactParameters* table, bool uniform, std::
                    int nt) {
     b.uniform = uniform;
     if (uniform) {
-        const ContactParameters& p = table[t0];
-        b.u = {p.k, p.gammaConstant, p.gammaPerMass, p.kt, p.gammatConstant, p.gammatPerMass, p.mu};
+        b.u = table[t0].coefficients();
     } else
         for (int c = 0; c < nt; ++c) {
             const ContactParameters& p = table[ts[c]];

@@ -5,8 +5,10 @@
 /// branch-free loop the compiler vectorises. The law is compiled once per instruction set (core/simd/: SSE2, the
 /// x86-64 baseline; AVX2; AVX-512) and chosen at run time from what the processor supports; every variant performs
 /// the same IEEE operations in the same order on each lane (no FMA contraction), so all give the same bits.
-/// This header holds data only: the per-ISA files must not share inline code with the rest of the program (the
-/// linker could keep an AVX-512 copy of it for everyone).
+/// This header holds data only (and the contact law, whose code has internal linkage): the per-ISA files must not
+/// share inline code with the rest of the program (the linker could keep an AVX-512 copy of it for everyone).
+#include "contact/LinearSpringDashpot.h"
+
 #include <cstddef>
 #include <cstdint>
 
@@ -24,9 +26,7 @@ struct PairBatch {
     /// All pairs of the batch share one species pair (the study's grains): its parameters are u, and the seven
     /// per-pair arrays above are not read (the law keeps u in registers).
     bool uniform = false;
-    struct Parameters {
-        double k, g0, g1, kt, gt0, gt1, mu;
-    } u{};
+    contact::Coefficients u{};
     // outputs: normal and tangential force on i (only if PairLawConstants::record), dissipated energies, overlap
     // (the grain loop divides it by the smaller radius only for the pairs flagged deeper: a division per pair costs
     // the law a few per cent)
@@ -63,7 +63,7 @@ struct WallBatch {
     alignas(64) double sx[B], sy[B], sz[B]; ///< the spring, advanced in place
     alignas(64) double k[B], g0[B], g1[B], kt[B], gt0[B], gt1[B], mu[B];
     bool uniform = false;
-    PairBatch::Parameters u{};
+    contact::Coefficients u{};
     // the plane: its normal (out of the grains' side), a point of it and its velocity
     double nx = 0, ny = 0, nz = 0, qx = 0, qy = 0, qz = 0, ux = 0, uy = 0, uz = 0;
     // outputs: normal and tangential force on the grain, dissipated energies (eTS: sliding where slides is 1)

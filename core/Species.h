@@ -3,8 +3,7 @@
 /// \file Species.h
 /// Contact-law species with MercuryDPM's names.
 ///
-/// Linear spring-dashpot normal force (paper Eq. 3, not clipped):  f_n = k delta - gamma v_n,
-/// tangential spring-dashpot with Coulomb cap (Eq. 5):             f_t = -k_t xi - gamma_t v_t,  |f_t| <= mu |f_n|.
+/// The species hold the contact law's parameters (the law itself: core/contact/LinearSpringDashpot.h, Eqs. 3-5).
 ///
 /// Damping has two modes (DampingMode):
 ///  - CONSTANT (MercuryDPM's semantics, the default): one dissipation gamma [kg/s] for every contact of the pair type;
@@ -13,6 +12,8 @@
 ///    counts as infinite mass, so m_ij = m_i.
 /// setCollisionTimeAndRestitutionCoefficient(tc, e, mass) sets k, gamma and beta so that two particles of mass `mass`
 /// collide with contact time tc and restitution e in either mode.
+#include "contact/LinearSpringDashpot.h"
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,6 +36,8 @@ struct ContactParameters {
     double gammarConstant = 0; ///< rolling dissipation, constant part [kg/s]
     double gammarPerMass = 0;  ///< rolling dissipation per unit reduced mass [1/s]
     double mur = 0;            ///< rolling friction coefficient (0: no rolling resistance)
+    /// The coefficients the contact law (core/contact/LinearSpringDashpot.h) reads.
+    contact::Coefficients coefficients() const { return {k, gammaConstant, gammaPerMass, kt, gammatConstant, gammatPerMass, mu}; }
 };
 
 class SpeciesHandler;

@@ -2,7 +2,7 @@
 // Tangential law: rolling and slipping on an incline, sticking with rotation held, tangential cycling to the Coulomb
 // cap, and invariance under a rotation of the whole configuration.
 #include "TestHelpers.h"
-#include "core/ContactLaw.h"
+#include "core/contact/ContactLaw.h"
 
 #include <doctest/doctest.h>
 

@@ -2,7 +2,7 @@
 // Many-grain checks: energy conservation without dissipation, the neighbour list against brute force (with a large
 // particle), and the determinism the fixed-point force sums give (neighbour-list history, ordering).
 #include "TestHelpers.h"
-#include "core/ContactLaw.h"
+#include "core/contact/ContactLaw.h"
 #include "core/Error.h"
 #include "core/PairBatch.h"
 

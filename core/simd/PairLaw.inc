@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
-// The contact law on a batch of pairs (PairBatch.h): included once per instruction set by core/simd/PairLaw*.cc,
-// with DPM_PAIR_LAW naming the function. It performs, lane by lane, exactly the operations of
-// linearSpringDashpot (ContactLaw.h) as the grain loop calls it, so every variant gives the same bits. Builtins and
-// the compiler's intrinsics only (no shared inline code, see PairBatch.h; the intrinsics are always inlined).
+// The contact law on a batch of pairs or wall contacts (PairBatch.h): included once per instruction set by
+// core/simd/PairLaw*.cc, with DPM_PAIR_LAW and DPM_WALL_LAW naming the functions. Each lane is the one contact law
+// (core/contact/LinearSpringDashpot.h, Eqs. 3-5) between the contact's geometry and its torques and fixed-point sums,
+// so every variant gives the same bits. Builtins, internal-linkage code and the compiler's intrinsics only (no inline
+// code shared with the rest of the program, see PairBatch.h; the intrinsics are always inlined).
+#include "../contact/LinearSpringDashpot.h"
 
 #if defined(__AVX2__) && !defined(__AVX512DQ__)
 #include <immintrin.h>
@@ -35,25 +37,13 @@ inline __m256d fixedOf4(const double* in, double q, std::int64_t* out) {
 #endif
 /// The contact parameters of a batch's pairs: one set for all (a one-species bed, the study's) or one per pair.
 struct OneSet {
-    PairBatch::Parameters u;
-    double k(int) const { return u.k; }
-    double g0(int) const { return u.g0; }
-    double g1(int) const { return u.g1; }
-    double kt(int) const { return u.kt; }
-    double gt0(int) const { return u.gt0; }
-    double gt1(int) const { return u.gt1; }
-    double mu(int) const { return u.mu; }
+    contact::Coefficients u;
+    contact::Coefficients at(int) const { return u; }
 };
 template <class Batch>
 struct PerPair {
     const Batch& b;
-    double k(int c) const { return b.k[c]; }
-    double g0(int c) const { return b.g0[c]; }
-    double g1(int c) const { return b.g1[c]; }
-    double kt(int c) const { return b.kt[c]; }
-    double gt0(int c) const { return b.gt0[c]; }
-    double gt1(int c) const { return b.gt1[c]; }
-    double mu(int c) const { return b.mu[c]; }
+    contact::Coefficients at(int c) const { return {b.k[c], b.g0[c], b.g1[c], b.kt[c], b.gt0[c], b.gt1[c], b.mu[c]}; }
 };
 
 /// The law on pairs [0, n): parameters p; the reduced mass b.meff only if PerMass (else 0, and gamma_m is 0 then);
@@ -83,40 +73,15 @@ void lawLoop(PairBatch& b, int n, const PairLawConstants& K, const Parameters p)
         const double vrx = uix - ujx, vry = uiy - ujy, vrz = uiz - ujz;
         const double vcx = b.vix[c] - b.vjx[c], vcy = b.viy[c] - b.vjy[c], vcz = b.viz[c] - b.vjz[c];
         const double meff = PerMass ? b.meff[c] : 0.0;
-        // normal part
-        const double vn = vrx * nx + vry * ny + vrz * nz;
-        const double gn = p.g0(c) + p.g1(c) * meff;
-        const double fn = p.k(c) * overlap - gn * vn;
-        b.eN[c] = gn * vn * vn * dt;
-        // tangential spring
-        const double vtx = vrx - nx * vn, vty = vry - ny * vn, vtz = vrz - nz * vn;
-        double sx = b.sx[c], sy = b.sy[c], sz = b.sz[c];
-        const double oldSq = sx * sx + sy * sy + sz * sz;
-        const double rot = (sx * vcx + sy * vcy + sz * vcz) * invd;
-        sx += (vtx - nx * rot) * dt;
-        sy += (vty - ny * rot) * dt;
-        sz += (vtz - nz * rot) * dt;
-        const double gt = p.gt0(c) + p.gt1(c) * meff;
-        const double mkt = -p.kt(c);
-        double fx = sx * mkt - vtx * gt, fy = sy * mkt - vty * gt, fz = sz * mkt - vtz * gt;
-        // Coulomb cap and spring reset
-        const double ftSq = fx * fx + fy * fy + fz * fz;
-        const double cap = p.mu(c) * __builtin_fabs(fn);
-        const bool sliding = ftSq > cap * cap;
-        const double scale = cap / __builtin_sqrt(ftSq);
-        fx = sliding ? fx * scale : fx;
-        fy = sliding ? fy * scale : fy;
-        fz = sliding ? fz * scale : fz;
-        const bool reset = sliding & (p.kt(c) > 0);
-        const double rx = -(fx + vtx * gt) / p.kt(c), ry = -(fy + vty * gt) / p.kt(c), rz = -(fz + vtz * gt) / p.kt(c);
-        sx = reset ? rx : sx;
-        sy = reset ? ry : sy;
-        sz = reset ? rz : sz;
-        const double e =
-            -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * p.kt(c) * ((sx * sx + sy * sy + sz * sz) - oldSq);
-        b.eTS[c] = e;
-        b.slides[c] = sliding ? 1.0 : 0.0;
-        b.sx[c] = sx, b.sy[c] = sy, b.sz[c] = sz;
+        // the contact law (Eqs. 3-5), the spring turned with the centres' relative velocity
+        contact::Components s{b.sx[c], b.sy[c], b.sz[c]};
+        const contact::Outcome o = contact::linearSpringDashpot<true>(p.at(c), overlap, {nx, ny, nz},
+                                                                      {vrx, vry, vrz}, {vcx, vcy, vcz}, invd, meff, dt, s);
+        const double fn = o.fn, fx = o.ft.x, fy = o.ft.y, fz = o.ft.z;
+        b.eN[c] = o.eNormal;
+        b.eTS[c] = o.eTangential;
+        b.slides[c] = o.sliding ? 1.0 : 0.0;
+        b.sx[c] = s.x, b.sy[c] = s.y, b.sz[c] = s.z;
         if constexpr (Record) b.fn[c] = fn, b.ftx[c] = fx, b.fty[c] = fy, b.ftz[c] = fz;
         b.Fdx[c] = nx * fn + fx, b.Fdy[c] = ny * fn + fy, b.Fdz[c] = nz * fn + fz;
         // torques: arm_i x f_t and arm_j x (-f_t)
@@ -125,9 +90,8 @@ void lawLoop(PairBatch& b, int n, const PairLawConstants& K, const Parameters p)
     }
 }
 
-/// The law on wall contacts [0, n): the operations of the scalar wall contact (DPMBase's walls' loop calling
-/// linearSpringDashpot with the plane's normal, the relative velocity for both velocities and no inverse distance),
-/// lane by lane. The reduced mass is the grain's where PerMass (else 0).
+/// The law on wall contacts [0, n), lane by lane, with the plane's normal and the wall at infinite mass: the reduced
+/// mass is the grain's where PerMass (else 0).
 template <class Parameters, bool PerMass>
 void wallLoop(WallBatch& b, int n, double dt, const Parameters p) {
     const double Nx = b.nx, Ny = b.ny, Nz = b.nz;    // the plane's normal
@@ -142,38 +106,16 @@ void wallLoop(WallBatch& b, int n, double dt, const Parameters p) {
         const double vry = (b.vy[c] + (b.wz[c] * ax - b.wx[c] * az)) - Uy;
         const double vrz = (b.vz[c] + (b.wx[c] * ay - b.wy[c] * ax)) - Uz;
         const double meff = PerMass ? b.meff[c] : 0.0;
-        // normal part
-        const double vn = vrx * mx + vry * my + vrz * mz;
-        const double gn = p.g0(c) + p.g1(c) * meff;
-        const double fn = p.k(c) * overlap - gn * vn;
-        b.eN[c] = gn * vn * vn * dt;
-        // tangential spring (the rotation term has no inverse distance: times 0, as the scalar law computes it)
-        const double vtx = vrx - vn * mx, vty = vry - vn * my, vtz = vrz - vn * mz;
-        double sx = b.sx[c], sy = b.sy[c], sz = b.sz[c];
-        const double oldSq = sx * sx + sy * sy + sz * sz;
-        const double rot = (sx * vrx + sy * vry + sz * vrz) * 0.0;
-        sx += (vtx - rot * mx) * dt;
-        sy += (vty - rot * my) * dt;
-        sz += (vtz - rot * mz) * dt;
-        const double gt = p.gt0(c) + p.gt1(c) * meff;
-        const double mkt = -p.kt(c);
-        double fx = mkt * sx - gt * vtx, fy = mkt * sy - gt * vty, fz = mkt * sz - gt * vtz;
-        // Coulomb cap and spring reset
-        const double ftSq = fx * fx + fy * fy + fz * fz;
-        const double cap = p.mu(c) * __builtin_fabs(fn);
-        const bool sliding = ftSq > cap * cap;
-        const double scale = cap / __builtin_sqrt(ftSq);
-        fx = sliding ? fx * scale : fx;
-        fy = sliding ? fy * scale : fy;
-        fz = sliding ? fz * scale : fz;
-        const bool reset = sliding & (p.kt(c) > 0);
-        const double rx = -(fx + gt * vtx) / p.kt(c), ry = -(fy + gt * vty) / p.kt(c), rz = -(fz + gt * vtz) / p.kt(c);
-        sx = reset ? rx : sx;
-        sy = reset ? ry : sy;
-        sz = reset ? rz : sz;
-        b.eTS[c] = -(fx * vtx + fy * vty + fz * vtz) * dt - 0.5 * p.kt(c) * ((sx * sx + sy * sy + sz * sz) - oldSq);
-        b.slides[c] = sliding ? 1.0 : 0.0;
-        b.sx[c] = sx, b.sy[c] = sy, b.sz[c] = sz;
+        // the contact law (Eqs. 3-5) with the contact's normal, from the wall into the grain; a plane does not turn
+        // the spring (no inverse distance: the turning term times 0)
+        contact::Components s{b.sx[c], b.sy[c], b.sz[c]};
+        const contact::Outcome o = contact::linearSpringDashpot<true>(p.at(c), overlap, {mx, my, mz},
+                                                                      {vrx, vry, vrz}, {vrx, vry, vrz}, 0.0, meff, dt, s);
+        const double fn = o.fn, fx = o.ft.x, fy = o.ft.y, fz = o.ft.z;
+        b.eN[c] = o.eNormal;
+        b.eTS[c] = o.eTangential;
+        b.slides[c] = o.sliding ? 1.0 : 0.0;
+        b.sx[c] = s.x, b.sy[c] = s.y, b.sz[c] = s.z;
         b.fn[c] = fn, b.ftx[c] = fx, b.fty[c] = fy, b.ftz[c] = fz;
         b.fc[c] = fn < 0.0 ? 0.0 : fn; // std::max(fn, 0.0)
         // the force on the grain, its torque arm x f_t, and the wall's torque (x + arm - point) x F
