@@ -25,21 +25,25 @@ endif()
 
 # ---- core + walls: the engine ----
 add_library(dpm
-  core/BedFile.cc
+  # the user's API
   core/DPMBase.cc
-  core/File.cc
-  core/HugePages.cc
-  core/NeighbourList.cc
-  core/PairBatch.cc
-  core/simd/PairLawSse2.cc
-  core/simd/PairLawAvx2.cc
-  core/simd/PairLawAvx512.cc
   core/Particle.cc
   core/ParticleHandler.cc
   core/RNG.cc
   core/Species.cc
-  core/TextIO.cc
-  core/VtkWriter.cc
+  # the engine: neighbour search, the code compiled per instruction set, threads' memory
+  core/engine/HugePages.cc
+  core/engine/InstructionSet.cc
+  core/engine/NeighbourList.cc
+  core/engine/simd/InstructionSetSse2.cc
+  core/engine/simd/InstructionSetAvx2.cc
+  core/engine/simd/InstructionSetAvx512.cc
+  # files: outputs, restarts, bed files
+  core/io/BedFile.cc
+  core/io/File.cc
+  core/io/TextIO.cc
+  core/io/VtkWriter.cc
+  # walls: geometry and results
   walls/BaseWall.cc
   walls/MovableWall.cc
 )
@@ -63,14 +67,14 @@ endif()
 # Lets the compiler vectorise the contact-law loop (sqrt without errno, selects computed on both sides); neither flag
 # changes a computed value: IEEE operations stay IEEE operations, in the same order.
 target_compile_options(dpm PRIVATE -fno-math-errno -fno-trapping-math)
-# The batch contact law once per instruction set, chosen at run time (core/PairBatch.h): the default build still runs
+# The batch contact law and the cell search once per instruction set, chosen at run time (core/engine/InstructionSet.h): the default build still runs
 # on any x86-64. No fused multiply-adds (-mavx512f implies -mfma): they would change the bits.
 set(DPM_LAW_FLAGS_SSE2 "-ffp-contract=off")
 set(DPM_LAW_FLAGS_AVX2 "-mavx2;-ffp-contract=off")
 set(DPM_LAW_FLAGS_AVX512 "-mavx512f;-mavx512dq;-mavx512vl;-mprefer-vector-width=512;-ffp-contract=off")
-set_source_files_properties(core/simd/PairLawSse2.cc PROPERTIES COMPILE_OPTIONS "${DPM_LAW_FLAGS_SSE2}")
-set_source_files_properties(core/simd/PairLawAvx2.cc PROPERTIES COMPILE_OPTIONS "${DPM_LAW_FLAGS_AVX2}")
-set_source_files_properties(core/simd/PairLawAvx512.cc PROPERTIES COMPILE_OPTIONS "${DPM_LAW_FLAGS_AVX512}")
+set_source_files_properties(core/engine/simd/InstructionSetSse2.cc PROPERTIES COMPILE_OPTIONS "${DPM_LAW_FLAGS_SSE2}")
+set_source_files_properties(core/engine/simd/InstructionSetAvx2.cc PROPERTIES COMPILE_OPTIONS "${DPM_LAW_FLAGS_AVX2}")
+set_source_files_properties(core/engine/simd/InstructionSetAvx512.cc PROPERTIES COMPILE_OPTIONS "${DPM_LAW_FLAGS_AVX512}")
 
 # ---- analysis: readers and reducers of the output files ----
 add_library(dpm_analysis

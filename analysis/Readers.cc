@@ -2,7 +2,7 @@
 #include "Readers.h"
 
 #include "core/Error.h"
-#include "core/TextIO.h"
+#include "core/io/TextIO.h"
 
 #include <algorithm>
 #include <cctype>

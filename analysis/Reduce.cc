@@ -2,7 +2,7 @@
 #include "Reduce.h"
 
 #include "core/Error.h"
-#include "core/TextIO.h"
+#include "core/io/TextIO.h"
 
 #include <algorithm>
 #include <cerrno>

@@ -1,13 +1,14 @@
 // SPDX-License-Identifier: MIT
-#include "DPMBase.h"
+#include "core/DPMBase.h"
 
-#include "contact/ContactLaw.h"
-#include "FormatG10.h"
-#include "PairBatch.h"
-#include "Error.h"
-#include "TextIO.h"
-#include "ThreadIndex.h"
-#include "VtkWriter.h"
+#include "core/contact/ContactLaw.h"
+#include "core/contact/RollingResistance.h"
+#include "core/io/FormatG10.h"
+#include "core/engine/InstructionSet.h"
+#include "core/Error.h"
+#include "core/io/TextIO.h"
+#include "core/engine/ThreadIndex.h"
+#include "core/io/VtkWriter.h"
 
 #include <algorithm>
 #include <array>
@@ -26,24 +27,7 @@
 namespace dpm {
 
 // ------------------------------------------------------------------------------------------------------------------
-// fixed-point helpers: rounding half away from zero keeps (-x) -> -(x) exact, so a pair's action and reaction cancel
-// exactly, and is unbiased
 namespace {
-inline std::int64_t toFixed(double y) { return static_cast<std::int64_t>(y + std::copysign(0.5, y)); }
-inline void addFixed(FixedVec& a, const Vec3D& v, double inv) {
-    a[0] += toFixed(v.X * inv);
-    a[1] += toFixed(v.Y * inv);
-    a[2] += toFixed(v.Z * inv);
-}
-inline void subFixed(FixedVec& a, const Vec3D& v, double inv) {
-    a[0] -= toFixed(v.X * inv);
-    a[1] -= toFixed(v.Y * inv);
-    a[2] -= toFixed(v.Z * inv);
-}
-inline Vec3D fromFixed(const FixedVec& a, double q) {
-    return {static_cast<double>(a[0]) * q, static_cast<double>(a[1]) * q, static_cast<double>(a[2]) * q};
-}
-
 /// What the pair kernel reads: raw pointers into the particle arrays and the species-pair table.
 struct Kernel {
     const Vec3D *x, *v, *w;
@@ -84,30 +68,6 @@ struct OverlapTally {
     /// contacts, and only those past it are divided (the screen is looser than any rounding of overlap / r)
     double screen() const { return ratio * 0.999; }
 };
-
-/// Rolling resistance of one contact (MercuryDPM's FrictionInteraction with a rolling spring): the spring xi_r, kept
-/// in the tangent plane, advances with the rolling velocity v_r = R (w_P - w_I) x n; f_r = -k_r xi_r - gamma_r v_r
-/// is capped at mu_r |f_n| (spring reset when it slips); the torque R n x f_r acts on P, minus it on I, so the work
-/// done is f_r . v_r (dissipative). R is the effective radius r_P r_I / (r_P + r_I), r_P for a wall.
-inline Vec3D rollingTorque(const ContactParameters& p, double R, const Vec3D& n, const Vec3D& wrel, double fn,
-                           double meff, double dt, Vec3D& xi, FixedTally& d, double invqE) {
-    const Vec3D vr = R * Vec3D::cross(wrel, n);
-    const double oldSq = xi.getLengthSquared();
-    xi -= Vec3D::dot(xi, n) * n;
-    xi += vr * dt;
-    const double g = p.gammarConstant + p.gammarPerMass * meff;
-    Vec3D f = -p.kr * xi - g * vr;
-    const double cap = p.mur * std::abs(fn);
-    const double fSq = f.getLengthSquared();
-    const bool slips = fSq > cap * cap;
-    if (slips) {
-        f *= cap / std::sqrt(fSq);
-        if (p.kr > 0) xi = -(f + g * vr) / p.kr;
-    }
-    const double e = -Vec3D::dot(f, vr) * dt - 0.5 * p.kr * (xi.getLengthSquared() - oldSq);
-    (slips ? d.sliding : d.tangential) += toFixed(e * invqE);
-    return R * Vec3D::cross(n, f);
-}
 
 /// A batch's contact parameters (PairBatch or WallBatch): one set if uniform (all its contacts have the species pair
 /// t0), else contact c's from the species pair ts[c].
@@ -947,9 +907,9 @@ void DPMBase::computeAllForces(bool record) {
                     for (int c = 0; c < 3; ++c) P.tAcc[q][c] += rollingT_[q][c];
                     rollingT_[q] = FixedVec{0, 0, 0};
                 }
-                P.f[q] = fromFixed(P.fAcc[q], qF_);
+                P.f[q] = fromFixed<Vec3D>(P.fAcc[q], qF_);
                 if (!P.fixed[q]) P.f[q] += P.m[q] * gravity_;
-                P.t[q] = fromFixed(P.tAcc[q], qT_);
+                P.t[q] = fromFixed<Vec3D>(P.tAcc[q], qT_);
                 P.fAcc[q] = {0, 0, 0};
                 P.tAcc[q] = {0, 0, 0};
             }
@@ -998,7 +958,7 @@ void DPMBase::computeAllForces(bool record) {
     for (std::size_t wi = 0; wi < nw; ++wi) {
         WallAccumulator sum;
         for (int t = 0; t < T; ++t) sum += wallAcc_[static_cast<std::size_t>(t) * nw + wi];
-        wallPtrs_[wi]->setResults(fromFixed(sum.force, qF_), fromFixed(sum.torque, qTW_),
+        wallPtrs_[wi]->setResults(fromFixed<Vec3D>(sum.force, qF_), fromFixed<Vec3D>(sum.torque, qTW_),
                                   static_cast<double>(sum.normal) * qF_, static_cast<double>(sum.compressive) * qF_,
                                   sum.contacts);
     }
@@ -1167,7 +1127,9 @@ void DPMBase::addRollingResistance(FixedVec* tAcc, FixedTally& d) {
         const Vec3D n = dx / dist;
         const double meff = reducedMass(P.invM[i], P.invM[j]);
         const double fn = p.k * (rs - dist) - (p.gammaConstant + p.gammaPerMass * meff) * Vec3D::dot(P.v[i] - P.v[j], n);
-        const Vec3D T = rollingTorque(p, P.r[i] * P.r[j] / rs, n, P.w[i] - P.w[j], fn, meff, dt_, xi, d, invqT_);
+        const RollingOutcome o = rollingResistance(p, P.r[i] * P.r[j] / rs, n, P.w[i] - P.w[j], fn, meff, dt_, xi);
+        (o.slips ? d.sliding : d.tangential) += fixedOf(o.energy * invqT_);
+        const Vec3D T = o.torque;
         addFixed(tAcc[i], T, invqT_);
         subFixed(tAcc[j], T, invqT_);
     };
@@ -1191,7 +1153,9 @@ void DPMBase::addRollingResistance(FixedVec* tAcc, FixedTally& d) {
             if (!(p.mur > 0)) continue;
             const double meff = 1.0 / P.invM[j];
             const double fn = p.k * overlap - (p.gammaConstant + p.gammaPerMass * meff) * Vec3D::dot(P.v[j] - pl.velocity, n);
-            addFixed(tAcc[j], rollingTorque(p, P.r[j], n, P.w[j], fn, meff, dt_, l.rollSpring[q], d, invqT_), invqT_);
+            const RollingOutcome o = rollingResistance(p, P.r[j], n, P.w[j], fn, meff, dt_, l.rollSpring[q]);
+            (o.slips ? d.sliding : d.tangential) += fixedOf(o.energy * invqT_);
+            addFixed(tAcc[j], o.torque, invqT_);
         }
     }
 }

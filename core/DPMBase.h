@@ -17,15 +17,15 @@
 /// for the study), so every sum is exact and independent of the order of the contacts. A run is therefore
 /// bit-identical whatever the neighbour-list history, the particle ordering, the output settings or a restart in
 /// between; the energy diagnostics (.ene) are double sums and agree to rounding.
-#include "../walls/BaseWall.h"
-#include "File.h"
-#include "Interaction.h"
-#include "NeighbourList.h"
-#include "ParticleHandler.h"
-#include "RNG.h"
-#include "Species.h"
-#include "ThreadGovernor.h"
-#include "Vec3D.h"
+#include "walls/BaseWall.h"
+#include "core/io/File.h"
+#include "core/Interaction.h"
+#include "core/engine/NeighbourList.h"
+#include "core/ParticleHandler.h"
+#include "core/RNG.h"
+#include "core/Species.h"
+#include "core/engine/ThreadGovernor.h"
+#include "core/Vec3D.h"
 
 #include <fmt/format.h>
 

@@ -3,7 +3,7 @@
 /// \file Interaction.h
 /// A contact as user code sees it (MercuryDPM: BaseInteraction): a snapshot of one active contact after a force pass.
 /// Partners P (always a particle) and I (a particle or a wall); the normal points from I to P; forces act on P.
-#include "Vec3D.h"
+#include "core/Vec3D.h"
 
 #include <vector>
 

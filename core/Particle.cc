@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "Particle.h"
+#include "core/Particle.h"
 
-#include "Error.h"
-#include "ParticleHandler.h"
-#include "Species.h"
+#include "core/Error.h"
+#include "core/ParticleHandler.h"
+#include "core/Species.h"
 
 #include <cmath>
 #include <limits>

@@ -4,7 +4,7 @@
 /// Particles with MercuryDPM's interface. A SphericalParticle made by the user is a value (a template, as in
 /// MercuryDPM's tutorials); particleHandler.copyAndAddObject(p) appends its state to the handler's contiguous arrays
 /// and returns a stored SphericalParticle bound to that state, whose getters and setters read and write the arrays.
-#include "Vec3D.h"
+#include "core/Vec3D.h"
 
 #include <cstdint>
 #include <string>

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "ParticleHandler.h"
+#include "core/ParticleHandler.h"
 
-#include "DPMBase.h"
-#include "Error.h"
-#include "HugePages.h"
-#include "Species.h"
-#include "ThreadIndex.h"
+#include "core/DPMBase.h"
+#include "core/Error.h"
+#include "core/engine/HugePages.h"
+#include "core/Species.h"
+#include "core/engine/ThreadIndex.h"
 
 #include <algorithm>
 #include <cassert>

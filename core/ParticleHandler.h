@@ -3,8 +3,9 @@
 /// \file ParticleHandler.h
 /// Particle storage: structure of arrays in storage order (re-ordered by cell at neighbour-list rebuilds for cache
 /// locality), plus one stable SphericalParticle per id that user code holds pointers to.
-#include "Particle.h"
-#include "Vec3D.h"
+#include "core/Particle.h"
+#include "core/engine/FixedPoint.h"
+#include "core/Vec3D.h"
 
 #include <array>
 #include <cstdint>
@@ -16,8 +17,6 @@ namespace dpm {
 class SpeciesHandler;
 class DPMBase;
 
-/// Fixed-point force accumulator (see DPMBase: makes force sums independent of summation order).
-using FixedVec = std::array<std::int64_t, 3>;
 
 class ParticleHandler {
 public:

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "RNG.h"
+#include "core/RNG.h"
 
 namespace dpm {
 

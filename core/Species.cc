@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-#include "Species.h"
+#include "core/Species.h"
 
-#include "Error.h"
-#include "TextIO.h"
+#include "core/Error.h"
+#include "core/io/TextIO.h"
 
 #include <cmath>
 #include <istream>

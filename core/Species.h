@@ -12,7 +12,7 @@
 ///    counts as infinite mass, so m_ij = m_i.
 /// setCollisionTimeAndRestitutionCoefficient(tc, e, mass) sets k, gamma and beta so that two particles of mass `mass`
 /// collide with contact time tc and restitution e in either mode.
-#include "contact/LinearSpringDashpot.h"
+#include "core/contact/LinearSpringDashpot.h"
 
 #include <memory>
 #include <string>

@@ -4,7 +4,7 @@
 /// Starting a phase from a previous phase's restart file or from a plain "x y z r" bed (e.g.
 /// ../shared/bench/bed-12568.txt): the same species and box either way, the movable wall at index 4.
 #include "ImpactScene.h"
-#include "core/BedFile.h"
+#include "core/io/BedFile.h"
 #include "walls/MovableWall.h"
 
 #include <fstream>

@@ -11,7 +11,7 @@
 #include "DriverCommon.h"
 #include "ImpactScene.h"
 #include "analysis/BedStatistics.h"
-#include "core/TextIO.h"
+#include "core/io/TextIO.h"
 
 namespace dpm::scene {
 

@@ -14,8 +14,8 @@
 /// so that scripts compare it with ../shared/bench/liggghts/run.
 #include "DriverCommon.h"
 #include "ImpactScene.h"
-#include "core/BedFile.h"
-#include "core/PairBatch.h"
+#include "core/io/BedFile.h"
+#include "core/engine/InstructionSet.h"
 #include "dpm/Paths.h"
 
 #include <chrono>

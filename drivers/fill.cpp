@@ -14,7 +14,7 @@
 ///   fill --out data-new --seed 1
 #include "DriverCommon.h"
 #include "Settling.h"
-#include "core/TextIO.h"
+#include "core/io/TextIO.h"
 #include "walls/MovableWall.h"
 
 #include <chrono>

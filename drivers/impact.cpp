@@ -16,8 +16,8 @@
 ///   impact --v0 10 --out impact-ref
 #include "BedLoading.h"
 #include "DriverCommon.h"
-#include "core/File.h"
-#include "core/TextIO.h"
+#include "core/io/File.h"
+#include "core/io/TextIO.h"
 
 #include <chrono>
 #include <limits>

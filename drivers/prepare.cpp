@@ -16,7 +16,7 @@
 ///   prepare --from data/fill.restart --base-drop 2e-4 --out prepared-drop
 #include "BedLoading.h"
 #include "Settling.h"
-#include "core/TextIO.h"
+#include "core/io/TextIO.h"
 
 #include <chrono>
 #include <cmath>

@@ -12,8 +12,8 @@
 ///   release --from data/fill.restart --wall-mass 0.3491 --out released-0.3491
 #include "BedLoading.h"
 #include "DriverCommon.h"
-#include "core/File.h"
-#include "core/TextIO.h"
+#include "core/io/File.h"
+#include "core/io/TextIO.h"
 
 #include <chrono>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "core/FormatG10.h"
+#include "core/io/FormatG10.h"
 
 #include <doctest/doctest.h>
 

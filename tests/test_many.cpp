@@ -4,7 +4,7 @@
 #include "TestHelpers.h"
 #include "core/contact/ContactLaw.h"
 #include "core/Error.h"
-#include "core/PairBatch.h"
+#include "core/engine/InstructionSet.h"
 
 #include <doctest/doctest.h>
 #include <algorithm>

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "BaseWall.h"
+#include "walls/BaseWall.h"
 
-#include "../core/DPMBase.h"
-#include "../core/Error.h"
-#include "../core/TextIO.h"
-#include "InfiniteWall.h"
-#include "MovableWall.h"
+#include "core/DPMBase.h"
+#include "core/Error.h"
+#include "core/io/TextIO.h"
+#include "walls/InfiniteWall.h"
+#include "walls/MovableWall.h"
 
 #include <map>
 

@@ -5,9 +5,9 @@
 /// grains exert on it (MercuryDPM's sign: force on the wall) and the sum of the normal forces of its contacts; its
 /// current contacts are iterable with getInteractions(). Walls here are planes, which is all the study needs; the force
 /// loop reads the plane (normal, point, velocity) once per wall and step, not per contact.
-#include "../core/Interaction.h"
-#include "../core/ParticleHandler.h"
-#include "../core/Vec3D.h"
+#include "core/Interaction.h"
+#include "core/ParticleHandler.h"
+#include "core/Vec3D.h"
 
 #include <cstdint>
 #include <memory>

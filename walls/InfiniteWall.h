@@ -5,7 +5,7 @@
 /// region INTO the wall; a particle touches the wall when the distance of its centre to the plane, measured against
 /// the normal, is less than its radius. The box base is set(Vec3D(0,0,-1), Vec3D(0,0,0)); the wall at x = X0 is
 /// set(Vec3D(1,0,0), Vec3D(X0,0,0)).
-#include "BaseWall.h"
+#include "walls/BaseWall.h"
 
 namespace dpm {
 

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "MovableWall.h"
+#include "walls/MovableWall.h"
 
-#include "../core/DPMBase.h"
-#include "../core/Error.h"
-#include "../core/TextIO.h"
+#include "core/DPMBase.h"
+#include "core/Error.h"
+#include "core/io/TextIO.h"
 
 namespace dpm {
 

@@ -10,7 +10,7 @@
 ///   it never moves inward (a wall at rest pulled inward stays; a sliding wall stops when v reaches 0).
 /// Integrated with the grains' velocity Verlet step (half-kick and drift before the force pass, half-kick after).
 /// Until release() it is a fixed wall (the fill).
-#include "InfiniteWall.h"
+#include "walls/InfiniteWall.h"
 
 namespace dpm {
 

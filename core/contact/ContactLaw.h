@@ -4,9 +4,9 @@
 /// The contact law (LinearSpringDashpot.h, the paper's Eqs. 3-5) for one contact in the engine's vector type: what the
 /// forces recomputed for output, the Interaction views and the tests call. The same body as the force pass's, so the
 /// same bits.
-#include "../Species.h"
-#include "../Vec3D.h"
-#include "LinearSpringDashpot.h"
+#include "core/Species.h"
+#include "core/Vec3D.h"
+#include "core/contact/LinearSpringDashpot.h"
 
 namespace dpm {
 

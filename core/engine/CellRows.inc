@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The cells' candidate search (CellRowsInput in PairBatch.h): included once per instruction set by
-// core/simd/PairLaw*.cc, with DPM_CELL_ROWS naming the function. Each variant tests the candidates of a range of
-// slots several at a time with the scalar test's IEEE operations, in its order, and writes the kept ones in
-// ascending order: the same pairs, in the same order, in every variant. Intrinsics and file-local code only (see
-// PairBatch.h).
+// The cells' candidate search (CellRows.h): included once per instruction set by core/engine/simd/, with
+// DPM_CELL_ROWS naming the function. Each variant tests the candidates of a range of slots several at a time with the
+// scalar test's IEEE operations, in its order, and writes the kept ones in ascending order: the same pairs, in the
+// same order, in every variant. Intrinsics and file-local code only (see core/contact/PairBatch.h).
 
 #if defined(__AVX512F__) || defined(__AVX2__)
 #include <immintrin.h>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "File.h"
+#include "core/io/File.h"
 
-#include "Error.h"
+#include "core/Error.h"
 
 #include <cerrno>
 #include <cstring>

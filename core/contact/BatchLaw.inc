@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 // The contact law on a batch of pairs or wall contacts (PairBatch.h): included once per instruction set by
-// core/simd/PairLaw*.cc, with DPM_PAIR_LAW and DPM_WALL_LAW naming the functions. Each lane is the one contact law
+// core/engine/simd/, with DPM_PAIR_LAW and DPM_WALL_LAW naming the functions. Each lane is the one contact law
 // (core/contact/LinearSpringDashpot.h, Eqs. 3-5) between the contact's geometry and its torques and fixed-point sums,
 // so every variant gives the same bits. Builtins, internal-linkage code and the compiler's intrinsics only (no inline
 // code shared with the rest of the program, see PairBatch.h; the intrinsics are always inlined).
-#include "../contact/LinearSpringDashpot.h"
+#include "core/contact/LinearSpringDashpot.h"
+#include "core/engine/FixedPoint.h"
 
 #if defined(__AVX2__) && !defined(__AVX512DQ__)
 #include <immintrin.h>
@@ -13,8 +14,6 @@
 namespace dpm {
 
 namespace {
-/// Rounds to the nearest integer, halves away from zero: (-x) -> -(x) exactly.
-inline std::int64_t fixedOf(double y) { return static_cast<std::int64_t>(y + __builtin_copysign(0.5, y)); }
 
 #if defined(__AVX2__) && !defined(__AVX512DQ__)
 /// fixedOf on four lanes, out[l] = fixedOf(in[l] * q), with the same IEEE operations: the product, the half added

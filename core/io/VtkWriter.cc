@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "VtkWriter.h"
+#include "core/io/VtkWriter.h"
 
-#include "DPMBase.h"
-#include "File.h"
-#include "FormatG10.h"
+#include "core/DPMBase.h"
+#include "core/io/File.h"
+#include "core/io/FormatG10.h"
 
 #include <algorithm>
 #include <cmath>

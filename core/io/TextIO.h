@@ -3,8 +3,8 @@
 /// \file TextIO.h
 /// Exact text round trip of doubles (shortest representation that reads back to the same bits) and a tokenised
 /// "keyword value ..." line reader, shared by the restart writer/reader and the analysis readers.
-#include "Error.h"
-#include "Vec3D.h"
+#include "core/Error.h"
+#include "core/Vec3D.h"
 
 #include <charconv>
 #include <cstdint>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "TextIO.h"
+#include "core/io/TextIO.h"
 
 #include <cerrno>
 #include <cmath>

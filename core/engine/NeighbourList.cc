@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-#include "NeighbourList.h"
+#include "core/engine/NeighbourList.h"
 
-#include "Error.h"
-#include "HugePages.h"
-#include "PairBatch.h"
-#include "ThreadIndex.h"
+#include "core/Error.h"
+#include "core/engine/HugePages.h"
+#include "core/engine/InstructionSet.h"
+#include "core/engine/ThreadIndex.h"
 
 #include <algorithm>
 #include <array>

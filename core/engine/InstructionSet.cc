@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "PairBatch.h"
+#include "core/engine/InstructionSet.h"
 
-#include "Error.h"
+#include "core/Error.h"
 
 #include <cstdlib>
 #include <cstring>

@@ -7,7 +7,7 @@
 /// the same IEEE operations in the same order on each lane (no FMA contraction), so all give the same bits.
 /// This header holds data only (and the contact law, whose code has internal linkage): the per-ISA files must not
 /// share inline code with the rest of the program (the linker could keep an AVX-512 copy of it for everyone).
-#include "contact/LinearSpringDashpot.h"
+#include "core/contact/LinearSpringDashpot.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -94,44 +94,5 @@ using WallLawFunction = void (*)(WallBatch&, int n, const WallLawConstants&);
 void wallLawSse2(WallBatch&, int n, const WallLawConstants&);
 void wallLawAvx2(WallBatch&, int n, const WallLawConstants&);
 void wallLawAvx512(WallBatch&, int n, const WallLawConstants&);
-
-/// The grains' candidate pairs from the cells (NeighbourList's full build): the half-list partners of a block of grain
-/// rows, every grain j > i (in slot order) of grain i's cell and of the 26 neighbour cells that come later in the
-/// cells' order and lie within r_i + r_j + skin; the same pairs, in the same order, in every variant (the distance
-/// test performs the scalar test's IEEE operations on each lane).
-struct CellRowsInput {
-    const double *xs, *ys, *zs, *rs; ///< the grains' coordinates and radii (by slot)
-    const std::uint8_t* fixed;       ///< per slot; null if no grain is fixed (two fixed grains make no pair)
-    const std::uint32_t* cellOf;     ///< each grain's cell (linear index); grains are sorted by the cells' order
-    const std::uint32_t* cellStart;  ///< by the cell's place in that order: its first slot (one place beyond too)
-    const std::uint32_t* rankOf;     ///< each cell's place in the order
-    int n[3];                        ///< the grid's cells along each axis
-    double skin;
-};
-/// Appends the partners of rows [begin, end) to out from out[m] on and sets rowStart[i] to each row's start, while
-/// a row's candidates (and 16 places of slack) fit in the capacity cap; returns the first row not done (end if all)
-/// and sets m to the number of partners written.
-using CellRowsFunction = std::uint32_t (*)(const CellRowsInput&, std::uint32_t begin, std::uint32_t end,
-                                           std::uint32_t* out, std::size_t cap, std::size_t& m, std::uint32_t* rowStart);
-std::uint32_t cellRowsSse2(const CellRowsInput&, std::uint32_t, std::uint32_t, std::uint32_t*, std::size_t,
-                           std::size_t&, std::uint32_t*);
-std::uint32_t cellRowsAvx2(const CellRowsInput&, std::uint32_t, std::uint32_t, std::uint32_t*, std::size_t,
-                           std::size_t&, std::uint32_t*);
-std::uint32_t cellRowsAvx512(const CellRowsInput&, std::uint32_t, std::uint32_t, std::uint32_t*, std::size_t,
-                             std::size_t&, std::uint32_t*);
-
-/// The variant in use: the widest the processor supports, or the one named by the environment variable DPM_SIMD
-/// (sse2, avx2, avx512; an unsupported name is an error) or by setPairLaw.
-PairLawFunction pairLaw();
-/// The wall law of the same variant.
-WallLawFunction wallLaw();
-/// The cells' candidate search of the same variant.
-CellRowsFunction cellRows();
-/// Selects a variant by name ("sse2", "avx2", "avx512", or "auto"); fails if the processor lacks it.
-void setPairLaw(const char* name);
-/// The name of the variant in use.
-const char* pairLawName();
-/// Whether the processor runs a variant.
-bool pairLawSupported(const char* name);
 
 } // namespace dpm

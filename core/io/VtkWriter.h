@@ -7,7 +7,7 @@
 /// walls are their planes clipped to the domain box; contacts are points at the contact points with Force,
 /// NormalForce, Overlap and Normal, enough to draw force chains. Each file is written under a temporary name and
 /// renamed.
-#include "Vec3D.h"
+#include "core/Vec3D.h"
 
 #include <string>
 #include <vector>

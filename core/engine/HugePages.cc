@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "HugePages.h"
+#include "core/engine/HugePages.h"
 
 #include <cstdint>
 

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "BedFile.h"
+#include "core/io/BedFile.h"
 
-#include "Error.h"
-#include "File.h"
-#include "TextIO.h"
+#include "core/Error.h"
+#include "core/io/File.h"
+#include "core/io/TextIO.h"
 
 #include <cerrno>
 #include <cstring>

@@ -25,8 +25,8 @@
 ///   that skin minus their largest displacement).
 /// - Tangential springs live beside the list entries and are carried over, by particle id at full builds and by
 ///   outer entry at filterings.
-#include "../walls/BaseWall.h"
-#include "ParticleHandler.h"
+#include "walls/BaseWall.h"
+#include "core/ParticleHandler.h"
 
 #include <algorithm>
 #include <cstddef>

@@ -2,7 +2,7 @@
 #pragma once
 /// \file BedFile.h
 /// Plain "x y z r" particle files (metres; '#' starts a comment), such as ../shared/bench/bed-12568.txt.
-#include "Vec3D.h"
+#include "core/Vec3D.h"
 
 #include <string>
 #include <vector>
