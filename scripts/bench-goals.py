@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""The performance issue's goals, evaluated on the runs of scripts/bench-table.sh (default build, the contact law of
-this processor), as Markdown. Ratios are formed within each round (one sitting, interleaved runs) and their median
+"""The performance goals, evaluated on the runs of scripts/bench-table.sh (default build, the contact law of this
+processor), as Markdown. Ratios are formed within each round (interleaved runs of one invocation) and their median
 is quoted beside the ratio of the medians. PAIR_CSV (optional): two one-thread runs of the bed at once per round,
-the host's ceiling for two cores, against which the two-thread figure is also read.
+the machine's ceiling for two cores, against which the two-thread figure is also read.
 Usage: bench-goals.py BENCH_CSV LIGGGHTS_CSV [PAIR_CSV]"""
 import csv, statistics, sys
 

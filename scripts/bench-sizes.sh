@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# Throughput against the bed's size: the shared bed tiled 1x1 to 10x10 (12 568 to 1 256 800 grains, every other copy
-# mirrored, settled 100 steps), each timed over about 12 million particle-steps, beside each bed's working set (the
+# Throughput against the bed's size: the benchmark bed tiled 1x1 to 10x10 (12 568 to 1 256 800 grains, every other
+# copy mirrored, settled 100 steps), each timed over about 12 million particle-steps, beside each bed's working set (the
 # bytes a step reads or writes, from bench). It shows where the cost per grain steps up: when the working set
 # outgrows the last-level cache (docs/performance.md, "Throughput against the bed's size").
 # Rounds are outermost, as in bench-table.sh. Writes docs/bench-sizes.csv (every run) and docs/bench-sizes.md
-# (medians). About 4 minutes a round and thread count on 2 cores.
+# (medians). About 4 minutes a round and thread count on 2 cores. Reads the bed from $DPM_SHARED/bench/.
 # Usage: scripts/bench-sizes.sh [ROUNDS (3)] [THREADS (1)]   e.g. scripts/bench-sizes.sh 3 "1 2"
 set -eu
 cd "$(dirname "$0")/.."

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# The performance table of docs/performance.md: throughput against the number of grains (the shared bed, and boxes
+# The performance table of docs/performance.md: throughput against the number of grains (the benchmark bed, and boxes
 # 10x and 100x wider holding mirrored copies of it), threads, and during an impact (5 mm and 40 mm projectiles), for
-# the default build and the opt-in -march=native benchmark build, beside LIGGGHTS measured in the same sitting.
+# the default build and the opt-in -march=native benchmark build, beside LIGGGHTS measured in the same rounds.
 # Each configuration runs ROUNDS times (default 3), interleaved round by round; the CSV keeps every run, the Markdown
-# table the medians and the goals of the performance issue (scripts/bench-goals.py).
-# Each round also runs two one-thread copies of the shared bed at once (default build): what the two cores of the
-# host give to independent work, the ceiling against which two threads are read.
+# table the medians and the performance goals (scripts/bench-goals.py).
+# Each round also runs two one-thread copies of the benchmark bed at once (default build): what the machine's two
+# cores give to independent work, the ceiling against which two threads are read.
+# Needs $DPM_SHARED/bench/ (the benchmark bed and the LIGGGHTS runner liggghts/run; not part of this repository).
 # Writes docs/bench.csv, docs/bench-liggghts.csv, docs/bench-pair.csv, docs/bench-table.md and docs/throughput.png
 # (gnuplot). About 35 minutes on 2 cores.
 # Usage: scripts/bench-table.sh [ROUNDS] [BUILDS]   (BUILDS: a subset of "default sse2 native", the default all
@@ -33,8 +34,8 @@ one() { # build label threads liggghts-figure round bench-args... (DPM_SIMD from
   "$build/bench" --bed "$bed" --threads "$t" --liggghts "$l" --csv "$csv.tmp" "$@" > /dev/null
   sed -i "\$s/\$/,$label,$r/" "$csv.tmp"
 }
-# Rounds outermost: each round runs LIGGGHTS and every configuration once, so that a slow spell of the shared
-# machine touches all configurations alike instead of all the runs of one (ratios are formed within a round).
+# Rounds outermost: each round runs LIGGGHTS and every configuration once, so that a slow spell of the machine
+# touches all configurations alike instead of all the runs of one (ratios are formed within a round).
 for r in $(seq "$rounds"); do
   l1=$("$shared/bench/liggghts/run" 1 5000 | awk '{print $(NF-1)}')
   l2=$("$shared/bench/liggghts/run" 2 5000 | awk '{print $(NF-1)}')
@@ -93,6 +94,6 @@ PY
 # the plot: throughput against N for each build and thread count, LIGGGHTS as reference lines
 command -v gnuplot >/dev/null && python3 scripts/plot-bench.py "$csv" docs/throughput.png "$L1" "$L2"
 echo "LIGGGHTS medians of $rounds runs: 1 process $L1, 2 processes $L2" >> docs/bench-table.md
-# the issue's goals, evaluated on these runs
+# the performance goals, evaluated on these runs
 { echo; python3 scripts/bench-goals.py "$csv" "$lig" "$pair"; } >> docs/bench-table.md
 cat docs/bench-table.md

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Runs this project's bench and the peer LIGGGHTS (../shared/bench/liggghts/run) alternately on the same settled bed,
-# ROUNDS times each (default 3), and prints both medians and their ratio. Run it on an otherwise idle machine.
+# Runs this project's bench and the peer LIGGGHTS alternately on the same settled bed, ROUNDS times each (default 3),
+# and prints both medians and their ratio. Run it on an otherwise idle machine. Needs $DPM_SHARED/bench/ (the
+# benchmark bed and the LIGGGHTS runner liggghts/run; not part of this repository).
 # Usage: scripts/bench-vs-liggghts.sh [ROUNDS] [STEPS] [THREADS]
 set -eu
 cd "$(dirname "$0")/.."

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Calibration study (docs/calibration.md, issue 5): where do the paper's W* = 5 N and F_base^max = 60 N come from?
+# Calibration study (docs/calibration.md): where do the paper's W* = 5 N and F_base^max = 60 N come from?
 # Every row is a bed (a fill, or a fill followed by a prepare protocol) and the reference impact on it
 # (M_w = 3.4914 kg, v0 = 10 m/s) at three points near the centre. Resumable: finished beds and impacts are skipped.
 # Sections (default: all, in this order):

@@ -2,7 +2,8 @@
 # The 5 mm and 40 mm impacts of the benchmark (build/bench --projectile R) against the peer LIGGGHTS on the same bed
 # with the same projectile (scripts/liggghts/in.impact), alternately, ROUNDS times (default 3): prints each run, the
 # 40 mm run's throughput over the 5 mm one's per round for both codes, and the medians. Both time from the
-# projectile's contact on. Run it on an otherwise idle machine.
+# projectile's contact on. Run it on an otherwise idle machine. Needs $DPM_SHARED/bench/ (the benchmark bed and
+# LIGGGHTS's contact model liggghts/in.model; not part of this repository).
 # Usage: scripts/impact-vs-liggghts.sh [ROUNDS] [STEPS (3000)] [THREADS (1)]
 set -eu
 cd "$(dirname "$0")/.."
@@ -13,7 +14,7 @@ command -v liggghts >/dev/null || { apt-get update -qq && apt-get install -y -qq
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 cp "$shared/bench/liggghts/in.model" scripts/liggghts/in.impact "$work/"
 bed=$shared/bench/bed-12568.txt
-# the bed as LIGGGHTS data (as ../shared/bench/liggghts/run writes it)
+# the bed as LIGGGHTS data (as the LIGGGHTS benchmark runner writes it)
 awk 'BEGIN{n=0} !/^#/ && NF==4 {n++; x[n]=$1; y[n]=$2; z[n]=$3; r[n]=$4}
      END{print "LIGGGHTS data: shared settled bed\n"; print n " atoms"; print "2 atom types\n";
          print "-0.005 0.105 xlo xhi"; print "-0.005 0.165 ylo yhi"; print "-0.005 0.30 zlo zhi\n"; print "Atoms\n";

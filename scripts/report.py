@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Figures and report of the paper reproduction (issue 6: "Figures and the comparison").
+"""Figures and report of the paper reproduction: the paper's figures and our fits beside its values.
 
 Usage: python3 scripts/report.py SWEEP_OUT --out REPORT_DIR [--analyse PATH] [--title TEXT] [--preamble FILE]
                                  [--masses CSV] [--gnuplot PATH] [--monotonic-tol N] [--max-log-points N]
