@@ -26,21 +26,28 @@ endif()
 # ---- core + walls: the engine ----
 add_library(dpm
   # the user's API
+  core/Checks.cc
   core/DPMBase.cc
   core/Particle.cc
   core/ParticleHandler.cc
   core/RNG.cc
   core/Species.cc
   # the engine: neighbour search, the code compiled per instruction set, threads' memory
+  core/engine/ContactRecords.cc
+  core/engine/ForcePass.cc
   core/engine/HugePages.cc
   core/engine/InstructionSet.cc
+  core/engine/Integration.cc
   core/engine/NeighbourList.cc
+  core/engine/Threads.cc
   core/engine/simd/InstructionSetSse2.cc
   core/engine/simd/InstructionSetAvx2.cc
   core/engine/simd/InstructionSetAvx512.cc
   # files: outputs, restarts, bed files
   core/io/BedFile.cc
   core/io/File.cc
+  core/io/OutputFiles.cc
+  core/io/RestartFile.cc
   core/io/TextIO.cc
   core/io/VtkWriter.cc
   # walls: geometry and results
@@ -49,7 +56,7 @@ add_library(dpm
 )
 target_include_directories(dpm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # libgomp linked statically where GCC ships it (libgcc-12-dev on Debian), so that the engine's default spin of the
-# OpenMP threads (core/DPMBase.cc, defaultOpenMPSpin) is set before libgomp reads its environment: a shared libgomp
+# OpenMP threads (core/engine/Threads.cc, defaultOpenMPSpin) is set before libgomp reads its environment: a shared libgomp
 # reads it before any constructor of the program runs
 execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgomp.a OUTPUT_VARIABLE DPM_LIBGOMP_A
                 OUTPUT_STRIP_TRAILING_WHITESPACE)

@@ -17,11 +17,7 @@ void BaseWall::setSpecies(const LinearViscoelasticSlidingFrictionSpecies* s) {
 }
 
 std::vector<Interaction> BaseWall::getInteractions() const {
-    std::vector<Interaction> out;
-    if (!owner_) return out;
-    for (std::size_t k = 0; k < list.slot.size(); ++k)
-        if (list.fn[k] != 0 || list.ft[k] != Vec3D{}) out.push_back(owner_->makeWallInteraction(*this, k));
-    return out;
+    return owner_ ? owner_->getWallInteractions(*this) : std::vector<Interaction>{};
 }
 
 void BaseWall::integrateBeforeForceComputation(double, double dt) { position_ += velocity_ * dt; }

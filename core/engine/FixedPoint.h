@@ -16,6 +16,12 @@ namespace dpm {
 /// A force or torque in quanta.
 using FixedVec = std::array<std::int64_t, 3>;
 
+/// A force pass's dissipated energies in quanta (of the torque quantum, N m = J): exact integer sums, so the energy
+/// bookkeeping, like the forces, does not depend on the number of threads or the order of the pairs.
+struct FixedTally {
+    std::int64_t normal = 0, tangential = 0, sliding = 0;
+};
+
 namespace {
 /// y rounded to the nearest integer, halves away from zero.
 [[gnu::always_inline]] inline std::int64_t fixedOf(double y) {

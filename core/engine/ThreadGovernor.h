@@ -2,14 +2,14 @@
 #pragma once
 // How many of the threads a run was given its step's passes use. A step's passes end only when every thread is
 // done, so on cores that other work shares a pass waits for a thread the scheduler has not let run: a two-thread
-// reference impact beside another two-thread job on two cores took 22-33 s, against 13-17 s on one thread and 8-9 s
-// alone (docs/performance.md). The result is the same bits for any number of threads, so the engine may change it
+// reference impact beside another two-thread job on two cores takes two to four times as long as alone, and longer
+// than on one thread (docs/performance.md). The result is the same bits for any number of threads, so the engine may change it
 // between steps; this class decides when.
 //
 // On all the threads, it watches the share of the steps' time that the threaded passes spend beyond their threads'
 // mean working time (their waits, their start and end): 2-6 % on free cores, 40-60 % on shared ones. Past
 // `suspectShare` over a window of steps it times a few steps on one thread, and stays on one thread if those are
-// faster than the window's steps were; if they are not (a slow spell of the host rather than shared cores), it
+// faster than the window's steps were; if they are not (a slow spell of the machine rather than shared cores), it
 // waits a hold before it looks again, and each such probe doubles that hold. On one thread, after a hold it times
 // the full count again and returns to it if that is faster; each failed return doubles the hold. On free cores the
 // reference impact never reaches the trigger; a small system's short steps can (a fill of 3 000 grains probed three
