@@ -324,9 +324,10 @@ Interaction DPMBase::makePairInteraction(const PairRecord& r) const {
 
 std::vector<Interaction> DPMBase::getWallInteractions(const BaseWall& w) const {
     std::vector<Interaction> out;
-    const auto& l = w.list;
+    if (w.getIndex() >= neighbours_.wallLists.size()) return out; // no force pass yet
+    const auto& l = neighbours_.wallLists[w.getIndex()];
     for (std::size_t k = 0; k < l.slot.size(); ++k)
-        if (l.fn[k] != 0 || l.ft[k] != Vec3D{}) out.push_back(makeWallInteraction(particleHandler, w, k));
+        if (l.fn[k] != 0 || l.ft[k] != Vec3D{}) out.push_back(makeWallInteraction(particleHandler, w, l, k));
     return out;
 }
 

@@ -88,8 +88,7 @@ double stepWorkingSet(const Sim& b) {
     for (const auto* a : {&P.r, &P.m, &P.invM, &P.invI}) s += bytes(*a);
     s += bytes(P.species) + bytes(P.id) + bytes(P.fixed);
     s += bytes(L.rowStart) + bytes(L.owner) + bytes(L.partner) + bytes(L.spring) + bytes(L.rollSpring) + bytes(L.bigPairs);
-    for (const BaseWall* w : b.wallHandler) {
-        const auto& l = w->list;
+    for (const auto& l : L.wallLists) {
         s += bytes(l.slot) + bytes(l.spring) + bytes(l.rollSpring) + bytes(l.fn) + bytes(l.ft);
     }
     return s;

@@ -392,7 +392,7 @@ TEST_CASE("a wall lists the large and fast particles only near it, and they find
             // far (beyond twice the large particles' skin plus a step's travel): no wall lists it
             if (nearest > 2 * 2 * skin)
                 for (int w = 0; w < 6; ++w)
-                    for (std::uint32_t slot : q.wallHandler.getObject(w)->list.slot)
+                    for (std::uint32_t slot : q.getNeighbourList().wallLists[w].slot)
                         listedFar = listedFar || slot >= q.getNeighbourList().nSmall;
         };
         s.solve();

@@ -71,16 +71,7 @@ public:
     std::string write() const;
     void read(const KeyValueLine& line);
 
-    // ---- engine-side state (the force loop's per-wall contact list) ----
-    struct ContactList {
-        std::vector<std::uint32_t> slot;   ///< candidate particles (storage index)
-        std::vector<Vec3D> spring;         ///< tangential spring per candidate
-        std::vector<Vec3D> rollSpring;     ///< rolling spring per candidate (empty without rolling friction)
-        std::vector<double> fn;            ///< recorded signed normal force (0 when not in contact)
-        std::vector<Vec3D> ft;             ///< recorded tangential force
-        Vec3D builtAt;                     ///< wall position when the list was built
-        Vec3D tailBuiltAt;                 ///< wall position when its listed particles' part was built
-    } list;
+    /// The force pass's results (the engine's, after each pass).
     void setResults(const Vec3D& f, const Vec3D& t, double fn, double fnc, unsigned contacts) {
         force_ = f; torque_ = t; normalForce_ = fn; compressiveNormalForce_ = fnc; contacts_ = contacts;
     }

@@ -88,9 +88,9 @@ Interaction makePairInteraction(const ParticleHandler& P, const NeighbourList& L
     return c;
 }
 
-Interaction makeWallInteraction(const ParticleHandler& P, const BaseWall& w, std::size_t k) {
+Interaction makeWallInteraction(const ParticleHandler& P, const BaseWall& w, const NeighbourList::WallContactList& l,
+                                std::size_t k) {
     Interaction c;
-    const auto& l = w.list;
     const std::uint32_t slot = l.slot[k];
     c.P_ = P.getObject(P.id[slot]);
     c.I_ = const_cast<BaseWall*>(&w);

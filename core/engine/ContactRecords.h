@@ -44,7 +44,8 @@ Vec3D pairRollingSpring(const ParticleHandler& P, const NeighbourList& L, bool r
 
 /// The snapshot of a recorded pair contact.
 Interaction makePairInteraction(const ParticleHandler& P, const NeighbourList& L, bool rolling, const PairRecord& r);
-/// The snapshot of wall w's candidate k (its list in the neighbour list).
-Interaction makeWallInteraction(const ParticleHandler& P, const BaseWall& w, std::size_t k);
+/// The snapshot of wall w's candidate k in its list l.
+Interaction makeWallInteraction(const ParticleHandler& P, const BaseWall& w, const NeighbourList::WallContactList& l,
+                                std::size_t k);
 
 } // namespace dpm

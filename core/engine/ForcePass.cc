@@ -274,7 +274,8 @@ void largeParticlePairs(const Kernel& k, NeighbourList& L, std::uint32_t ownFrom
 /// same bits), then springs, recorded forces and fixed-point sums written back in list order. The wall's force,
 /// torque and normal forces go to a, the dissipated energies to d.
 template <class Accumulator>
-void wallContacts(const Kernel& k, WallLawFunction law, BaseWall& w, int wi, std::size_t qb, std::size_t qe,
+void wallContacts(const Kernel& k, WallLawFunction law, const BaseWall& w, NeighbourList::WallContactList& l, int wi,
+                  std::size_t qb, std::size_t qe,
                   Accumulator& a, FixedTally& d, OverlapTally& o, double invqTW) {
     constexpr int B = WallBatch::B;
     WallBatch b;
@@ -283,7 +284,6 @@ void wallContacts(const Kernel& k, WallLawFunction law, BaseWall& w, int wi, std
     b.qx = pl.point.X, b.qy = pl.point.Y, b.qz = pl.point.Z;
     b.ux = pl.velocity.X, b.uy = pl.velocity.Y, b.uz = pl.velocity.Z;
     const WallLawConstants K{k.dt, k.invqF, k.invqT, invqTW, k.perMass};
-    auto& l = w.list;
     const std::uint32_t ws = w.getSpeciesIndex();
     std::uint32_t qs[B];
     std::size_t q = qb;
@@ -449,14 +449,14 @@ void ForcePass::threadPass(const ForcePassInput& in, int t, int T, bool record, 
     const std::size_t nw = in.walls.size();
     for (std::size_t wi = 0; wi < nw; ++wi) {
         BaseWall* w = in.walls[wi];
-        auto& l = w->list;
+        auto& l = L.wallLists[wi];
         WallLoad a; // thread-local, stored once per wall
         const auto slotFrom = [&](int u) {
             if (u == 0) return std::size_t(0);
             if (u == T) return l.slot.size();
             return static_cast<std::size_t>(std::lower_bound(l.slot.begin(), l.slot.end(), rowCut_[u]) - l.slot.begin());
         };
-        wallContacts(k, wallLaw_, *w, static_cast<int>(wi), slotFrom(t), slotFrom(t + 1), a, d, o, in.q.invWallTorque);
+        wallContacts(k, wallLaw_, *w, l, static_cast<int>(wi), slotFrom(t), slotFrom(t + 1), a, d, o, in.q.invWallTorque);
         wallAcc_[static_cast<std::size_t>(t) * nw + wi] = a;
     }
     // the rolling torques of all contacts, by thread 0 (into their own buffer when threads share the pass)
@@ -587,8 +587,9 @@ void ForcePass::addRollingResistance(const ForcePassInput& in, FixedVec* tAcc, F
         for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q) pair(i, L.partner[q], L.rollSpring[q]);
     // the large particles' and the fast grains' pairs (their own lists)
     for (auto& b : L.bigPairs) pair(b.i, b.j, b.rollSpring);
-    for (BaseWall* w : in.walls) {
-        auto& l = w->list;
+    for (std::size_t wi = 0; wi < in.walls.size(); ++wi) {
+        const BaseWall* w = in.walls[wi];
+        auto& l = L.wallLists[wi];
         if (l.rollSpring.size() != l.slot.size()) continue;
         const Plane pl = w->getPlane();
         const Vec3D n = -pl.normal;

@@ -85,8 +85,8 @@ void NeighbourList::saveHistory(const ParticleHandler& p, const std::vector<Base
     }
     saveBigHistory(p);
     savedWall_.clear();
-    for (std::uint32_t w = 0; w < walls.size(); ++w) {
-        const auto& l = walls[w]->list;
+    for (std::uint32_t w = 0; w < std::min<std::size_t>(walls.size(), wallLists.size()); ++w) {
+        const auto& l = wallLists[w];
         for (std::size_t k = 0; k < l.slot.size(); ++k)
             if (l.spring[k] != Vec3D{} || l.fn[k] != 0)
                 savedWall_.push_back({p.id[l.slot[k]], w, l.spring[k], l.fn[k], l.ft[k],
@@ -648,11 +648,12 @@ void NeighbourList::buildBigPairs(const ParticleHandler& p, double grainDisplace
 
 void NeighbourList::buildWallLists(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {
     const int nw = static_cast<int>(walls.size());
+    wallLists.resize(walls.size());
     // one wall per thread at a time: each wall's list is its own
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads_)) if (threads_ > 1 && nw > 1)
     for (int wi = 0; wi < nw; ++wi) {
         BaseWall* w = walls[wi];
-        auto& l = w->list;
+        auto& l = wallLists[wi];
         l.slot.clear();
         const Plane pl = w->getPlane();
         for (std::uint32_t k = 0; k < nSmall; ++k) {
@@ -671,8 +672,9 @@ void NeighbourList::buildWallLists(const ParticleHandler& p, const std::vector<B
 
 void NeighbourList::buildWallTails(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {
     const std::size_t n = p.getNumberOfObjects();
-    for (BaseWall* w : walls) {
-        auto& l = w->list;
+    for (std::size_t wi = 0; wi < walls.size(); ++wi) {
+        const BaseWall* w = walls[wi];
+        auto& l = wallLists[wi];
         // the old tail (slots from nSmall on, ascending) aside, for its contact history
         const std::size_t head = std::lower_bound(l.slot.begin(), l.slot.end(), nSmall) - l.slot.begin();
         auto& old = tailScratch_;
@@ -739,7 +741,7 @@ void NeighbourList::restorePairHistory(const ParticleHandler& p, bool grainPairs
 void NeighbourList::restoreWallHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls) {
     for (const auto& s : savedWall_) {
         if (s.idB >= walls.size()) continue;
-        auto& l = walls[s.idB]->list;
+        auto& l = wallLists[s.idB];
         const std::uint32_t slot = p.slotOfId[s.idA];
         auto it = std::lower_bound(l.slot.begin(), l.slot.end(), slot); // slots are listed in ascending order
         if (it != l.slot.end() && *it == slot) {
@@ -763,10 +765,13 @@ bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& wal
     // bounds of what any pair and any grain have moved since the full build: the exact displacements as of the last
     // filtering plus those since (for grains i, j: |x_i - xFull_i| <= |xRef_i - xFull_i| + |x_i - xRef_i|)
     bool full = travelledPair_ + D12 >= outerSkin_;
-    for (const BaseWall* w : walls)
-        if (w->list.slot.size() != w->list.spring.size() ||
-            (w->getPosition() - w->list.builtAt).getLength() + travelledGrain_ + D1 >= outerSkin_)
+    if (wallLists.size() != walls.size()) full = true;
+    for (std::size_t wi = 0; wi < std::min(walls.size(), wallLists.size()); ++wi) {
+        const WallContactList& l = wallLists[wi];
+        if (l.slot.size() != l.spring.size() ||
+            (walls[wi]->getPosition() - l.builtAt).getLength() + travelledGrain_ + D1 >= outerSkin_)
             full = true;
+    }
     if (full) {
         build(p, walls);
         return true;
@@ -799,7 +804,8 @@ bool NeighbourList::update(ParticleHandler& p, const std::vector<BaseWall*>& wal
     // at the large particles' build, so the lists last while its displacement (at most maxBig) plus the wall's
     // stays below that skin.
     bool bigDue = maxBig + std::max(travelledSinceBig_ + sinceRef, maxBig) >= bigSkin_;
-    for (const BaseWall* w : walls) bigDue |= (w->getPosition() - w->list.tailBuiltAt).getLength() + maxBig >= bigSkin_;
+    for (std::size_t wi = 0; wi < walls.size(); ++wi)
+        bigDue |= (walls[wi]->getPosition() - wallLists[wi].tailBuiltAt).getLength() + maxBig >= bigSkin_;
     if (n > nSmall && bigDue) {
         const AddElapsed timer{bigSeconds_};
         saveBigHistory(p);

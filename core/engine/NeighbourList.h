@@ -91,6 +91,17 @@ public:
     std::uint32_t grainSpecies = ~0u;
     /// Keep rolling springs for every pair and wall contact (set by the engine when a species has rolling friction).
     bool rolling = false;
+    // ---- each wall's candidates: the grains near its plane (ascending slots), then the listed particles ----
+    struct WallContactList {
+        std::vector<std::uint32_t> slot;   ///< candidate particles (storage index)
+        std::vector<Vec3D> spring;         ///< tangential spring per candidate
+        std::vector<Vec3D> rollSpring;     ///< rolling spring per candidate (empty without rolling friction)
+        std::vector<double> fn;            ///< recorded signed normal force (0 when not in contact)
+        std::vector<Vec3D> ft;             ///< recorded tangential force
+        Vec3D builtAt;                     ///< wall position when the list was built
+        Vec3D tailBuiltAt;                 ///< wall position when its listed particles' part was built
+    };
+    std::vector<WallContactList> wallLists; ///< by wall index (made at full builds)
     // ---- large-particle pairs ----
     struct BigPair {
         std::uint32_t i, j; ///< storage slots, i is the large particle
