@@ -33,13 +33,17 @@ add_library(dpm
   core/RNG.cc
   core/Species.cc
   # the engine: neighbour search, the code compiled per instruction set, threads' memory
+  core/engine/Cells.cc
+  core/engine/ContactHistory.cc
   core/engine/ContactRecords.cc
   core/engine/ForcePass.cc
   core/engine/HugePages.cc
   core/engine/InstructionSet.cc
   core/engine/Integration.cc
+  core/engine/ListedParticles.cc
   core/engine/NeighbourList.cc
   core/engine/Threads.cc
+  core/engine/VerletList.cc
   core/engine/simd/InstructionSetSse2.cc
   core/engine/simd/InstructionSetAvx2.cc
   core/engine/simd/InstructionSetAvx512.cc

@@ -164,7 +164,8 @@ double DPMBase::getElasticEnergy() const {
             const std::uint32_t a = P.slotOfId[r.idP], b = P.slotOfId[r.idI];
             const double overlap = P.r[a] + P.r[b] - (P.x[a] - P.x[b]).getLength();
             const ContactParameters& p = table[P.species[a] * ns + P.species[b]];
-            energy[q] = contactElasticEnergy(p, overlap, r.spring) + 0.5 * p.kr * pairRollingSpring(P, neighbours_, rollingEnabled_, r).getLengthSquared();
+            const Vec3D rolling = pairRollingSpring(P, neighbours_, rollingEnabled_, r);
+            energy[q] = contactElasticEnergy(p, overlap, r.spring) + 0.5 * p.kr * rolling.getLengthSquared();
         }
     };
     threads_.inEqualBlocks(records.size(), records.size() >= 1024 ? std::max(1, threads_.active()) : 1, pairs);

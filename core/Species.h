@@ -37,7 +37,9 @@ struct ContactParameters {
     double gammarPerMass = 0;  ///< rolling dissipation per unit reduced mass [1/s]
     double mur = 0;            ///< rolling friction coefficient (0: no rolling resistance)
     /// The coefficients the contact law (core/contact/LinearSpringDashpot.h) reads.
-    contact::Coefficients coefficients() const { return {k, gammaConstant, gammaPerMass, kt, gammatConstant, gammatPerMass, mu}; }
+    contact::Coefficients coefficients() const {
+        return {k, gammaConstant, gammaPerMass, kt, gammatConstant, gammatPerMass, mu};
+    }
 };
 
 class SpeciesHandler;

@@ -454,9 +454,11 @@ void ForcePass::threadPass(const ForcePassInput& in, int t, int T, bool record, 
         const auto slotFrom = [&](int u) {
             if (u == 0) return std::size_t(0);
             if (u == T) return l.slot.size();
-            return static_cast<std::size_t>(std::lower_bound(l.slot.begin(), l.slot.end(), rowCut_[u]) - l.slot.begin());
+            return static_cast<std::size_t>(std::lower_bound(l.slot.begin(), l.slot.end(), rowCut_[u]) -
+                                            l.slot.begin());
         };
-        wallContacts(k, wallLaw_, *w, l, static_cast<int>(wi), slotFrom(t), slotFrom(t + 1), a, d, o, in.q.invWallTorque);
+        wallContacts(k, wallLaw_, *w, l, static_cast<int>(wi), slotFrom(t), slotFrom(t + 1), a, d, o,
+                     in.q.invWallTorque);
         wallAcc_[static_cast<std::size_t>(t) * nw + wi] = a;
     }
     // the rolling torques of all contacts, by thread 0 (into their own buffer when threads share the pass)

@@ -155,6 +155,18 @@ private:
         Vec3D ft;               ///< recorded tangential force
         Vec3D rolling;          ///< rolling spring
     };
+    // the phases of a full build (Cells.cc)
+    /// Marks the particles that get their own lists (ownList_): the large ones (radius > 1.5 x the median) unless
+    /// they are many, and the fastest grains.
+    void classifyListed(const ParticleHandler& p);
+    /// The grains' extent, the skins and the cells' grid; returns the number of grains (in the cells).
+    std::size_t makeGrid(const ParticleHandler& p, int blocks);
+    /// The cell of a position (linear index, clamped to the grid).
+    std::uint32_t cellOf(const Vec3D& x) const;
+    /// rankOf_: each cell's place in the cells' order (layers, columns in wide boxes, a Morton curve in each).
+    void makeCellOrder(std::size_t nCells);
+    /// Re-orders the particles by cell (the listed ones last) in a stable counting sort on `blocks` threads.
+    void sortByCell(ParticleHandler& p, std::size_t grains, int blocks);
     void saveHistory(const ParticleHandler& p, const std::vector<BaseWall*>& walls);
     /// The saved pairs' springs into the lists: the grain pairs' (savedPairs_, unless !grainPairs) and the large
     /// particles' (savedBig_).

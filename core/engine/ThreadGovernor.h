@@ -3,8 +3,8 @@
 // How many of the threads a run was given its step's passes use. A step's passes end only when every thread is
 // done, so on cores that other work shares a pass waits for a thread the scheduler has not let run: a two-thread
 // reference impact beside another two-thread job on two cores takes two to four times as long as alone, and longer
-// than on one thread (docs/performance.md). The result is the same bits for any number of threads, so the engine may change it
-// between steps; this class decides when.
+// than on one thread (docs/performance.md). The result is the same bits for any number of threads, so the engine may
+// change it between steps; this class decides when.
 //
 // On all the threads, it watches the share of the steps' time that the threaded passes spend beyond their threads'
 // mean working time (their waits, their start and end): 2-6 % on free cores, 40-60 % on shared ones. Past

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // printf's "%.10g" (and fmt's "{:.10g}"), the number format of the .fstat, .data and .ene files, written faster.
-// A .fstat frame of the reference impact holds about 1 100 contact lines of 14 such numbers; fmt took about 170 ns
-// a number on the Zen 5 VM, 5 % of a one-thread run. Here a number whose decimal exponent is in [-13, 9] is rounded
+// A .fstat frame of the reference impact holds about 1 100 contact lines of 14 such numbers; fmt takes about 170 ns
+// a number, 5 % of a one-thread run. Here a number whose decimal exponent is in [-13, 9] is rounded
 // exactly, in 128-bit integers (the double's 53-bit significand times a power of ten, then shifted; ties to even, as
 // printf rounds), and its digits written from the 10-digit integer; every other number (and infinity, NaN) goes to
 // fmt. The unit test compares the two on over two million numbers, ties and powers of ten included.

@@ -73,7 +73,8 @@ std::string DPMBase::makeRestartText() const {
         s += fmt::format("LinearViscoelasticSlidingFrictionInteraction particleIds {} {} slidingSpring {} normalForce {} "
                          "tangentialForce {}{}\n",
                          r.idP, r.idI, exact(r.spring), exact(r.fn), exact(r.ft),
-                         rollingEnabled_ ? " rollingSpring " + exact(pairRollingSpring(P, neighbours_, rollingEnabled_, r)) : std::string());
+                         rollingEnabled_ ? " rollingSpring " + exact(pairRollingSpring(P, neighbours_, true, r))
+                                         : std::string());
     for (const BaseWall* w : wallHandler)
         for (const Interaction& c : w->getInteractions())
             s += fmt::format("LinearViscoelasticSlidingFrictionInteraction particleWallIds {} {} slidingSpring {} "
