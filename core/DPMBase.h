@@ -46,6 +46,7 @@ class DPMBase;
 
 class FstatWriter;
 class VtkWriter;
+struct RestartLines;
 
 /// The active contacts of the last force pass (MercuryDPM: InteractionHandler).
 class InteractionHandler {
@@ -274,6 +275,11 @@ private:
     void writeEneLine();
     std::string makeRestartText() const;
     void parseRestart(std::istream& is, const std::string& path);
+    // its sections: the run's lines (name, files, domain, time, gravity, quanta), walls, particles, interactions
+    void parseRestartRun(RestartLines& in);
+    long long parseRestartWalls(RestartLines& in);
+    long long parseRestartParticles(RestartLines& in);
+    void parseRestartInteractions(RestartLines& in, long long np, long long nw);
     /// The .data, .fstat and .ene files (the restart file's checkpoint records their sizes).
     std::array<File*, 3> standardStreams();
     void progress();

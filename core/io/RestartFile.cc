@@ -125,12 +125,36 @@ void DPMBase::readRestartFile(const std::string& path) {
     parseRestart(is, path);
 }
 
-void DPMBase::parseRestart(std::istream& is, const std::string& path) {
-    auto next = [&](const char* what) {
+/// The restart file's lines, one at a time, as key-value lines; a missing line is an error naming what was expected.
+struct RestartLines {
+    std::istream& is;
+    const std::string& path;
+    KeyValueLine next(const char* what) {
         std::string line;
         if (!std::getline(is, line)) fail("restart file '{}': missing {}", path, what);
         return KeyValueLine(tokenize(line), "restart file '" + path + "'");
-    };
+    }
+};
+
+void DPMBase::parseRestart(std::istream& is, const std::string& path) {
+    RestartLines in{is, path};
+    parseRestartRun(in);
+    std::string line;
+    if (!std::getline(is, line)) fail("restart file '{}': missing species section", path);
+    speciesHandler.read(is, line);
+    const long long nw = parseRestartWalls(in);
+    const long long np = parseRestartParticles(in);
+    parseRestartInteractions(in, np, nw);
+    if (!std::getline(is, line) || line.rfind("UserData", 0) != 0) fail("restart file '{}': missing UserData", path);
+    readUserRestartData(line.size() > 9 ? line.substr(9) : std::string());
+    recordsStep_ = step_;
+    stateStep_ = step_;
+    restarted_ = true;
+}
+
+void DPMBase::parseRestartRun(RestartLines& in) {
+    const std::string& path = in.path;
+    auto next = [&](const char* what) { return in.next(what); };
     auto head = next("header");
     if (head.tokens().empty() || head.tokens()[0] != "dpm-impact-restart")
         fail("restart file '{}' is not a restart file of this code (first word '{}')", path,
@@ -163,11 +187,10 @@ void DPMBase::parseRestart(std::istream& is, const std::string& path) {
     dissipation_.tangential = gl.getDouble("dissipatedTangential");
     dissipation_.sliding = gl.getDouble("dissipatedSliding");
     neighbours_.setSkin(gl.getDouble("skin"));
+}
 
-    std::string line;
-    if (!std::getline(is, line)) fail("restart file '{}': missing species section", path);
-    speciesHandler.read(is, line);
-
+long long DPMBase::parseRestartWalls(RestartLines& in) {
+    auto next = [&](const char* what) { return in.next(what); };
     auto wl = next("Walls line");
     wallHandler.clear();
     const auto nw = parseInt(wl.after("Walls"), "Walls");
@@ -177,6 +200,12 @@ void DPMBase::parseRestart(std::istream& is, const std::string& path) {
         w->read(l);
         wallHandler.add(std::move(w));
     }
+    return nw;
+}
+
+long long DPMBase::parseRestartParticles(RestartLines& in) {
+    const std::string& path = in.path;
+    auto next = [&](const char* what) { return in.next(what); };
     auto pl = next("Particles line");
     particleHandler.clear();
     const auto np = parseInt(pl.after("Particles"), "Particles");
@@ -202,6 +231,12 @@ void DPMBase::parseRestart(std::istream& is, const std::string& path) {
         particleHandler.t[k] = l.getVec3D("torque");
     }
     particlesFromRestart_ = particleHandler.getNumberOfObjects();
+    return np;
+}
+
+void DPMBase::parseRestartInteractions(RestartLines& in, long long np, long long nw) {
+    const std::string& path = in.path;
+    auto next = [&](const char* what) { return in.next(what); };
     auto il = next("Interactions line");
     const auto ni = parseInt(il.after("Interactions"), "Interactions");
     records_.clear();
@@ -225,11 +260,6 @@ void DPMBase::parseRestart(std::istream& is, const std::string& path) {
                                        rolling);
         }
     }
-    if (!std::getline(is, line) || line.rfind("UserData", 0) != 0) fail("restart file '{}': missing UserData", path);
-    readUserRestartData(line.size() > 9 ? line.substr(9) : std::string());
-    recordsStep_ = step_;
-    stateStep_ = step_;
-    restarted_ = true;
 }
 
 } // namespace dpm
