@@ -132,7 +132,8 @@ public:
     /// How many second half-kicks were merged into the next step's first so far.
     std::uint64_t getNumberOfFusedHalfKicks() const { return fusedKicks_; }
     /// Reads a restart file written by this code; solve() then continues from it (setupInitialConditions skipped,
-    /// actionsOnRestart called). The output name is kept from the file unless setName is called afterwards.
+    /// actionsOnRestart called). The output name is the name the file records (without a folder) in the restart
+    /// file's own folder, unless setName is called afterwards.
     void readRestartFile(const std::string& path);
     bool isRestarted() const { return restarted_; }
     /// Writes the restart file now (normally done by the restart File at its save count).

@@ -164,7 +164,8 @@ void DPMBase::parseRestartRun(RestartLines& in) {
     readFileLine(next("fStatFile line"), fStatFile);
     readFileLine(next("eneFile line"), eneFile);
     readFileLine(next("restartFile line"), restartFile);
-    setName(name);
+    // the stored name is the file's name without its folder: the outputs go beside the restart file
+    setName((std::filesystem::path(path).parent_path() / std::filesystem::path(name).filename()).string());
     auto dom = next("domain line");
     min_ = {dom.getDouble("xMin"), dom.getDouble("yMin"), dom.getDouble("zMin")};
     max_ = {dom.getDouble("xMax"), dom.getDouble("yMax"), dom.getDouble("zMax")};
