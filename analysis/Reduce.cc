@@ -50,34 +50,35 @@ ImpactSeries readFstatBaseForce(const std::string& path, int wallIndex, bool com
     return s;
 }
 
-RestWeight restWeight(const ImpactSeries& s, double window) {
+namespace {
+/// The checks restWeight and reduceImpact share: a window > 0 and at least two rows.
+void checkRestWindow(const ImpactSeries& s, double window) {
     if (!(window > 0)) fail("rest window {} s must be > 0", window);
     if (s.time.size() < 2) fail("{}: {} rows, too few for a rest window", s.source, s.time.size());
-    const double t0 = s.time[0], half = 0.5 * (s.time[1] - s.time[0]);
-    RestWeight w;
-    double sum = 0;
-    for (std::size_t i = 1; i < s.time.size() && s.time[i] - t0 < window + half; ++i) {
-        if (!s.zProjectile.empty() && std::isfinite(s.zProjectile[i])) break; // the projectile is in the box
-        sum += s.force[i];
-        ++w.samples;
-        w.tEnd = s.time[i];
-    }
-    if (w.samples == 0)
-        fail("{}: no row at rest in the window ({}, {}] s (first rows every {} s)", s.source, t0, t0 + window,
-             2 * half);
-    w.value = sum / double(w.samples);
-    return w;
+}
+bool placed(const ImpactSeries& s, std::size_t i) { return !s.zProjectile.empty() && std::isfinite(s.zProjectile[i]); }
+} // namespace
+
+RestWeight RestWindowMean::weight(const std::string& source, double dt) const {
+    if (samples_ == 0)
+        fail("{}: no row at rest in the window ({}, {}] s (first rows every {} s)", source, t0_, t0_ + window_, dt);
+    return {sum_ / double(samples_), samples_, tEnd_};
+}
+
+RestWeight restWeight(const ImpactSeries& s, double window) {
+    checkRestWindow(s, window);
+    const double dt = s.time[1] - s.time[0];
+    RestWindowMean w(s.time[0], window, dt);
+    for (std::size_t i = 1; i < s.time.size() && !placed(s, i); ++i)
+        if (w.add(s.time[i], s.force[i])) break;
+    return w.weight(s.source, dt);
 }
 
 ForcePeak forcePeak(const std::vector<double>& time, const std::vector<double>& force, std::size_t from) {
     if (from >= force.size()) fail("no F_base rows from row {} on ({} rows)", from + 1, force.size());
-    ForcePeak p;
-    p.index = from;
-    for (std::size_t i = from; i < force.size(); ++i)
-        if (force[i] > force[p.index]) p.index = i;
-    p.force = force[p.index];
-    p.time = time[p.index];
-    return p;
+    RunningPeak p;
+    for (std::size_t i = from; i < force.size(); ++i) p.add(time[i], force[i], i);
+    return p.peak();
 }
 
 std::size_t contactIndex(const ImpactSeries& s) {
@@ -97,36 +98,77 @@ std::size_t contactIndex(const ImpactSeries& s) {
 }
 
 double maxDisplacement(const std::vector<double>& x) {
-    double m = 0;
-    for (double xi : x) m = std::max(m, xi - x.front());
-    return m;
+    if (x.empty()) return 0;
+    RunningMaxDisplacement d(x.front());
+    for (double xi : x) d.add(xi);
+    return d.value();
+}
+
+ImpactReducer::ImpactReducer(double restWindow, double timeStep, Columns columns, std::string source)
+    : restWindow_(restWindow), timeStep_(timeStep), columns_(columns), source_(std::move(source)) {}
+
+void ImpactReducer::add(const ImpactRow& r, bool touching) {
+    const std::size_t i = rows_++;
+    if (i == 0) { // the state the run starts from: the clock and the wall's position of reference
+        t0_ = r.time;
+        dx_ = RunningMaxDisplacement(r.xWall);
+    } else if (!rest_) {
+        if (!std::isfinite(timeStep_)) timeStep_ = r.time - t0_;
+        rest_.emplace(t0_, restWindow_, timeStep_);
+    }
+    placed_ = placed_ || (columns_.projectile && std::isfinite(r.zProjectile));
+    const bool atRest = rest_ && !rest_->complete();
+    if (atRest && placed_) rest_->close();
+    else if (atRest) rest_->add(r.time, r.force);
+    else if (rest_) afterRest_.add(r, i); // the rows after the window's last
+    if (!contact_ && touching) {
+        contact_ = true;
+        tContact_ = r.time;
+        vContact_ = -r.vzProjectile;
+    }
+    if (contact_) sinceContact_.add(r, i);
+    if (placed_) sincePlacement_.add(r, i);
+    if (columns_.xWall && (placed_ || !columns_.projectile)) dx_.add(r.xWall);
+    last_ = r;
+}
+
+double ImpactReducer::wStar() const { return rest_ ? rest_->weight(source_, timeStep_).value : 0; }
+
+ImpactReduction ImpactReducer::result() const {
+    if (!rest_) fail("{}: {} rows, too few for a rest window", source_, rows_);
+    ImpactReduction r;
+    r.source = source_;
+    r.rows = rows_;
+    r.restWindow = restWindow_;
+    const RestWeight w = rest_->weight(source_, timeStep_);
+    r.wStar = w.value;
+    r.restSamples = w.samples;
+    // the peak: from contact on, else from the placement, else after the rest window, else the last row
+    const Peaks* from = contact_ ? &sinceContact_ : placed_ ? &sincePlacement_ : afterRest_.force.empty() ? nullptr : &afterRest_;
+    const ForcePeak p = from ? from->force.peak() : ForcePeak{last_.force, last_.time, rows_ - 1};
+    r.fMax = p.force;
+    r.tPeak = p.time;
+    if (columns_.forceClipped) r.fMaxClipped = from ? from->clipped.peak().force : last_.forceClipped;
+    if (contact_) {
+        r.tContact = tContact_;
+        r.tPeakAfterContact = r.tPeak - r.tContact;
+        r.vContact = vContact_;
+    }
+    if (columns_.xWall) r.dxMax = dx_.value();
+    return r;
 }
 
 ImpactReduction reduceImpact(const ImpactSeries& s, double restWindow) {
-    ImpactReduction r;
-    r.source = s.source;
-    r.rows = s.time.size();
-    r.restWindow = restWindow;
-    const RestWeight w = restWeight(s, restWindow);
-    r.wStar = w.value;
-    r.restSamples = w.samples;
-    // the peak: from contact on, else from the placement, else after the rest window
-    std::size_t from = contactIndex(s);
-    if (from != noContact) r.tContact = s.time[from];
-    if (from == noContact && !s.zProjectile.empty())
-        for (std::size_t i = 0; i < s.zProjectile.size() && from == noContact; ++i)
-            if (std::isfinite(s.zProjectile[i])) from = i;
-    if (from == noContact) {
-        from = 0;
-        while (from + 1 < s.time.size() && s.time[from] <= w.tEnd) ++from;
-    }
-    const ForcePeak p = forcePeak(s.time, s.force, from);
-    r.fMax = p.force;
-    r.tPeak = p.time;
-    if (std::isfinite(r.tContact)) r.tPeakAfterContact = r.tPeak - r.tContact;
-    if (!s.forceClipped.empty()) r.fMaxClipped = forcePeak(s.time, s.forceClipped, from).force;
-    if (!s.xWall.empty()) r.dxMax = maxDisplacement(s.xWall);
-    return r;
+    checkRestWindow(s, restWindow);
+    const ImpactReducer::Columns columns{!s.forceClipped.empty(), !s.xWall.empty(), !s.zProjectile.empty()};
+    ImpactReducer r(restWindow, unknown, columns, s.source);
+    const std::size_t contact = contactIndex(s); // a log has no forces on the projectile: judged by its acceleration
+    auto column = [](const std::vector<double>& c, std::size_t i) { return c.empty() ? unknown : c[i]; };
+    for (std::size_t i = 0; i < s.time.size(); ++i)
+        r.add({s.time[i], s.force[i], column(s.forceClipped, i), column(s.xWall, i), column(s.zProjectile, i),
+               column(s.vzProjectile, i)},
+              contact != noContact && i >= contact);
+    return r.result();
 }
 
 double ReleaseLog::maxDx() const {
