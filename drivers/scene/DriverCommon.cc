@@ -1,0 +1,225 @@
+// SPDX-License-Identifier: MIT
+#include "DriverCommon.h"
+
+#include <boost/make_shared.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace dpm::driver {
+
+namespace {
+
+/// "arg (=0.02)" for Boost's "arg (=0.02000000000000000042)": a default with a decimal point or an exponent is
+/// printed in its shortest form that reads back as the same double; integers and words stay as they are.
+std::string shortDefault(const std::string& name) {
+    const std::size_t open = name.rfind(" (=");
+    if (open == std::string::npos || name.back() != ')') return name;
+    const std::string text = name.substr(open + 3, name.size() - open - 4);
+    if (text.empty() || text.find_first_of(".eE") == std::string::npos) return name;
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (end != text.c_str() + text.size() || !std::isfinite(v)) return name;
+    return fmt::format("{} (={})", name.substr(0, open), v);
+}
+
+/// An option's value as the help shows it (shortDefault); everything else is the option's own.
+class HelpValue : public po::value_semantic {
+public:
+    explicit HelpValue(boost::shared_ptr<const po::value_semantic> v) : v_(std::move(v)) {}
+    std::string name() const override { return shortDefault(v_->name()); }
+    unsigned min_tokens() const override { return v_->min_tokens(); }
+    unsigned max_tokens() const override { return v_->max_tokens(); }
+    bool is_composing() const override { return v_->is_composing(); }
+    bool is_required() const override { return v_->is_required(); }
+    void parse(boost::any& store, const std::vector<std::string>& tokens, bool utf8) const override {
+        v_->parse(store, tokens, utf8);
+    }
+    bool apply_default(boost::any& store) const override { return v_->apply_default(store); }
+    void notify(const boost::any& store) const override { v_->notify(store); }
+
+private:
+    boost::shared_ptr<const po::value_semantic> v_;
+};
+
+/// The output directory this process created (removed again if a failed run leaves it empty).
+std::string& createdDirectory() {
+    static std::string d;
+    return d;
+}
+
+} // namespace
+
+void printHelp(std::ostream& os, const po::options_description& opts) {
+    // Boost prints the caption as the first line, "<caption>:", and has no accessor for it
+    std::ostringstream boostHelp;
+    boostHelp << opts;
+    const std::string first = boostHelp.str().substr(0, boostHelp.str().find('\n'));
+    const bool captioned = !first.empty() && first[0] != ' ' && first.back() == ':';
+    po::options_description help(captioned ? first.substr(0, first.size() - 1) : std::string());
+    for (const auto& o : opts.options())
+        help.add(boost::make_shared<po::option_description>(o->long_name().c_str(), new HelpValue(o->semantic()),
+                                                            o->description().c_str()));
+    os << help;
+}
+
+bool parseOptions(int argc, char** argv, po::options_description& opts, po::variables_map& vm) {
+    opts.add_options()("help", "print this help and exit")("config", po::value<std::string>(),
+                                                           "read options from an ini file (key = value per line)");
+    po::store(po::parse_command_line(argc, argv, opts), vm);
+    if (vm.count("config")) {
+        const std::string path = vm["config"].as<std::string>();
+        std::ifstream in(path);
+        if (!in) fail("cannot open config file '{}'", path);
+        po::store(po::parse_config_file(in, opts), vm);
+    }
+    if (vm.count("help")) {
+        printHelp(std::cout, opts);
+        std::cout << '\n';
+        return false;
+    }
+    po::notify(vm);
+    return true;
+}
+
+std::string optionText(const po::variable_value& v) {
+    const auto& a = v.value();
+    if (auto* d = boost::any_cast<double>(&a)) return fmt::format("{}", *d);
+    if (auto* u = boost::any_cast<unsigned>(&a)) return std::to_string(*u);
+    if (auto* i = boost::any_cast<int>(&a)) return std::to_string(*i);
+    if (auto* l = boost::any_cast<std::uint64_t>(&a)) return std::to_string(*l);
+    if (auto* b = boost::any_cast<bool>(&a)) return *b ? "true" : "false";
+    if (auto* s = boost::any_cast<std::string>(&a)) return *s;
+    return "?";
+}
+
+void writeEffectiveOptions(const std::string& path, const po::variables_map& vm, const std::string& program) {
+    std::string s = fmt::format("# effective options of {} (read back with --config)\n", program);
+    for (const auto& [key, value] : vm)
+        if (key != "config" && key != "help" && !value.empty()) s += fmt::format("{} = {}\n", key, optionText(value));
+    std::ofstream(path + ".tmp") << s;
+    std::filesystem::rename(path + ".tmp", path);
+}
+
+void requireInRange(const char* option, double v, double lo, double hi, const char* unit) {
+    if (!(v >= lo && v <= hi))
+        fail("--{} {} {} is out of range; allowed: [{}, {}] {}", option, v, unit, lo, hi, unit);
+}
+
+void requirePositive(const char* option, double v, const char* unit) {
+    if (!(v > 0) || !std::isfinite(v)) fail("--{} {} {} is out of range; it must be > 0", option, v, unit);
+}
+
+Json& Json::add(const std::string& k, double v) {
+    items_.emplace_back(k, std::isfinite(v) ? fmt::format("{}", v) : "null");
+    return *this;
+}
+
+Json& Json::add(const std::string& k, const std::string& v) {
+    std::string e;
+    for (char c : v) e += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+    items_.emplace_back(k, '"' + e + '"');
+    return *this;
+}
+
+Json& Json::add(const std::string& k, bool v) {
+    items_.emplace_back(k, v ? "true" : "false");
+    return *this;
+}
+
+Json& Json::addOptions(const po::variables_map& vm) {
+    for (const auto& [key, value] : vm) {
+        if (key == "config" || key == "help" || value.empty()) continue;
+        const auto& a = value.value();
+        if (boost::any_cast<std::string>(&a) || boost::any_cast<bool>(&a)) add("input_" + key, optionText(value));
+        else items_.emplace_back("input_" + key, optionText(value));
+    }
+    return *this;
+}
+
+std::string Json::str() const {
+    std::string s = "{\n";
+    for (std::size_t i = 0; i < items_.size(); ++i)
+        s += fmt::format("  \"{}\": {}{}\n", items_[i].first, items_[i].second, i + 1 < items_.size() ? "," : "");
+    return s + "}\n";
+}
+
+void Json::write(const std::string& path) const {
+    std::ofstream(path + ".tmp") << str();
+    std::filesystem::rename(path + ".tmp", path);
+}
+
+void makeOutputDirectory(const std::string& dir) {
+    std::error_code ec;
+    const bool existed = std::filesystem::exists(dir);
+    std::filesystem::create_directories(dir, ec);
+    if (ec) fail("cannot create output directory '{}': {}", dir, ec.message());
+    if (!existed) createdDirectory() = dir;
+}
+
+RunClock timedSolve(DPMBase& sim, const std::function<void()>& after) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto step0 = sim.getNumberOfTimeSteps();
+    sim.setFusedHalfKicks(true);
+    sim.solve();
+    if (after) after();
+    RunClock c;
+    c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    c.steps = sim.getNumberOfTimeSteps() - step0;
+    c.particleSteps = static_cast<double>(c.steps) * sim.particleHandler.getNumberOfObjects();
+    return c;
+}
+
+double timeShare(const DPMBase::Timers& T, double x) { return T.total > 0 ? 100.0 * x / T.total : 0.0; }
+
+std::string timeShareText(const DPMBase::Timers& T) {
+    return fmt::format("forces {:.1f} %, neighbour search {:.1f} %, integration {:.1f} %, walls {:.1f} %, output {:.1f} %",
+                       timeShare(T, T.forces), timeShare(T, T.neighbours), timeShare(T, T.integration),
+                       timeShare(T, T.walls), timeShare(T, T.output));
+}
+
+std::string threadShareText(const DPMBase::Timers& T) {
+    return fmt::format("waiting for the slowest thread {:.1f} %, starting and ending threaded passes {:.1f} %",
+                       timeShare(T, T.waits), timeShare(T, T.overhead));
+}
+
+std::string reducedThreadsText(const DPMBase& sim, std::uint64_t steps) {
+    if (sim.getReducedThreadSteps() == 0) return "no step on fewer threads";
+    return fmt::format("one thread in {:.0f} % of the steps (tried, and kept while faster, when the passes waited "
+                       "long), {} change{} of the thread count",
+                       steps > 0 ? 100.0 * double(sim.getReducedThreadSteps()) / double(steps) : 0.0,
+                       sim.getThreadSwitches(), sim.getThreadSwitches() == 1 ? "" : "s");
+}
+
+void printThreadUse(const char* program, const DPMBase& sim, std::uint64_t steps) {
+    if (sim.getNumberOfOMPThreads() > 1)
+        fmt::print("{}: {} threads: {}\n", program, sim.getNumberOfOMPThreads(), reducedThreadsText(sim, steps));
+}
+
+std::string openmpWaitText() {
+    std::string s;
+    for (const char* name : {"OMP_WAIT_POLICY", "GOMP_SPINCOUNT"})
+        if (const char* v = std::getenv(name)) s += fmt::format("{}{}={}", s.empty() ? "" : ", ", name, v);
+    return s.empty() ? "libgomp's default" : s;
+}
+
+int run(const std::function<int()>& body) {
+    try {
+        return body();
+    } catch (const po::error& e) {
+        std::cerr << "error: " << e.what() << " (see --help)\n";
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << '\n';
+    }
+    std::error_code ec;
+    if (!createdDirectory().empty() && std::filesystem::is_empty(createdDirectory(), ec))
+        std::filesystem::remove(createdDirectory(), ec);
+    return 2;
+}
+
+} // namespace dpm::driver
