@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: MIT
 # The study's scene and phases, shared by the drivers: drivers/scene/, a static library every driver links.
 add_library(dpm_scene STATIC
+  drivers/scene/Analyse.cc
   drivers/scene/BedLoading.cc
+  drivers/scene/Bench.cc
   drivers/scene/DriverCommon.cc
   drivers/scene/Fill.cc
   drivers/scene/Impact.cc
@@ -9,6 +11,7 @@ add_library(dpm_scene STATIC
   drivers/scene/Prepare.cc
   drivers/scene/Release.cc
   drivers/scene/Settling.cc
+  drivers/scene/Stability.cc
 )
 # drivers/scene on the include path too: a tutorial driver includes "DriverCommon.h" as it did before the library
 target_include_directories(dpm_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/drivers/scene)

@@ -3,6 +3,7 @@
 
 #include <boost/make_shared.hpp>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -10,13 +11,16 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <cstring>
+#include <unistd.h>
 
 namespace dpm::driver {
 
 namespace {
 
 /// "arg (=0.02)" for Boost's "arg (=0.02000000000000000042)": a default with a decimal point or an exponent is
-/// printed in its shortest form that reads back as the same double; integers and words stay as they are.
+/// printed in its shortest form that reads back as the same double (1e-7 for 9.9999999999999995e-08); integers and
+/// words stay as they are.
 std::string shortDefault(const std::string& name) {
     const std::size_t open = name.rfind(" (=");
     if (open == std::string::npos || name.back() != ')') return name;
@@ -25,7 +29,14 @@ std::string shortDefault(const std::string& name) {
     char* end = nullptr;
     const double v = std::strtod(text.c_str(), &end);
     if (end != text.c_str() + text.size() || !std::isfinite(v)) return name;
-    return fmt::format("{} (={})", name.substr(0, open), v);
+    std::string shortest = fmt::format("{}", v);
+    const std::size_t e = shortest.find('e'); // 1e-7, not 1e-07
+    if (e != std::string::npos) {
+        const std::size_t digits = shortest.find_first_not_of("+-0", e + 1);
+        shortest = shortest.substr(0, e + 1) + (shortest[e + 1] == '-' ? "-" : "") +
+                   (digits == std::string::npos ? "0" : shortest.substr(digits));
+    }
+    return fmt::format("{} (={})", name.substr(0, open), shortest);
 }
 
 /// An option's value as the help shows it (shortDefault); everything else is the option's own.
@@ -160,6 +171,17 @@ void makeOutputDirectory(const std::string& dir) {
     std::filesystem::create_directories(dir, ec);
     if (ec) fail("cannot create output directory '{}': {}", dir, ec.message());
     if (!existed) createdDirectory() = dir;
+}
+
+ScratchDirectory::ScratchDirectory(const std::string& prefix) {
+    std::string t = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
+    if (!::mkdtemp(t.data())) fail("cannot create a directory '{}': {}", t, std::strerror(errno));
+    path_ = t;
+}
+
+ScratchDirectory::~ScratchDirectory() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
 }
 
 RunClock timedSolve(DPMBase& sim, const std::function<void()>& after) {

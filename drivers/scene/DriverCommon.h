@@ -56,6 +56,20 @@ private:
 /// Creates the output directory (with parents); a failed run removes it again if it created it and left it empty.
 void makeOutputDirectory(const std::string& dir);
 
+/// A directory of this process's own under the system's temporary directory (mkdtemp "<prefix>-XXXXXX"), removed with
+/// its contents when this goes out of scope: the name of a simulation whose files are all off.
+class ScratchDirectory {
+public:
+    explicit ScratchDirectory(const std::string& prefix);
+    ~ScratchDirectory();
+    ScratchDirectory(const ScratchDirectory&) = delete;
+    ScratchDirectory& operator=(const ScratchDirectory&) = delete;
+    const std::string& path() const { return path_; }
+
+private:
+    std::string path_;
+};
+
 /// Wall-clock time and steps of one solve().
 struct RunClock {
     double seconds = 0;       ///< wall-clock [s]
