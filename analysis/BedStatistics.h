@@ -13,7 +13,7 @@ struct BedStatistics {
     double grainVolume = 0;  ///< total grain volume [m^3]
     double phiBulk = 0;      ///< packing fraction of the interior (centres counted in the region below)
     double phiContainer = 0; ///< grain volume / (X0 Y0 Z0)
-    double fillHeight = 0;   ///< grainVolume / (phiBulk X0 Y0) [m] (SCENE.md's definition)
+    double fillHeight = 0;   ///< grainVolume / (phiBulk X0 Y0) [m] (the scene specification's definition)
     double surfaceHeight = 0; ///< mean over 2d x 2d columns of the highest grain top [m]
     double topHeight = 0;    ///< highest grain top [m]
     Vec3D regionLo, regionHi; ///< interior region: 2 mean diameters from side walls and base, 3 below the surface

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Sweeps of the paper reproduction (issue 6): independent runs of the drivers, resumable, a results table.
+"""Sweeps of the paper reproduction: independent runs of the drivers, resumable, a results table.
 
   drivers/sweep.py SWEEP [SWEEP ...] --out DIR [--jobs 2] [--bin build] [--bed data/fill.restart]
   drivers/sweep.py table1 --out sweep --dry-run               # list the runs

@@ -148,18 +148,18 @@ void reduceImpactSeries(const Table& head, const std::string& path, bool fstat, 
 } // namespace
 
 bool parseCommand(int argc, char** argv, const std::string& usage, po::options_description& opts,
-                  po::variables_map& vm, const char* positional) {
+                  po::variables_map& given, const char* positional) {
     opts.add_options()("help", "print this help and exit");
     po::positional_options_description pos;
     if (positional) pos.add(positional, 1);
-    po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
-    if (vm.count("help")) {
+    po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), given);
+    if (given.count("help")) {
         std::cout << usage << "\n\n";
         driver::printHelp(std::cout, opts);
         std::cout << '\n';
         return false;
     }
-    po::notify(vm);
+    po::notify(given);
     return true;
 }
 

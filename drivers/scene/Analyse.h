@@ -15,7 +15,7 @@ namespace dpm::scene {
 /// `analyse <command> ...`'s options: argv[0] is the command; the first free argument is `positional` (if any).
 /// False when --help was asked (`usage` and the options printed).
 bool parseCommand(int argc, char** argv, const std::string& usage, driver::po::options_description& opts,
-                  driver::po::variables_map& vm, const char* positional = nullptr);
+                  driver::po::variables_map& given, const char* positional = nullptr);
 
 /// An option with a default shown in its shortest form (0.005, not 0.0050000000000000001).
 template <class T>

@@ -2,16 +2,16 @@
 #include "DriverCommon.h"
 
 #include <boost/make_shared.hpp>
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
 #include <sstream>
-#include <cstring>
 #include <unistd.h>
 
 namespace dpm::driver {
@@ -79,22 +79,22 @@ void printHelp(std::ostream& os, const po::options_description& opts) {
     os << help;
 }
 
-bool parseOptions(int argc, char** argv, po::options_description& opts, po::variables_map& vm) {
+bool parseOptions(int argc, char** argv, po::options_description& opts, po::variables_map& given) {
     opts.add_options()("help", "print this help and exit")("config", po::value<std::string>(),
                                                            "read options from an ini file (key = value per line)");
-    po::store(po::parse_command_line(argc, argv, opts), vm);
-    if (vm.count("config")) {
-        const std::string path = vm["config"].as<std::string>();
+    po::store(po::parse_command_line(argc, argv, opts), given);
+    if (given.count("config")) {
+        const std::string path = given["config"].as<std::string>();
         std::ifstream in(path);
         if (!in) fail("cannot open config file '{}'", path);
-        po::store(po::parse_config_file(in, opts), vm);
+        po::store(po::parse_config_file(in, opts), given);
     }
-    if (vm.count("help")) {
+    if (given.count("help")) {
         printHelp(std::cout, opts);
         std::cout << '\n';
         return false;
     }
-    po::notify(vm);
+    po::notify(given);
     return true;
 }
 
@@ -109,9 +109,9 @@ std::string optionText(const po::variable_value& v) {
     return "?";
 }
 
-void writeEffectiveOptions(const std::string& path, const po::variables_map& vm, const std::string& program) {
+void writeEffectiveOptions(const std::string& path, const po::variables_map& given, const std::string& program) {
     std::string s = fmt::format("# effective options of {} (read back with --config)\n", program);
-    for (const auto& [key, value] : vm)
+    for (const auto& [key, value] : given)
         if (key != "config" && key != "help" && !value.empty()) s += fmt::format("{} = {}\n", key, optionText(value));
     std::ofstream(path + ".tmp") << s;
     std::filesystem::rename(path + ".tmp", path);
@@ -143,8 +143,8 @@ Json& Json::add(const std::string& k, bool v) {
     return *this;
 }
 
-Json& Json::addOptions(const po::variables_map& vm) {
-    for (const auto& [key, value] : vm) {
+Json& Json::addOptions(const po::variables_map& given) {
+    for (const auto& [key, value] : given) {
         if (key == "config" || key == "help" || value.empty()) continue;
         const auto& a = value.value();
         if (boost::any_cast<std::string>(&a) || boost::any_cast<bool>(&a)) add("input_" + key, optionText(value));

@@ -21,7 +21,7 @@ namespace po = boost::program_options;
 
 /// Parses argv and, if --config FILE is given, the ini file (the command line wins). Adds --help and --config to
 /// `opts`. Returns false when --help was asked (help printed).
-bool parseOptions(int argc, char** argv, po::options_description& opts, po::variables_map& vm);
+bool parseOptions(int argc, char** argv, po::options_description& opts, po::variables_map& given);
 
 /// Prints `opts` as Boost does, with every default as a person writes it: "(=0.02)", not "(=0.02000000000000000042)"
 /// (Boost prints a double with 17 significant digits).
@@ -31,7 +31,7 @@ void printHelp(std::ostream& os, const po::options_description& opts);
 std::string optionText(const po::variable_value& v);
 
 /// Writes every option with its effective value as an ini file that --config reads back.
-void writeEffectiveOptions(const std::string& path, const po::variables_map& vm, const std::string& program);
+void writeEffectiveOptions(const std::string& path, const po::variables_map& given, const std::string& program);
 
 /// A one-line error naming the option, its value and the allowed range.
 void requireInRange(const char* option, double v, double lo, double hi, const char* unit);
@@ -45,7 +45,7 @@ public:
     Json& add(const std::string& k, const char* v) { return add(k, std::string(v)); }
     Json& add(const std::string& k, bool v);
     /// Every option of the run, as strings or numbers.
-    Json& addOptions(const po::variables_map& vm);
+    Json& addOptions(const po::variables_map& given);
     std::string str() const;
     void write(const std::string& path) const;
 
