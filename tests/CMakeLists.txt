@@ -2,50 +2,36 @@
 # Labels: (none) the default suite; long: opt-in checks that take minutes to hours (ctest -L long);
 # paraview: opens the VTK output in Debian's ParaView (ctest -L paraview).
 find_package(doctest REQUIRED)
-add_executable(unit_tests main.cpp test_collisions.cpp test_friction.cpp test_many.cpp test_restart.cpp
-               test_movable_wall.cpp test_readers.cpp test_stability.cpp
-               test_format.cpp)
+# One file per subject; shared set-up in TestHelpers.h.
+add_executable(unit_tests main.cpp
+  test_bad_input.cpp       # bad values through the API
+  test_batch_law.cpp       # the batch contact law against the scalar one, in every SIMD variant
+  test_cell_order.cpp      # the cells' order of the grains in storage
+  test_contact_law.cpp     # normal, tangential and rolling law against analytic solutions
+  test_determinism.cpp     # the same bits whatever the skin, the outer list, the threads
+  test_energy.cpp          # energy conservation without dissipation
+  test_fits.cpp            # the paper's fits and the reductions of the logs
+  test_format.cpp          # the outputs' number format
+  test_half_kicks.cpp      # merged half-kicks
+  test_neighbour_list.cpp  # the neighbour list against brute force, its rebuild criteria
+  test_outputs.cpp         # outputs and contact records, whatever the threads
+  test_overlaps.cpp        # the largest overlap, the overlap limit
+  test_readers.cpp         # the analysis readers
+  test_restart.cpp         # restart round trips and bad restart files
+  test_species.cpp         # contact parameters per species pair
+  test_stability.cpp       # stability limit, blow-ups, integrators
+  test_threads.cpp         # the thread governor, threaded builds, nested parallel regions
+  test_walls.cpp           # the movable wall
+)
 target_link_libraries(unit_tests PRIVATE dpm dpm_analysis doctest::doctest)
-target_sources(unit_tests PRIVATE test_fits.cpp)
 add_test(NAME unit COMMAND unit_tests)
 # the contact law vectorised in every variant (a scalar law gives the same bits, so only this test would notice)
 add_test(NAME law_vectorised COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/law_vectorised.sh ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR}
          "${DPM_LAW_FLAGS_SSE2}" "${DPM_LAW_FLAGS_AVX2}" "${DPM_LAW_FLAGS_AVX512}")
 
-# Bad input to the programs: one-line error naming the value and the limit, non-zero exit, nothing left behind.
-set(E ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
 set(T ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
-function(cli_error name regex)
-  add_test(NAME cli_${name} COMMAND ${E} ${T}/${name} "${regex}" -- ${ARGN})
-endfunction()
-cli_error(bounce_restitution "restitution coefficient 1.5 must be in \\(0, 1\\]"
-          $<TARGET_FILE:BouncingBall> --restitution 1.5 --out ${T}/bounce_restitution)
-cli_error(impact_v0 "--v0 -3 m/s is out of range; allowed: \\[0, 100\\] m/s"
-          $<TARGET_FILE:impact> --v0 -3 --out ${T}/impact_v0)
-cli_error(impact_missing_restart "cannot open '.*nonexistent.restart'"
-          $<TARGET_FILE:impact> --from ${T}/nonexistent.restart --out ${T}/impact_missing_restart)
-cli_error(impact_corrupt_restart "is corrupt|truncated"
-          $<TARGET_FILE:impact> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/truncated.restart --out ${T}/impact_corrupt_restart)
-cli_error(impact_time_step "exceeds the stability limit"
-          $<TARGET_FILE:impact> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --time-step-factor 0.9
-          --out ${T}/impact_time_step)
-cli_error(fill_option "unrecognised option '--bogus'"
-          $<TARGET_FILE:fill> --bogus 3 --out ${T}/fill_option)
-cli_error(fill_radius "--r-min -0.001 m is out of range; it must be > 0"
-          $<TARGET_FILE:fill> --r-min -0.001 --out ${T}/fill_radius)
-cli_error(release_mass "--wall-mass 0 kg is out of range; allowed: \\[0.001, 1000\\] kg"
-          $<TARGET_FILE:release> --wall-mass 0 --out ${T}/release_mass)
-cli_error(release_resume_missing "cannot open restart file '.*release_resume_missing/release.restart'"
-          $<TARGET_FILE:release> --resume --out ${T}/release_resume_missing)
-cli_error(impact_simd "unknown SIMD variant 'neon' \\(auto, avx512, avx2, sse2\\)"
-          ${CMAKE_COMMAND} -E env DPM_SIMD=neon $<TARGET_FILE:impact>
-          --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out ${T}/impact_simd)
-cli_error(bench_threads "number of threads 0 is out of range; allowed: \\[1, 256\\]"
-          $<TARGET_FILE:bench> --threads 0 --bed ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
-# more threads than the OpenMP runtime may start: before, the passes silently did only the first threads' blocks
-cli_error(impact_thread_limit "number of threads 2 is out of range; allowed: \\[1, 1\\] \\(the OpenMP thread limit, OMP_THREAD_LIMIT\\)"
-          ${CMAKE_COMMAND} -E env OMP_THREAD_LIMIT=1 $<TARGET_FILE:impact> --threads 2
-          --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out ${T}/impact_thread_limit)
+# Bad input to the programs (cli_*): test_cli.cmake.
+include(${CMAKE_CURRENT_SOURCE_DIR}/test_cli.cmake)
 
 # OpenMP's idle threads spin about 50 us (GOMP_SPINCOUNT=3000, set by the engine before libgomp reads its environment)
 # rather than libgomp's 300 000 spins, unless the user sets OMP_WAIT_POLICY or GOMP_SPINCOUNT; libgomp prints what it
@@ -59,10 +45,6 @@ if(DPM_STATIC_LIBGOMP)
            OMP_DISPLAY_ENV=verbose $<TARGET_FILE:impact> --help)
   set_tests_properties(openmp_spin_user PROPERTIES PASS_REGULAR_EXPRESSION "GOMP_SPINCOUNT = '0'")
 endif()
-
-cli_error(impact_adapt_threads "DPM_ADAPT_THREADS='yes' must be 0 \\(every thread at every step\\) or 1 \\(the default\\)"
-          ${CMAKE_COMMAND} -E env DPM_ADAPT_THREADS=yes $<TARGET_FILE:impact> --threads 2
-          --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out ${T}/impact_adapt_threads)
 
 # A fill killed after a checkpoint and resumed ends bit-identical to an uninterrupted one.
 add_test(NAME fill_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fill_resume.sh $<TARGET_FILE:fill> ${T}/fill_resume)
@@ -101,10 +83,6 @@ add_test(NAME prepare_protocol COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/prepare_proto
 add_test(NAME release_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/release_resume.sh ${T}/small_bed
          $<TARGET_FILE:release> ${T}/release_resume)
 set_tests_properties(prepare_protocol release_resume PROPERTIES FIXTURES_REQUIRED small_bed)
-cli_error(prepare_drop "--base-drop 0.05 m is out of range; allowed: \\[0, 0.01\\] m"
-          $<TARGET_FILE:prepare> --base-drop 0.05 --out ${T}/prepare_drop)
-cli_error(prepare_not_restart "is not a restart file of fill"
-          $<TARGET_FILE:prepare> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out ${T}/prepare_not_restart)
 
 # The sweep runner end to end on a reduced sweep (two wall masses, one velocity): results table, resume, analysis.
 add_test(NAME sweep_reduced COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_reduced.sh ${PROJECT_BINARY_DIR} ${T}/sweep_reduced)

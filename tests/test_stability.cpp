@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: MIT
-// Where methods fail: the stability limit is enforced, blow-ups are caught with the step, the particles and the
-// quantity, the symplectic Euler integrator works, and a step just inside the limit is stable and accurate.
+// Where methods fail: the stability limit is enforced before anything is written, blow-ups and NaN are caught with
+// the step, the particles and the quantity (and partial output removed), the symplectic Euler integrator works, and
+// a step just inside the limit is stable and accurate.
 #include "TestHelpers.h"
 #include "core/Error.h"
 
 #include <doctest/doctest.h>
+#include <filesystem>
 
 using namespace dpm;
 using namespace dpm::test;
+namespace fs = std::filesystem;
 
 namespace {
 /// Two 2 mm grains colliding head-on at 0.5 m/s with the study's contact law (k = 1.2e5 N/m, constant gamma).
@@ -107,19 +110,49 @@ TEST_CASE("at the paper's t_c/50 both integrators give the restitution of the sp
     }
 }
 
-TEST_CASE("an overlap beyond the stated fraction of the radius stops the run") {
-    // a grain shot into the base at 20 m/s with a soft contact: the overlap passes 50 % of its radius
+TEST_CASE("a time step beyond the stability limit is refused before anything is written") {
+    const std::string dir = Sim::tempDir() + "/unstable";
+    fs::create_directories(dir);
     Sim s;
-    s.setup = [](Sim& q) {
-        LinearViscoelasticSlidingFrictionSpecies sp;
-        sp.setDensity(1130);
-        sp.setStiffness(100);
-        auto* p = q.speciesHandler.copyAndAddObject(sp);
-        q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, 0), p));
-        addParticle(q, p, 2e-3, Vec3D(0, 0, 2.001e-3), Vec3D(0, 0, -20));
-    };
-    s.setTimeStep(1e-6);
+    s.setup = pour;
+    s.setName(dir + "/run");
+    for (File* f : {&s.dataFile, &s.fStatFile, &s.eneFile, &s.restartFile}) f->setFileType(FileType::ONE_FILE);
     s.setTimeMax(1e-3);
-    CHECK_THROWS_WITH_AS(s.solve(), doctest::Contains("particle 0 and wall 0 overlap by"), Error);
-    CHECK_THROWS_WITH_AS(s.solve(), doctest::Contains("% of the radius (limit 50 %)"), Error);
+    s.setTimeStep(1e-3);
+    CHECK_THROWS_WITH_AS(s.solve(), doctest::Contains("exceeds the stability limit"), Error);
+    CHECK(fs::is_empty(dir));
+    // just inside the limit the same run is accepted
+    Sim t;
+    t.setup = pour;
+    t.setTimeMax(0);
+    t.setTimeStep(1e-9);
+    t.solve();
+    std::string which;
+    const double limit = t.getStabilityLimit(&which);
+    Sim u;
+    u.setup = pour;
+    u.setTimeStep(0.99 * limit);
+    u.setTimeMax(10 * limit);
+    CHECK_NOTHROW(u.solve());
+    Sim v;
+    v.setup = pour;
+    v.setTimeStep(1.01 * limit);
+    v.setTimeMax(10 * limit);
+    CHECK_THROWS_AS(v.solve(), Error);
+}
+
+TEST_CASE("NaN in the state stops the run with the step and the particle, and removes partial output") {
+    const std::string dir = Sim::tempDir() + "/nan";
+    fs::create_directories(dir);
+    Sim s;
+    s.setup = pour;
+    s.setName(dir + "/run");
+    s.dataFile.setFileType(FileType::ONE_FILE);
+    s.eneFile.setFileType(FileType::ONE_FILE);
+    configure(s, 1e-3);
+    s.beforeStep = [](Sim& q) {
+        if (q.getNumberOfTimeSteps() == 100) q.particleHandler.v[7].Z = std::nan("");
+    };
+    CHECK_THROWS_WITH_AS(s.solve(), doctest::Contains("not finite at step 101"), Error);
+    CHECK(fs::is_empty(dir));
 }

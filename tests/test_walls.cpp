@@ -5,6 +5,7 @@
 #include "walls/MovableWall.h"
 
 #include <doctest/doctest.h>
+#include <cmath>
 
 using namespace dpm;
 using namespace dpm::test;
