@@ -68,18 +68,12 @@ public:
     std::function<bool(const Sim&)> keepGoing;
     Sim() {
         for (File* f : {&dataFile, &fStatFile, &eneFile, &restartFile}) f->setFileType(FileType::NO_FILE);
-        setName(tempDir() + "/sim");
+        // no folder: a test that turns a file on names it in a TempDir of its own (setName); one that forgets
+        // fails to open it rather than writing somewhere shared
+        setName("/dpm-test-without-a-folder/sim");
         // the threaded passes run on every thread a test asks for, even when ctest's parallel jobs share the cores
         // (ThreadGovernor would drop them to one); the governor's decisions are tested on the class itself
         setThreadAdaptation(false);
-    }
-    static std::string tempDir() {
-        static std::string d = [] {
-            auto p = std::filesystem::temp_directory_path() / ("dpm-tests-" + std::to_string(::getpid()));
-            std::filesystem::create_directories(p);
-            return p.string();
-        }();
-        return d;
     }
     using DPMBase::checkSettings;
 

@@ -40,8 +40,8 @@ void checkRecovered(const FitResult& f, const std::string& p, double truth, doub
     CHECK(std::abs(v - truth) <= percent / 100 * std::abs(truth));
 }
 
-std::string writeText(const std::string& name, const std::string& text) {
-    const std::string path = test::Sim::tempDir() + "/" + name;
+std::string writeText(const test::TempDir& dir, const std::string& name, const std::string& text) {
+    const std::string path = dir / name;
     std::ofstream(path) << text;
     return path;
 }
@@ -310,6 +310,7 @@ TEST_CASE("fits: predict round-trips; the wall mass at a force limit gives that 
 }
 
 TEST_CASE("fits: reduction of a hand-written impact.log, .fstat, release-wall.log and CSV") {
+    const test::TempDir dir("fits");
     // impact.log: dt = 1e-4 s; at rest F = 5 +- 0.01 alternating for 5 ms; the projectile placed at 5.1 ms in free
     // fall, contact at 5.5 ms; F_base a triangle peaking at 60 N at 6.2 ms; the wall moves 2e-4 m out and back 5e-5 m
     std::string log = "# impact: M_w = 0.3 kg, v0 = 10 m/s; time from the start of this run\n"
@@ -333,7 +334,7 @@ TEST_CASE("fits: reduction of a hand-written impact.log, .fstat, release-wall.lo
         }
         log += fmt::format("{:.9g} {:.9g} {:.9g} {:.9g} 0 {} {}\n", t, F, std::max(F, 0.0), x, zs, vs);
     }
-    const auto s = readImpactLog(writeText("fits-impact.log", log));
+    const auto s = readImpactLog(writeText(dir, "fits-impact.log", log));
     REQUIRE(s.time.size() == 101);
     const RestWeight w = restWeight(s, 5e-3);
     CHECK(w.samples == 50); // rows at 0.1 ... 5.0 ms
@@ -353,7 +354,7 @@ TEST_CASE("fits: reduction of a hand-written impact.log, .fstat, release-wall.lo
     CHECK_THROWS_AS(restWeight(s, 0), Error);
 
     // .fstat: three frames, base contacts (wall 0, j = -1), a side-wall contact that does not count
-    const auto fs = readFstatBaseForce(writeText(
+    const auto fs = readFstatBaseForce(writeText(dir,
         "fits.fstat", "# 0 0\n# 0 0 0 0.1 0.16 0.1\n# 0.002 0.003 0 0 0 0\n"
                       "0 1 -1 0.01 0.01 0 1e-5 0 2.5 0 0 0 -1 0 0 0\n0 2 -1 0.02 0.01 0 1e-5 0 2.5 0 0 0 -1 0 0 0\n"
                       "0 3 -3 0 0.01 0.05 1e-5 0 9 0 -1 0 0 0 0 0\n"
@@ -374,16 +375,16 @@ TEST_CASE("fits: reduction of a hand-written impact.log, .fstat, release-wall.lo
     CHECK(std::isnan(rf.tContact));
 
     // release-wall.log
-    const auto rl = readReleaseLog(writeText(
+    const auto rl = readReleaseLog(writeText(dir,
         "fits-release-wall.log", "# release of the movable wall: M_w = 0.3 kg\n   time dx_wall v_wall F_push sliding\n"
                                  "0.1 0 0 1 0\n0.2 0.003 0.01 2 1\n0.3 0.0042 0 1.5 0\n0.4 0.0042 0 1.5 0\n"));
     CHECK(rl.maxDx() == doctest::Approx(0.0042));
     CHECK(rl.time.size() == 4);
 
     // CSV with quoted names, commas, a comment; and whitespace-separated
-    const Table t = readCsv(writeText("fits.csv", "# F_max against v\n\"v\", \"F_max\"\n1.5, 9.0\n2,12.25\n"));
+    const Table t = readCsv(writeText(dir, "fits.csv", "# F_max against v\n\"v\", \"F_max\"\n1.5, 9.0\n2,12.25\n"));
     CHECK(t.get("F_max") == std::vector<double>{9.0, 12.25});
-    CHECK(readCsv(writeText("fits.txt", "M_w v F\n0.3 5 20\n")).get("v")[0] == 5.0);
-    CHECK_THROWS_AS(readCsv(writeText("fits-bad.csv", "v,F\n1,\n")), Error);
-    CHECK_THROWS_AS(readCsv(writeText("fits-short.csv", "v,F\n1\n")), Error);
+    CHECK(readCsv(writeText(dir, "fits.txt", "M_w v F\n0.3 5 20\n")).get("v")[0] == 5.0);
+    CHECK_THROWS_AS(readCsv(writeText(dir, "fits-bad.csv", "v,F\n1,\n")), Error);
+    CHECK_THROWS_AS(readCsv(writeText(dir, "fits-short.csv", "v,F\n1\n")), Error);
 }

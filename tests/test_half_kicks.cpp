@@ -20,8 +20,8 @@ TEST_CASE("merging the second half-kick into the next step's first changes no bi
     // step's first pass; steps that write an output, check the energy or end the run do it in place. Against
     // MercuryDPM's order step by step: the same state, the same .ene and .fstat text, for one and two threads;
     // and the merge did happen (the .ene every 7 steps and the energy check every 100 leave 850 of 1000 merges).
-    const std::string dir = Sim::tempDir() + "/fused";
-    fs::create_directories(dir);
+    const TempDir tmp("fused");
+    const std::string dir = tmp.path();
     auto slurp = [](const std::string& path) {
         std::ifstream in(path);
         return std::string(std::istreambuf_iterator<char>(in), {});

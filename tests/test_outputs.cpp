@@ -29,8 +29,8 @@ const LinearViscoelasticSlidingFrictionSpecies* latticeOnWalls(Sim& q) {
 } // namespace
 
 TEST_CASE("turning outputs on changes no trajectory") {
-    const std::string dir = Sim::tempDir() + "/outputs";
-    fs::create_directories(dir);
+    const TempDir tmp("outputs");
+    const std::string dir = tmp.path();
     Sim quiet, loud;
     quiet.setup = loud.setup = pour;
     configure(quiet, 3e-3);
@@ -100,6 +100,7 @@ TEST_CASE("the .fstat and .ene text is the same on 1, 2 and 3 threads") {
         std::ifstream in(path);
         return std::string(std::istreambuf_iterator<char>(in), {});
     };
+    const TempDir tmp("text");
     auto run = [&](int threads) {
         Sim s;
         s.setup = [](Sim& q) { latticeOnWalls(q); };
@@ -107,7 +108,7 @@ TEST_CASE("the .fstat and .ene text is the same on 1, 2 and 3 threads") {
         s.setTimeStep(2e-6);
         s.setTimeMax(4e-4);
         s.setNumberOfOMPThreads(threads);
-        s.setName(Sim::tempDir() + "/text-" + std::to_string(threads));
+        s.setName(tmp / ("text-" + std::to_string(threads)));
         for (File* f : {&s.fStatFile, &s.eneFile}) {
             f->setFileType(FileType::ONE_FILE);
             f->setSaveCount(25);

@@ -13,15 +13,16 @@ using namespace dpm::test;
 namespace fs = std::filesystem;
 
 namespace {
-std::string writeText(const std::string& name, const std::string& text) {
-    const std::string path = Sim::tempDir() + "/" + name;
+std::string writeText(const TempDir& dir, const std::string& name, const std::string& text) {
+    const std::string path = dir / name;
     std::ofstream(path) << text;
     return path;
 }
 } // namespace
 
 TEST_CASE("readers parse MercuryDPM's .data, .fstat, .ene and .restart layouts") {
-    const auto data = analysis::readDataFile(writeText(
+    const TempDir dir("readers");
+    const auto data = analysis::readDataFile(writeText(dir,
         "m.data", "1 0 0 -1 0 3 1 1\n1.2889004 -0.0743640 0.4515510 0.2085727 0.0783601 -0.1704505 0.05 0 0 0 0 0 0 0\n"
                   "1 0.5 0 -1 0 3 1 1\n1.3 -0.07 0.45 0.2 0.07 -0.17 0.05 0 0 0 1 2 3 0\n"));
     REQUIRE(data.size() == 2);
@@ -30,7 +31,7 @@ TEST_CASE("readers parse MercuryDPM's .data, .fstat, .ene and .restart layouts")
     CHECK(data[1].time == doctest::Approx(0.5));
     CHECK(data[1].particles[0].angularVelocity.Z == doctest::Approx(3));
 
-    const auto fstat = analysis::readFstatFile(writeText(
+    const auto fstat = analysis::readFstatFile(writeText(dir,
         "m.fstat", "# 0.02 1\n# 0 0 0 1 1 1\n# 0.005 0.005 0 0 0 0\n"
                    "0.02 27 -3 0.46005856 -0.0031610 0 0.0063219 0 0.0030268 0 0 -1 -0 -0 -0 -0\n"
                    "0.02 4 59 4.345 52.33 26.65 2.264e-4 -1e-5 87049 1923.6 -0.538 -0.795 -0.281 0.833 -0.451 -0.321\n"
@@ -43,11 +44,11 @@ TEST_CASE("readers parse MercuryDPM's .data, .fstat, .ene and .restart layouts")
     CHECK(fstat[0].contacts[1].tangentialOverlap == doctest::Approx(1e-5)); // either sign in MercuryDPM's files
     CHECK(fstat[1].contacts.empty());
 
-    const auto eneOld = analysis::readEneFile(writeText(
+    const auto eneOld = analysis::readEneFile(writeText(dir,
         "m.ene", "time ene_gra ene_kin ene_rot ene_ela X_COM Y_COM Z_COM\n0.2 -0 2.060263205e-05 0 0 1.33 -0.0586 0.417\n"));
     CHECK(eneOld.get("traKineticEnergy")[0] == doctest::Approx(2.060263205e-05));
 
-    const auto restart = analysis::readRestartSummary(writeText(
+    const auto restart = analysis::readRestartSummary(writeText(dir,
         "m.restart",
         "MercuryDPM 0.14 name Two revision 4848\ntimeStep 2e-05 time 0.25 ntimeSteps 12501 timeMax 0.25\n"
         "Species 1\nLinearViscoelasticSpecies id 0 density 2000 stiffness 10000 dissipation 0\nWalls 1\n"
@@ -63,8 +64,8 @@ TEST_CASE("readers parse MercuryDPM's .data, .fstat, .ene and .restart layouts")
 }
 
 TEST_CASE("readers return what the engine wrote; F_base from the .fstat equals the base wall's own sum") {
-    const std::string dir = Sim::tempDir() + "/readers";
-    fs::create_directories(dir);
+    const TempDir tmp("readers");
+    const std::string dir = tmp.path();
     Sim s;
     s.setup = [](Sim& q) {
         auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(1e-4, 0.6, sphereMass(2e-3), 0.3));

@@ -2,6 +2,7 @@
 // The study's regression: the reference impact (M_w = 3.4914 kg, v0 = 10 m/s) from the shipped bed, pinned at the
 // values this code produces (the run is deterministic), each printed beside the paper's; the per-step F_base log
 // against the .fstat; the analytic free flight against a simulated one; the bed's weight on the walls at rest.
+#include "TestHelpers.h"
 #include "analysis/Readers.h"
 #include "core/DPMBase.h"
 #include "drivers/ImpactScene.h"
@@ -27,10 +28,10 @@ constexpr double PINNED_T_PEAK = 0.0011846999999742813; // s after the first con
 const std::string data = DPM_SOURCE_DATA;
 const std::string impactProgram = DPM_IMPACT_PROGRAM;
 
-/// Runs the impact driver with extra arguments into a fresh directory; returns the directory.
-std::string runImpact(const std::string& name, const std::string& args) {
-    const std::string dir = fs::temp_directory_path() / ("dpm-reference-" + std::to_string(::getpid()) + "-" + name);
-    fs::remove_all(dir);
+/// Runs the impact driver with extra arguments into the folder `name` of the test's temporary folder (its standard
+/// output and error beside it, in name.stdout); returns the folder.
+std::string runImpact(const test::TempDir& tmp, const std::string& name, const std::string& args) {
+    const std::string dir = tmp / name;
     const std::string cmd = fmt::format("{} --out {} {} > {}.stdout 2>&1", impactProgram, dir, args, dir);
     INFO(cmd);
     REQUIRE(std::system(cmd.c_str()) == 0);
@@ -39,7 +40,8 @@ std::string runImpact(const std::string& name, const std::string& args) {
 } // namespace
 
 TEST_CASE("reference impact: F_base^max, its time and W* are pinned; the log equals the .fstat") {
-    const std::string dir = runImpact("reference", "");
+    const test::TempDir tmp("reference");
+    const std::string dir = runImpact(tmp, "reference", "");
     const auto s = analysis::readJson(dir + "/summary.json");
     const double W = s.number("W_star_N"), F = s.number("F_max_N"), t = s.number("t_peak_s");
     MESSAGE(fmt::format("W* = {:.4f} N (paper ~5 N: ratio {:.2f}); F_base^max = {:.3f} N (paper ~60 N: ratio {:.2f}); "
@@ -91,10 +93,11 @@ TEST_CASE("the reference impact gives the same bits on one and two threads, its 
     // the per-step log, the .fstat, the .ene (dissipation columns) and the energy balance agree exactly. With the
     // dissipation summed in double per thread, the energy error differed in its last digits (0.009305177249208575
     // against ...207515 for this run). 1 ms after the peak keeps the test short.
-    const std::string one = runImpact("threads-1", "--after-peak 0.001 --threads 1");
+    const test::TempDir tmp("reference-threads");
+    const std::string one = runImpact(tmp, "threads-1", "--after-peak 0.001 --threads 1");
     // every step on two threads, even while ctest's other jobs share the cores (the engine would drop to one)
     ::setenv("DPM_ADAPT_THREADS", "0", 1);
-    const std::string two = runImpact("threads-2", "--after-peak 0.001 --threads 2");
+    const std::string two = runImpact(tmp, "threads-2", "--after-peak 0.001 --threads 2");
     ::unsetenv("DPM_ADAPT_THREADS");
     auto text = [](const std::string& f) {
         std::ifstream in(f, std::ios::binary);
@@ -110,8 +113,6 @@ TEST_CASE("the reference impact gives the same bits on one and two threads, its 
         INFO(k);
         CHECK(a.number(k) == b.number(k)); // exactly
     }
-    fs::remove_all(one);
-    fs::remove_all(two);
 }
 
 TEST_CASE("starting the projectile at h0 gives the same peak as the analytic start, within the chaotic spread") {
@@ -120,12 +121,14 @@ TEST_CASE("starting the projectile at h0 gives the same peak as the analytic sta
     // simulated flight from h0 to lie within that spread widened by half of it, plus 1 % of the peak: the flight
     // starts 10 ms earlier, so the bed creeps 10 ms longer before the impact, which the gaps do not sample. Measured
     // on the shipped bed: spread 0.074 N (0.05 %), flight 157.81 N against 157.65-157.72 N (0.1 % above).
+    const test::TempDir tmp("reference-flight");
     std::vector<double> peaks;
     for (const char* gap : {"1e-4", "5e-4", "1e-3", "2e-3"}) {
-        const std::string dir = runImpact(std::string("gap") + gap, fmt::format("--placement-gap {} --after-peak 0.002", gap));
+        const std::string dir =
+            runImpact(tmp, std::string("gap") + gap, fmt::format("--placement-gap {} --after-peak 0.002", gap));
         peaks.push_back(analysis::readJson(dir + "/summary.json").number("F_max_N"));
     }
-    const std::string flightDir = runImpact("flight", "--flight --after-peak 0.002");
+    const std::string flightDir = runImpact(tmp, "flight", "--flight --after-peak 0.002");
     const auto flight = analysis::readJson(flightDir + "/summary.json");
     const double lo = *std::min_element(peaks.begin(), peaks.end()), hi = *std::max_element(peaks.begin(), peaks.end());
     const double spread = hi - lo;
@@ -152,8 +155,9 @@ TEST_CASE("with all walls fixed and no projectile, the base and side walls carry
             ++n;
         }
     } s;
+    const test::TempDir tmp("reference-weight");
     s.readRestartFile(data + "/fill.restart");
-    s.setName((fs::temp_directory_path() / ("dpm-weight-" + std::to_string(::getpid()))).string());
+    s.setName(tmp / "weight");
     for (File* f : {&s.dataFile, &s.fStatFile, &s.eneFile, &s.restartFile}) f->setFileType(FileType::NO_FILE);
     s.setTimeMax(s.getTime() + 5e-3);
     s.solve();

@@ -19,8 +19,8 @@ namespace {
 /// 2N steps straight against N steps, restart, N steps: the same bits.
 void roundTrip(const std::function<void(Sim&)>& setup, const std::string& name) {
     const unsigned N = 25000; // 50 ms: the grains have landed in a heap, sliding and sticking
-    const std::string dir = Sim::tempDir() + "/" + name;
-    fs::create_directories(dir);
+    const TempDir tmp(name);
+    const std::string dir = tmp.path();
     Sim full;
     full.setup = setup;
     configure(full, 2 * N * 2e-6);
@@ -55,8 +55,8 @@ TEST_CASE("restart round trip with rolling friction: the rolling springs are car
 }
 
 TEST_CASE("unreadable, truncated and corrupt restart files are refused") {
-    const std::string dir = Sim::tempDir() + "/badrestart";
-    fs::create_directories(dir);
+    const TempDir tmp("badrestart");
+    const std::string dir = tmp.path();
     {
         Sim s;
         CHECK_THROWS_WITH_AS(s.readRestartFile(dir + "/missing.restart"), doctest::Contains("cannot open restart file"),

@@ -111,8 +111,8 @@ TEST_CASE("at the paper's t_c/50 both integrators give the restitution of the sp
 }
 
 TEST_CASE("a time step beyond the stability limit is refused before anything is written") {
-    const std::string dir = Sim::tempDir() + "/unstable";
-    fs::create_directories(dir);
+    const TempDir tmp("unstable");
+    const std::string dir = tmp.path();
     Sim s;
     s.setup = pour;
     s.setName(dir + "/run");
@@ -142,8 +142,8 @@ TEST_CASE("a time step beyond the stability limit is refused before anything is 
 }
 
 TEST_CASE("NaN in the state stops the run with the step and the particle, and removes partial output") {
-    const std::string dir = Sim::tempDir() + "/nan";
-    fs::create_directories(dir);
+    const TempDir tmp("nan");
+    const std::string dir = tmp.path();
     Sim s;
     s.setup = pour;
     s.setName(dir + "/run");
