@@ -29,7 +29,9 @@ add_test(NAME unit COMMAND unit_tests)
 add_test(NAME law_vectorised COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/law_vectorised.sh ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR}
          "${DPM_LAW_FLAGS_SSE2}" "${DPM_LAW_FLAGS_AVX2}" "${DPM_LAW_FLAGS_AVX512}")
 
-set(T ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
+# Every test works in a fresh temporary folder of its own (mkdtemp, mktemp -d) under $TMPDIR, removed when it passes
+# and kept, its path printed, when it fails: TempDir in TestHelpers.h, work_folder.sh for the shell tests.
+
 # Bad input to the programs (cli_*): test_cli.cmake.
 include(${CMAKE_CURRENT_SOURCE_DIR}/test_cli.cmake)
 
@@ -47,7 +49,7 @@ if(DPM_STATIC_LIBGOMP)
 endif()
 
 # A fill killed after a checkpoint and resumed ends bit-identical to an uninterrupted one.
-add_test(NAME fill_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fill_resume.sh $<TARGET_FILE:fill> ${T}/fill_resume)
+add_test(NAME fill_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fill_resume.sh $<TARGET_FILE:fill>)
 
 # The study's regression from the shipped bed (data/): pinned reference impact, log vs .fstat, analytic vs simulated
 # flight, weight on the walls. One ctest per case so that they run in parallel.
@@ -63,34 +65,36 @@ add_test(NAME reference_weight COMMAND reference_tests -tc=with*)
 set_tests_properties(reference_impact reference_flight reference_weight PROPERTIES LABELS regression)
 
 # Long (opt-in): the shipped beds in data/ are still what the drivers produce.
-add_test(NAME regenerate_data COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_data.sh ${PROJECT_BINARY_DIR}
-         ${T}/regenerate_data)
+add_test(NAME regenerate_data COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_data.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(regenerate_data PROPERTIES LABELS long TIMEOUT 14400)
 
 # Opt-in: the ParaView output opens and renders in a real client.
-add_test(NAME paraview_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview_test.sh $<TARGET_FILE:impact> ${T}/paraview)
+add_test(NAME paraview_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview_test.sh $<TARGET_FILE:impact>)
 set_tests_properties(paraview_render PROPERTIES LABELS paraview)
 
-# A small settled bed (2000 grains, about 1.7 cm deep) shared by the prepare and release tests below.
-add_test(NAME small_bed COMMAND $<TARGET_FILE:fill> --N 2000 --seed 3 --restitution 0.5 --settle-tolerance 1e-6
-         --out ${T}/small_bed)
+# A small settled bed (2000 grains, about 1.7 cm deep) shared by the prepare and release tests below: made in a
+# temporary folder whose path small_bed.folder holds while the tests run; small_bed_remove removes both after them.
+set(SMALL_BED ${CMAKE_CURRENT_BINARY_DIR}/small_bed.folder)
+add_test(NAME small_bed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/small_bed.sh $<TARGET_FILE:fill> ${SMALL_BED})
 set_tests_properties(small_bed PROPERTIES FIXTURES_SETUP small_bed)
+add_test(NAME small_bed_remove COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/small_bed.sh --remove ${SMALL_BED})
+set_tests_properties(small_bed_remove PROPERTIES FIXTURES_CLEANUP small_bed)
 
 # prepare's base lowering moves weight onto the side walls and leaves the bed in static equilibrium.
-add_test(NAME prepare_protocol COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/prepare_protocol.sh ${T}/small_bed
-         $<TARGET_FILE:prepare> ${T}/prepare_protocol)
+add_test(NAME prepare_protocol COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/prepare_protocol.sh ${SMALL_BED}
+         $<TARGET_FILE:prepare>)
 # A release killed while the wall slides and resumed ends as the uninterrupted run, wall log included.
-add_test(NAME release_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/release_resume.sh ${T}/small_bed
-         $<TARGET_FILE:release> ${T}/release_resume)
+add_test(NAME release_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/release_resume.sh ${SMALL_BED}
+         $<TARGET_FILE:release>)
 set_tests_properties(prepare_protocol release_resume PROPERTIES FIXTURES_REQUIRED small_bed)
 
 # The sweep runner end to end on a reduced sweep (two wall masses, one velocity): results table, resume, analysis.
-add_test(NAME sweep_reduced COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_reduced.sh ${PROJECT_BINARY_DIR} ${T}/sweep_reduced)
+add_test(NAME sweep_reduced COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_reduced.sh ${PROJECT_BINARY_DIR})
 
 # The performance goals' evaluation (scripts/bench-goals.py) on synthetic runs whose goals are known.
-add_test(NAME bench_goals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_goals_test.sh ${PROJECT_SOURCE_DIR}/scripts/bench-goals.py
-         ${T}/bench_goals)
+add_test(NAME bench_goals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_goals_test.sh
+         ${PROJECT_SOURCE_DIR}/scripts/bench-goals.py)
 # The report generator (scripts/report.py) on a tiny synthetic sweep: figures, fitted alpha, trend checks.
 add_test(NAME report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh ${PROJECT_SOURCE_DIR}/scripts/report.py
-         $<TARGET_FILE:analyse> ${T}/report)
+         $<TARGET_FILE:analyse>)
 set_tests_properties(report PROPERTIES TIMEOUT 120)

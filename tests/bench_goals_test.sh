@@ -7,10 +7,11 @@
 # 99 % of its prediction (met). LIGGGHTS runs 2e6 particle-timesteps/s on one process (round 1), so one core is at
 # 1e9 / 200 ns = 5e6, 2.5x. The 10x bed runs at 85 % of the bed, the 100x bed at 75 % on two threads (not met).
 # The impacts' neighbour search shares give a known decomposition of the 40 mm excess (below).
-# Usage: bench_goals_test.sh BENCH_GOALS_PY WORKDIR
+# Usage: bench_goals_test.sh BENCH_GOALS_PY   (works in a temporary folder of its own, removed when the test passes)
 set -eu
-goals=$1 work=$2
-mkdir -p "$work"
+. "$(dirname "$0")/work_folder.sh"
+goals=$1
+make_work_folder bench-goals
 fail() { echo "FAIL: $*"; exit 1; }
 python3 - "$work/bench.csv" "$work/lig.csv" <<'PY'
 import sys

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # A fill killed (SIGKILL) after a checkpoint and continued with --resume ends bit-identical to an uninterrupted one:
-# the same particle states and contacts in fill.restart, the same fill.ene. Usage: fill_resume.sh FILL_PROGRAM WORKDIR
+# the same particle states and contacts in fill.restart, the same fill.ene. Usage: fill_resume.sh FILL_PROGRAM
+# (works in a temporary folder of its own, removed when the test passes)
 set -u
-fill=$1 work=$2
-rm -rf "$work"; mkdir -p "$work"
+. "$(dirname "$0")/work_folder.sh"
+fill=$1
+make_work_folder fill-resume
 args="--N 3000 --t-max 0.03 --checkpoint-every 0.004 --seed 7"
 "$fill" $args --out "$work/A" > "$work/A.log" 2>&1   # not settled after 30 ms: exits 3, final state written
 [ -f "$work/A/fill.restart" ] || { echo "FAIL: uninterrupted run wrote no fill.restart"; cat "$work/A.log"; exit 1; }

@@ -4,15 +4,18 @@
 # lower, and the bed is in static equilibrium (base force + what the side walls carry = the weight). A second prepare,
 # killed (SIGKILL) while the base is being lowered and continued with --resume, ends with the same particle and wall
 # states bit for bit (the protocol's options come from the checkpoint).
-# Usage: prepare_protocol.sh FILL_DIR PREPARE_PROGRAM WORKDIR
-#   FILL_DIR holds fill.restart and fill.json of `fill --N 2000 --seed 3 --restitution 0.5 --settle-tolerance 1e-6`
-#   (the small_bed test)
+# Usage: prepare_protocol.sh SMALL_BED_FOLDER_FILE PREPARE_PROGRAM
+#   SMALL_BED_FOLDER_FILE names the folder that holds fill.restart and fill.json of
+#   `fill --N 2000 --seed 3 --restitution 0.5 --settle-tolerance 1e-6` (the small_bed test, small_bed.sh); the bed is
+#   copied into this test's temporary folder, removed when the test passes
 set -u
 . "$(dirname "$0")/kill_after_checkpoint.sh"
-filldir=$1 prepare=$2 work=$3
-rm -rf "$work"; mkdir -p "$work"
+. "$(dirname "$0")/work_folder.sh"
+prepare=$2
+filldir=$(cat "$1" 2>/dev/null) || { echo "FAIL: no settled bed: $1 missing (run the small_bed test first)"; exit 1; }
 [ -f "$filldir/fill.json" ] || { echo "FAIL: no settled bed in $filldir (run the small_bed test first)"; exit 1; }
-ln -s "$(cd "$filldir" && pwd)" "$work/fill"
+make_work_folder prepare-protocol
+cp -r "$filldir" "$work/fill"
 pargs="--from $work/fill/fill.restart --wall-friction 1 --base-drop 1e-3 --drop-speed 0.02 --settle-tolerance 1e-6"
 pargs="$pargs --checkpoint-every 0.01"
 "$prepare" $pargs --out "$work/prep" > "$work/prep.log" 2>&1 || { echo "FAIL: prepare exited $?"; tail -3 "$work/prep.log"; exit 1; }

@@ -4,12 +4,13 @@
 # contacts must match the shipped restart files exactly; the script also prints packing fraction and base force
 # beside the shipped values (and, should the states differ, checks those within 0.5 % and 1 %: the spread between
 # beds of the same protocol, docs/model.md).
-# Usage: regenerate_data.sh BUILD_DIR WORK_DIR
+# Usage: regenerate_data.sh BUILD_DIR   (works in a temporary folder of its own, removed when the test passes)
 set -u
-build=$1 work=$2
+. "$(dirname "$0")/work_folder.sh"
+build=$1
 here=$(cd "$(dirname "$0")/.." && pwd)
 data=$here/data
-rm -rf "$work"; mkdir -p "$work"
+make_work_folder regenerate-data
 num() { sed -n "s/.*\"$2\": \([-0-9.eE+]*\).*/\1/p" "$1"; }
 # The state lines, sorted; a pair contact written as (B, A) is turned into (A, B) with A < B, its spring and tangential
 # force negated (exactly: the contact law is antisymmetric), since which of the two a file names first follows the

@@ -3,12 +3,17 @@
 # same particle and wall states bit for bit as an uninterrupted run, and writes the same wall log (the log lines after
 # the last checkpoint are dropped and rewritten). Both runs stop at --t-max 0.03 s, before the wall comes to rest, so
 # they must also exit with status 3 and the "not at rest" error.
-# Usage: release_resume.sh FILL_DIR RELEASE_PROGRAM WORKDIR   (FILL_DIR: the small_bed test's output)
+# Usage: release_resume.sh SMALL_BED_FOLDER_FILE RELEASE_PROGRAM   (the file names the folder of the small_bed
+# test's bed, small_bed.sh; the bed is copied into this test's temporary folder, removed when the test passes)
 set -u
 . "$(dirname "$0")/kill_after_checkpoint.sh"
-filldir=$1 release=$2 work=$3
-rm -rf "$work"; mkdir -p "$work"
+. "$(dirname "$0")/work_folder.sh"
+release=$2
+filldir=$(cat "$1" 2>/dev/null) || { echo "FAIL: no settled bed: $1 missing (run the small_bed test first)"; exit 1; }
 [ -f "$filldir/fill.restart" ] || { echo "FAIL: no settled bed in $filldir (run the small_bed test first)"; exit 1; }
+make_work_folder release-resume
+cp -r "$filldir" "$work/fill"
+filldir=$work/fill
 # M_w = 0.1 kg: the 2000-grain bed pushes with 0.07 N against a friction threshold of 0.021 N, so the wall slides
 args="--from $filldir/fill.restart --wall-mass 0.1 --t-max 0.03 --checkpoint-every 0.01"
 "$release" $args --out "$work/full" > "$work/full.log" 2>&1

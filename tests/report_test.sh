@@ -10,14 +10,15 @@
 #  - the rank trend: Kendall's tau = 1 with p = 0.0024 on six monotonic masses (exact: the normal approximation's
 #    z = 15 / sqrt(6 * 5 * 17 / 18)), 0.73 = 11/15 with one point moved above two heavier walls' values;
 #  - with an analyse that exits non-zero, the report is still written and names each fit as failed.
-# Usage: report_test.sh REPORT_PY ANALYSE_BIN WORKDIR
+# Usage: report_test.sh REPORT_PY ANALYSE_BIN   (works in a temporary folder of its own, removed when the test passes)
 #
 # ALPHA_TOL: the synthetic fig9 data have alpha = 1.45 over ten speeds 1.4-15.3 m/s with 0.15 N of Gaussian noise
 # (fixed seed); the fit gives 1.455 +- 0.006. 0.02 is about three of the fit's own standard uncertainties: loose
 # enough for a change of the fitter's start or weighting, while the paper's 1.36 (what a report would show if it
 # printed the paper's value or fitted the wrong column) is 0.09 away, 15 uncertainties.
 set -eu
-report=$1 analyse=$2 work=$3
+. "$(dirname "$0")/work_folder.sh"
+report=$1 analyse=$2
 here=$(cd "$(dirname "$0")" && pwd)
 gen=$here/data/report/make_sweep.py
 ALPHA_GEN=1.45 ALPHA_TOL=0.02
@@ -29,8 +30,7 @@ run_report() {  # SWEEP OUT [ANALYSE]
     python3 "$report" "$1" --out "$2" --analyse "${3:-$analyse}" > "$2.log" 2>&1 ||
         { cat "$2.log"; fail "report.py exited with status $? on $1"; }
 }
-rm -rf "$work"
-mkdir -p "$work"
+make_work_folder report
 
 # 1. the monotonic synthetic sweep
 python3 "$gen" "$work/sweep" > /dev/null

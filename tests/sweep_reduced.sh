@@ -5,11 +5,13 @@
 # the grains' 3.5 N push) at rest, the peak of the reference mass is the pinned one (the same runs as the reference
 # test), and the lighter wall (1.0474 kg: threshold 2.26 N < 3.5 N) yields more during the impact and lowers the peak
 # (paper Fig. 8).
-# Usage: sweep_reduced.sh BUILD_DIR WORKDIR
+# Usage: sweep_reduced.sh BUILD_DIR   (works in a temporary folder of its own, removed when the test passes)
 set -u
-build=$1 work=$2
+. "$(dirname "$0")/work_folder.sh"
+build=$1
 here=$(cd "$(dirname "$0")/.." && pwd)
-rm -rf "$work"
+make_work_folder sweep-reduced
+work=$work/sweep
 python3 "$here/drivers/sweep.py" reduced --out "$work" --bin "$build" --after-peak 0.003 --jobs 2 > "$work.log" 2>&1 ||
   { echo "FAIL: sweep exited $?"; tail -5 "$work.log"; exit 1; }
 csv=$work/results.csv

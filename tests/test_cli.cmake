@@ -1,42 +1,43 @@
 # SPDX-License-Identifier: MIT
 # Bad input to the programs: one-line error naming the value and the limit, non-zero exit, nothing left behind.
-# Included by tests/CMakeLists.txt.
+# Included by tests/CMakeLists.txt. Each command runs in a fresh temporary folder (expect_error.sh), @TMP@ in its
+# arguments, removed when the test passes.
 set(E ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
 function(cli_error name regex)
-  add_test(NAME cli_${name} COMMAND ${E} ${T}/${name} "${regex}" -- ${ARGN})
+  add_test(NAME cli_${name} COMMAND ${E} ${name} "${regex}" -- ${ARGN})
 endfunction()
 cli_error(bounce_restitution "restitution coefficient 1.5 must be in \\(0, 1\\]"
-          $<TARGET_FILE:BouncingBall> --restitution 1.5 --out ${T}/bounce_restitution)
+          $<TARGET_FILE:BouncingBall> --restitution 1.5 --out @TMP@/bounce_restitution)
 cli_error(impact_v0 "--v0 -3 m/s is out of range; allowed: \\[0, 100\\] m/s"
-          $<TARGET_FILE:impact> --v0 -3 --out ${T}/impact_v0)
+          $<TARGET_FILE:impact> --v0 -3 --out @TMP@/impact_v0)
 cli_error(impact_missing_restart "cannot open '.*nonexistent.restart'"
-          $<TARGET_FILE:impact> --from ${T}/nonexistent.restart --out ${T}/impact_missing_restart)
+          $<TARGET_FILE:impact> --from @TMP@/nonexistent.restart --out @TMP@/impact_missing_restart)
 cli_error(impact_corrupt_restart "is corrupt|truncated"
-          $<TARGET_FILE:impact> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/truncated.restart --out ${T}/impact_corrupt_restart)
+          $<TARGET_FILE:impact> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/truncated.restart --out @TMP@/impact_corrupt_restart)
 cli_error(impact_time_step "exceeds the stability limit"
           $<TARGET_FILE:impact> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --time-step-factor 0.9
-          --out ${T}/impact_time_step)
+          --out @TMP@/impact_time_step)
 cli_error(fill_option "unrecognised option '--bogus'"
-          $<TARGET_FILE:fill> --bogus 3 --out ${T}/fill_option)
+          $<TARGET_FILE:fill> --bogus 3 --out @TMP@/fill_option)
 cli_error(fill_radius "--r-min -0.001 m is out of range; it must be > 0"
-          $<TARGET_FILE:fill> --r-min -0.001 --out ${T}/fill_radius)
+          $<TARGET_FILE:fill> --r-min -0.001 --out @TMP@/fill_radius)
 cli_error(release_mass "--wall-mass 0 kg is out of range; allowed: \\[0.001, 1000\\] kg"
-          $<TARGET_FILE:release> --wall-mass 0 --out ${T}/release_mass)
+          $<TARGET_FILE:release> --wall-mass 0 --out @TMP@/release_mass)
 cli_error(release_resume_missing "cannot open restart file '.*release_resume_missing/release.restart'"
-          $<TARGET_FILE:release> --resume --out ${T}/release_resume_missing)
+          $<TARGET_FILE:release> --resume --out @TMP@/release_resume_missing)
 cli_error(impact_simd "unknown SIMD variant 'neon' \\(auto, avx512, avx2, sse2\\)"
           ${CMAKE_COMMAND} -E env DPM_SIMD=neon $<TARGET_FILE:impact>
-          --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out ${T}/impact_simd)
+          --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out @TMP@/impact_simd)
 cli_error(bench_threads "number of threads 0 is out of range; allowed: \\[1, 256\\]"
           $<TARGET_FILE:bench> --threads 0 --bed ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
 # more threads than the OpenMP runtime may start: before, the passes silently did only the first threads' blocks
 cli_error(impact_thread_limit "number of threads 2 is out of range; allowed: \\[1, 1\\] \\(the OpenMP thread limit, OMP_THREAD_LIMIT\\)"
           ${CMAKE_COMMAND} -E env OMP_THREAD_LIMIT=1 $<TARGET_FILE:impact> --threads 2
-          --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out ${T}/impact_thread_limit)
+          --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out @TMP@/impact_thread_limit)
 cli_error(impact_adapt_threads "DPM_ADAPT_THREADS='yes' must be 0 \\(every thread at every step\\) or 1 \\(the default\\)"
           ${CMAKE_COMMAND} -E env DPM_ADAPT_THREADS=yes $<TARGET_FILE:impact> --threads 2
-          --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out ${T}/impact_adapt_threads)
+          --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out @TMP@/impact_adapt_threads)
 cli_error(prepare_drop "--base-drop 0.05 m is out of range; allowed: \\[0, 0.01\\] m"
-          $<TARGET_FILE:prepare> --base-drop 0.05 --out ${T}/prepare_drop)
+          $<TARGET_FILE:prepare> --base-drop 0.05 --out @TMP@/prepare_drop)
 cli_error(prepare_not_restart "is not a restart file of fill"
-          $<TARGET_FILE:prepare> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out ${T}/prepare_not_restart)
+          $<TARGET_FILE:prepare> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out @TMP@/prepare_not_restart)
