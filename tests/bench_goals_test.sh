@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# scripts/bench-goals.py on synthetic runs whose goals are known. Two rounds; the second round's machine is 20 %
-# slower for every configuration, which ratios formed within a round must not see. One thread: the bed at rest costs
+# scripts/bench-goals.py on synthetic runs whose goals are known. Two rounds; in the second every configuration runs
+# 20 % slower, which ratios formed within a round must not see. One thread: the bed at rest costs
 # 200 ns per particle-step with 2.5 contacts per grain (time-averaged), the 5 mm impact 180 ns with 1.5, so a contact
 # costs 20 ns on a base of 150 ns, and the 40 mm impact with 2.0 contacts would cost 190 ns: it is given 209 ns,
 # 10 % beyond its contacts (goal not met). Two threads: everything at 1/1.9 of that cost, but the 40 mm impact at
@@ -62,7 +62,7 @@ echo "$least" | grep -qF "2 threads: +0.9 % (+0.9, +0.9)" || fail "two threads: 
 linear=$(line "cost linear in N")
 echo "$linear" | grep -qF "2 threads, 100x: 75 %" || fail "two threads, 100x at 75 %"
 echo "$linear" | grep -qF "| no |" || fail "75 % is outside 20 %"
-# the host's two-core ceiling: two one-thread copies at 90 % of the one-thread bed's rate each (4.5e6 and 3.6e6 in the
+# the two cores' ceiling: two one-thread copies at 90 % of the one-thread bed's rate each (4.5e6 and 3.6e6 in the
 # slower round): together 1.80x one run alone; two threads (1.9x) did 106 % of that, and 1.8x is 100 % of it
 printf 'round,copy,particle_steps_per_s\n1,a,4.5e6\n1,b,4.5e6\n2,a,3.6e6\n2,b,3.6e6\n' > "$work/pair.csv"
 pairOut=$(python3 "$goals" "$work/bench.csv" "$work/lig.csv" "$work/pair.csv") || fail "bench-goals.py with the pair CSV"

@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # The batch contact laws' loops (core/simd/PairLaw.inc: pairs and walls) must vectorise in every variant and every
-# instance. GCC gives up vectorising
-# silently on a construct it does not support (a bool summed into an int64 did, for SSE2, in a version of the law
-# tried on 2026-12-17), and the law then runs scalar: the same bits, so no other test notices.
+# instance. GCC gives up vectorising silently on a construct it does not support (a bool summed into an int64 did,
+# for SSE2, in an earlier version of the law), and the law then runs scalar: the same bits, so no other test notices.
 # Usage: law_vectorised.sh CXX SOURCE_DIR SSE2_FLAGS AVX2_FLAGS AVX512_FLAGS (flags as CMake lists)
 set -eu
 cxx=$1 src=$2

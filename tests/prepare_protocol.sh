@@ -41,6 +41,7 @@ done
 # Without the drop nothing moves (the fill's walls carry 0.4 %).
 awk -v a="$S1" -v b="$S0" -v w="$W" 'BEGIN{exit !(a - b > 0.005*w)}' ||
   { echo "FAIL: the side walls carry $S1 N after the drop, not 0.5 % of the weight more than $S0 N"; status=1; }
+# the lowering's last step lands the base at -1 mm: exact but for rounding (1 nm, 1e-6 of the drop)
 awk -v z="$Z" 'BEGIN{exit !((z + 1e-3)^2 < 1e-18)}' || { echo "FAIL: base at $Z m, not -1e-3 m"; status=1; }
 state() { grep -E '^(BaseParticle|MovableWall|InfiniteWall|timeStep)' "$1" | sort; }
 if ! diff -q <(state "$work/prep/prepare.restart") <(state "$work/killed/prepare.restart") > /dev/null; then

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sweep pipeline end to end on a reduced sweep (issue 6): two wall masses at v0 = 10 m/s from the shipped fill,
+# The sweep pipeline end to end on a reduced sweep: two wall masses at v0 = 10 m/s from the shipped fill,
 # each released then hit, the results table written, a second call skips every finished run, and the analysis tool
 # reduces a run's log to the runner's numbers. Physics checked: the heavy wall does not move (threshold 25 N against
 # the grains' 3.5 N push) at rest, the peak of the reference mass is the pinned one (the same runs as the reference

@@ -253,6 +253,7 @@ TEST_CASE("the wall batch law performs the scalar wall contact's operations, lan
             }
     setPairLaw("auto");
     MESSAGE("lanes checked " << checked << ", sliding " << sliding << ", sticking " << sticking << " (SSE2)");
+    // both kinds of lane were exercised
     CHECK(sliding >= 4);
     CHECK(sticking >= 4);
 }

@@ -39,7 +39,7 @@ TEST_CASE("cut into columns, the cells' order keeps partners nearer in storage, 
     // one layer. Half the pairs lie within 5 slots either way; the quarter farthest are mostly next-layer pairs, so
     // the distance that three quarters of the pairs keep within shows it (measured 152 slots in layers, 81 in
     // columns). The few pairs across two rows of columns lie farther (the 90th percentile: 650 against 411), here
-    // where a row is two layers thick; in the 100x bed a row is sixteen. Bound: 0.7 of the layers' distance.
+    // where a row is two layers thick; in the 100x bed a row is sixteen. Bound: 0.6 of the layers' distance.
     Sim s;
     solveOrderBox(s);
     std::vector<BaseWall*> walls(s.wallHandler.begin(), s.wallHandler.end());
@@ -68,9 +68,9 @@ TEST_CASE("cut into columns, the cells' order keeps partners nearer in storage, 
 TEST_CASE("the cells' order makes two threads' blocks of rows meet along a plane: the shared grains lie just past the cut") {
     // Two threads split the rows at the middle of the listed pairs; the later grains that the first block's rows list
     // are read by one core and written by the other every step. Layered cells put them in one run of slots just past
-    // the cut (within the next layer or two: a sixteenth of the grains each here). A 3-D Morton order, the order
-    // before the eighteenth session, spreads them over the second block: measured with it, 202 grains, 99 % of them
-    // within 0.80 of the block, against 110 within 0.21 with layers. The bound, 40 % of the block, lies between.
+    // the cut (within the next layer or two: a sixteenth of the grains each here). A 3-D Morton order, the cells'
+    // earlier order, spreads them over the second block: measured with it, 202 grains, 99 % of them within 0.80 of
+    // the block, against 110 within 0.21 with layers. The bound, 40 % of the block, lies between.
     Sim s;
     solveOrderBox(s);
     std::vector<BaseWall*> walls(s.wallHandler.begin(), s.wallHandler.end());

@@ -63,7 +63,8 @@ CollisionResult collide(const LinearViscoelasticSlidingFrictionSpecies& species,
 } // namespace
 
 TEST_CASE("binary normal collisions match the linear spring-dashpot formulas within 1 %") {
-    // Tolerance 1 %: the issue's bound; at dt = t_c/200 the velocity-Verlet error of e and t_c is ~0.1 %.
+    // Tolerance 1 %: the accuracy this test requires of the law; at dt = t_c/200 the velocity-Verlet error of e and
+    // t_c is ~0.1 % (measured at most 0.17 %).
     const double tc = 1e-4, e = 0.8;
     const double r1 = 2e-3, r2 = 3e-3;
     const double m1 = sphereMass(r1), m2 = sphereMass(r2);
@@ -87,6 +88,8 @@ TEST_CASE("the study's species: constant gamma gives e = 0.9 and t_c = 55 us for
     LinearViscoelasticSlidingFrictionSpecies s;
     s.setDensity(1130);
     s.setCollisionTimeAndRestitutionCoefficient(0.55e-4, 0.9, sphereMass(2.5e-3));
+    // SCENE.md quotes k and gamma to four digits: 1e-3 covers that rounding (measured 1.1e-4 and 1.6e-4). The
+    // collision time and restitution come back through the inverse formulas: rounding only (1e-12; measured exact).
     CHECK(s.getStiffness() == doctest::Approx(1.208e5).epsilon(1e-3)); // SCENE.md: 1.208e5 N/m
     CHECK(s.getDissipation() == doctest::Approx(0.1417).epsilon(1e-3)); // SCENE.md: 0.1417 kg/s
     CHECK(s.getCollisionTime(sphereMass(2.5e-3) / 2) == doctest::Approx(0.55e-4).epsilon(1e-12));
@@ -186,13 +189,16 @@ TEST_CASE("with its rotation held fixed, a sphere sticks below tan(theta) = mu a
     // sticking: held by the tangential spring, it moves less than 1 nm in 40 ms (a sliding one would move ~mm)
     const auto stick = slope(0.2, mu, true);
     CHECK(std::abs(stick.displacement) < 1e-9);
+    // slipping: a = g (sin - mu cos), within 1 % as on the incline above (measured 4e-5)
     const double th = std::atan(0.35);
     CHECK(slope(0.35, mu, true).acceleration == doctest::Approx(g * (std::sin(th) - mu * std::cos(th))).epsilon(0.01));
 }
 
 TEST_CASE("cycling the tangential displacement saturates at the Coulomb cap, with MercuryDPM's spring reset") {
     // Prescribed kinematics: constant overlap (f_n = 10 N), tangential velocity +V, then -V, then +V. The law is
-    // called directly, as the force loop does.
+    // called directly, as the force loop does. Tolerances: the forces carry rounding only, 1e-12 relative, and 1e-9
+    // where the reversal adds small terms to the cap's force (measured 4e-16 at most): far below one step's loading,
+    // k_t V dt, 1.1e-4 of the cap.
     ContactParameters p;
     p.k = 1e5;
     p.kt = 2.0 / 7.0 * p.k;
@@ -314,7 +320,8 @@ RollResult roll(double mur, double v0, double duration) {
 
 TEST_CASE("rolling friction decelerates a rolling sphere at mu_r g / (1 + 2/5); without it the sphere rolls on") {
     const double g = 9.8, v0 = 0.1, T = 0.05;
-    // without rolling friction: pure rolling is a steady state (speed kept to 1e-6 relative)
+    // without rolling friction: pure rolling is a steady state (speed kept to 1e-6 relative, measured 5e-7: a mean
+    // deceleration of at most 2e-6 m/s^2, against the 0.7 m/s^2 of the rolling friction below)
     const RollResult free = roll(0, v0, T);
     CHECK(free.speed == doctest::Approx(v0).epsilon(1e-6));
     // with mu_r = 0.1: the resisting torque mu_r r m g slows the rolling sphere at a = mu_r g / (1 + I/(m r^2)).
@@ -323,6 +330,7 @@ TEST_CASE("rolling friction decelerates a rolling sphere at mu_r g / (1 + 2/5); 
     const RollResult braked = roll(mur, v0, T);
     const double expected = v0 - mur * g / 1.4 * T;
     CHECK(v0 - braked.speed == doctest::Approx(v0 - expected).epsilon(0.02));
-    // the torque's work is booked as dissipation: the energy balance closes to 1e-3 of the kinetic energy
+    // the torque's work is booked as dissipation: the energy balance closes to 1e-3 of the kinetic energy (measured
+    // 7e-6; unbooked, the work would show as the 58 % of its kinetic energy that the sphere loses)
     CHECK(std::abs(braked.energyError) < 1e-3);
 }

@@ -8,7 +8,10 @@
 // probability 0.3 % per parameter for a random seed) AND within a stated percentage of it: about 3 times the relative
 // uncertainty that the design (number of points, noise level) gives that parameter, noted beside each check, so the
 // check passes for almost any seed and still fails if the fit is off or its uncertainty balloons. A replicate study
-// checks that the reported uncertainty is the actual scatter of the estimates.
+// checks that the reported uncertainty is the actual scatter of the estimates. Formulas checked by hand, and the
+// reductions of hand-written logs, use doctest's default Approx (1.2e-5 relative: rounding's room; measured exact
+// or within 1e-13), or the digits of the value quoted; two computations of one quantity agree to a bound stated
+// beside the check, far above the rounding measured and far below the effect checked.
 #include "TestHelpers.h"
 #include "analysis/Fits.h"
 #include "analysis/Reduce.h"
@@ -66,11 +69,15 @@ TEST_CASE("fits: Eq. 7 recovers a, alpha and W* from noisy F_max(v); the uncerta
     checkRecovered(f, "a", paper::a, 10);      // sigma 3.3 %
     checkRecovered(f, "alpha", paper::alpha, 3); // sigma 0.8 %
     checkRecovered(f, "W*", paper::wStar, 20);  // sigma 5.9 %
-    CHECK(f.rms == doctest::Approx(sigma).epsilon(0.3)); // the residuals are the noise
+    // the residuals are the noise: the rms of 29 residuals with 26 degrees of freedom scatters by 1/sqrt(2 x 26) = 14 %
+    // about sigma, and 30 % is two of those (measured 17 %)
+    CHECK(f.rms == doctest::Approx(sigma).epsilon(0.3));
     CHECK(f.points == v.size());
     CHECK(f.degreesOfFreedom() == v.size() - 3);
 
-    // the analytic Jacobian of fitEq7 and central differences (fitCurve) reach the same minimum
+    // the analytic Jacobian of fitEq7 and central differences (fitCurve) reach the same minimum: the values to 1e-7
+    // and the uncertainties to 1e-4, room for the stopping rules and the differences' truncation error, far below
+    // the parameters' own uncertainties of 0.8-6 % (measured 3e-12 and 2e-10)
     const CurveModel model = [](double x, const Eigen::VectorXd& p) { return eq7(x, p[0], p[1], p[2]); };
     const FitResult g = fitCurve("Eq. 7 (numeric)", {"a", "alpha", "W*"}, model, v, F, Eigen::Vector3d(2, 1.2, 4));
     for (Eigen::Index j = 0; j < 3; ++j) {
@@ -79,6 +86,7 @@ TEST_CASE("fits: Eq. 7 recovers a, alpha and W* from noisy F_max(v); the uncerta
     }
 
     // per-point sigma: weights change nothing for equal sigma, and the absolute-sigma covariance scales with sigma
+    // (the same problem scaled: rounding only, 1e-9 and 1e-6 for the rescaled uncertainty; measured exact)
     FitOptions abs;
     abs.absoluteSigma = true;
     const FitResult h = fitEq7(v, F, std::vector<double>(v.size(), sigma), abs);
@@ -153,21 +161,22 @@ TEST_CASE("fits: Eqs. 10-13, the Janssen length, the dynamic K~ and mu_eff, by h
     // Eq. 10 at the lightest wall: X = 0.1 + 29.8 exp(-102.3 0.21 0.2606) m
     const double X = 0.1 + 29.8 * std::exp(-102.3 * 0.21 * 0.2606);
     CHECK(g.width(0.2606, d) == doctest::Approx(X));
-    CHECK(X - 0.1 == doctest::Approx(0.1104).epsilon(1e-3)); // ~0.11 m
+    CHECK(X - 0.1 == doctest::Approx(0.1104).epsilon(1e-3)); // ~0.11 m (to the four digits quoted)
     // Eq. 12 with A = X0 Z0 = 0.01 m^2
     CHECK(g.h(0.2606, d) == doctest::Approx(2 * 0.01 * (X + 0.16) / (X * X * 0.16)));
     // the static wall: X = X0, h = 2 A (X0 + Y0) / (X0^2 Y0) = 3.25
-    CHECK(g.h(3.4914, d) == doctest::Approx(3.25).epsilon(1e-9));
+    CHECK(g.h(3.4914, d) == doctest::Approx(3.25).epsilon(1e-9)); // exactly 3.25 but for rounding
     const double h = 3.25, muK = paper::muK;
     CHECK(janssenFactor(muK, h) == doctest::Approx(1 - std::exp(-muK * h)));
     // Eq. 13: K~ = muK / (1 - e^-muK h) - 1/h = 1.2914 at the static wall (the paper's "1.29")
     const double Kt = muK / (1 - std::exp(-muK * h)) - 1 / h;
     CHECK(dynamicK(muK, h) == doctest::Approx(Kt));
-    CHECK(Kt == doctest::Approx(1.2914).epsilon(1e-4));
+    CHECK(Kt == doctest::Approx(1.2914).epsilon(1e-4)); // to the five digits quoted
     // mu_eff = muK / K~(eta 3.49 kg): the definition gives 1.231 (mu_eff K~ = muK at the static wall)
     CHECK(effectiveFriction(muK, d, g) == doctest::Approx(muK / dynamicK(muK, g.h(3.49, d))));
-    CHECK(effectiveFriction(muK, d, g) == doctest::Approx(1.2312).epsilon(1e-3));
-    // K~ -> muK / 2 as h -> 0, and the series and the closed form meet at muK h = 1e-3
+    CHECK(effectiveFriction(muK, d, g) == doctest::Approx(1.2312).epsilon(1e-3)); // the paper's 1.23
+    // K~ -> muK / 2 as h -> 0, and the series and the closed form meet at muK h = 1e-3: continuous there to 1e-9,
+    // room for the closed form's cancellation near h = 0 (measured 5e-13 and 3e-12)
     CHECK(dynamicK(muK, 1e-12) == doctest::Approx(muK / 2).epsilon(1e-12));
     const double hs = 1e-3 / muK;
     CHECK(dynamicK(muK, hs * (1 - 1e-9)) == doctest::Approx(dynamicK(muK, hs * (1 + 1e-9))).epsilon(1e-9));
@@ -182,7 +191,7 @@ TEST_CASE("fits: Eqs. 10-13, the Janssen length, the dynamic K~ and mu_eff, by h
     // lighter walls leak more; the dynamic K~ falls faster than the constant muK (Fig. 10, Fig. 13)
     CHECK(cc.janssen(0.2606) < cc.janssen(0.3491));
     CHECK(cd.janssen(0.2606) < cc.janssen(0.2606));
-    CHECK(cc.janssen(0.2606) == doctest::Approx(0.811).epsilon(2e-3));
+    CHECK(cc.janssen(0.2606) == doctest::Approx(0.811).epsilon(2e-3)); // to the three digits quoted
     CHECK((janssenModelFromString("constant") == JanssenModel::ConstantK));
     CHECK_THROWS_AS(janssenModelFromString("static"), Error);
 }
@@ -234,6 +243,8 @@ TEST_CASE("fits: Eq. 17, the master curve, recovers its parameters from F_max(M_
         checkRecovered(r.fit, "W*", truth.wStar, 20);   // sigma 6.4 %
         checkRecovered(r.fit, "muK", truth.muK, 4);     // sigma 1.0 %
         CHECK((r.curve.model == model));
+        // inside the data, the 0.3 N noise on 108 points leaves the fitted curve about 0.3 sqrt(4 / 108) = 0.06 N
+        // (0.2 %) of uncertainty: 2 % is ten times that (measured 0.1 %)
         CHECK(r.curve.force(1.0, 6.0) == doctest::Approx(truth.force(1.0, 6.0)).epsilon(0.02));
         // dx0 and zeta fitted too, with less noise (they act only through the lightest walls)
         std::normal_distribution<double> small(0, 0.05);
@@ -273,7 +284,8 @@ TEST_CASE("fits: degenerate and non-converging problems throw a dpm::Error namin
     CHECK_THROWS_AS(fitEq7({-1.0, 2.0, 3.0, 4.0}, {1, 2, 3, 4}), Error);
     CHECK_THROWS_AS(fitEq7({1.0, 2.0, 3.0}, {1, 2}), Error);
     CHECK_THROWS_AS(fitEq7(v, F, std::vector<double>(v.size(), 0.0)), Error);
-    // an exact fit converges and reports its parameters exactly
+    // an exact fit converges and reports its parameters exactly (1e-9 and 1e-8: the stopping rules' room; measured
+    // exact and 2e-16)
     const FitResult f = fitEq7(v, F);
     CHECK(f.value("alpha") == doctest::Approx(paper::alpha).epsilon(1e-9));
     // as many points as parameters: exact, uncertainties not defined
@@ -292,6 +304,8 @@ TEST_CASE("fits: predict round-trips; the wall mass at a force limit gives that 
         const double limit = c.force(target, v);
         const MassLimit m = wallMassForForceLimit(c, v, limit, lo, hi);
         CHECK(m.crossed);
+        // the boundary is bisected to 1e-12 relative in mass: 1e-9 in mass and 1e-10 in force leave room for the
+        // force's slope there (measured 2e-13 and 4e-13)
         CHECK(m.boundary == doctest::Approx(target).epsilon(1e-9));
         CHECK(c.force(m.boundary, v) <= limit);
         CHECK(c.force(m.boundary, v) == doctest::Approx(limit).epsilon(1e-10));
@@ -338,7 +352,7 @@ TEST_CASE("fits: reduction of a hand-written impact.log, .fstat, release-wall.lo
     REQUIRE(s.time.size() == 101);
     const RestWeight w = restWeight(s, 5e-3);
     CHECK(w.samples == 50); // rows at 0.1 ... 5.0 ms
-    CHECK(w.value == doctest::Approx(5.0).epsilon(1e-12));
+    CHECK(w.value == doctest::Approx(5.0).epsilon(1e-12)); // the +-0.01 alternation averages out: rounding only
     CHECK(w.tEnd == doctest::Approx(5e-3));
     CHECK(contactIndex(s) == 55);
     const ImpactReduction r = reduceImpact(s);

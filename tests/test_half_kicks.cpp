@@ -103,7 +103,7 @@ TEST_CASE("with merged half-kicks, the particles' getters and setters between st
         return s;
     };
     const auto plain = run(false), fused = run(true);
-    CHECK(fused->getNumberOfFusedHalfKicks() > 400);
+    CHECK(fused->getNumberOfFusedHalfKicks() > 400); // the merge did happen, at most of the 500 steps
     REQUIRE(plain->seen.size() > 900);
     CHECK(fused->seen == plain->seen);
     CHECK(fused->energies == plain->energies);

@@ -218,6 +218,8 @@ TEST_CASE("a grain crossing still grains: the list is rebuilt once per skin of i
     const double expected = 1 + std::floor(flown / skin);
     MESSAGE("flew " << flown / skin << " skins in " << firstContactStep << " steps, " << buildsBeforeContact
                     << " builds; " << s.getNeighbourList().getNumberOfBuilds() << " in all");
+    // within one build either way (the travel is not a whole number of skins, and a build falls on the step that
+    // completes one); the criteria ruled out above give 46 and 16 builds against 23
     CHECK(static_cast<double>(buildsBeforeContact) >= expected - 1);
     CHECK(static_cast<double>(buildsBeforeContact) <= expected + 1);
 }

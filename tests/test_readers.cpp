@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The analysis readers on our own output and on files in MercuryDPM's layouts (samples written by hand after the
-// documented formats of ../shared/reference/mercurydpm-api.md sec. 2).
+// The analysis readers on our own output and on files in MercuryDPM's layouts (samples written by hand after
+// MercuryDPM's documented formats, which docs/file-formats.md lists).
 #include "TestHelpers.h"
 #include "analysis/Readers.h"
 
@@ -26,6 +26,8 @@ TEST_CASE("readers parse MercuryDPM's .data, .fstat, .ene and .restart layouts")
         "m.data", "1 0 0 -1 0 3 1 1\n1.2889004 -0.0743640 0.4515510 0.2085727 0.0783601 -0.1704505 0.05 0 0 0 0 0 0 0\n"
                   "1 0.5 0 -1 0 3 1 1\n1.3 -0.07 0.45 0.2 0.07 -0.17 0.05 0 0 0 1 2 3 0\n"));
     REQUIRE(data.size() == 2);
+    // doctest's default Approx (1.2e-5 relative) throughout: the numbers are read back from the text as written
+    // (measured exact), and a wrong column or sign is far outside it
     CHECK(data[0].particles[0].position.X == doctest::Approx(1.2889004));
     CHECK(data[0].particles[0].radius == doctest::Approx(0.05));
     CHECK(data[1].time == doctest::Approx(0.5));
@@ -101,6 +103,7 @@ TEST_CASE("readers return what the engine wrote; F_base from the .fstat equals t
     CHECK(data.back().particles.size() == 40);
     CHECK(data.back().particles[7].position == s.particleHandler.getObject(7)->getPosition()); // exact digits
     const auto ene = analysis::readEneFile(dir + "/run.ene");
+    // the .ene prints 10 significant digits: rounding of at most 5e-10 relative (measured 3.2e-10)
     CHECK(ene.get("traKineticEnergy").back() == doctest::Approx(s.getKineticEnergy()).epsilon(1e-9));
     CHECK(ene.columns.size() == 11);
     const auto rs = analysis::readRestartSummary(dir + "/run.restart");

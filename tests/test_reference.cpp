@@ -56,7 +56,7 @@ TEST_CASE("reference impact: F_base^max, its time and W* are pinned; the log equ
     CHECK(std::abs(t - PINNED_T_PEAK) < 0.55e-6);
 
     // Against the paper (Fig. 6: W* about 5 N, Eq. 7 fit 5.19 N; peak about 60 N). The calibration study
-    // (docs/calibration.md, issue 5) found no unstated detail of the scene that halves both: every bed tried carries
+    // (docs/calibration.md) found no unstated detail of the scene that halves both: every bed tried carries
     // 82-103 % of its weight on the base (even with grain-wall friction 1 and the base lowered by 1 mm to make the
     // grains slide down the walls), and the peak is set by the contact stiffness and the bed; reading F_base every
     // 2000 steps or averaging it over 2 ms would bring the peak near 60 N, but leaves W* alone. So the comparison

@@ -78,7 +78,7 @@ TEST_CASE("grains of two species take each pair's stiffness: a batch mixing spec
     // species; a batch holding both pairs with one set is off by k_AB / k_AA.
     // Tolerance 1e-9 relative: the fixed-point force quantum and the overlap read from the positions after one step.
     const ThreeGrains g = threeGrainsInARow(1, 0);
-    REQUIRE(g.kAB == doctest::Approx(1.6e3)); // the harmonic mean
+    REQUIRE(g.kAB == doctest::Approx(1.6e3)); // the harmonic mean, 2 k_A k_B / (k_A + k_B): rounding only
     CHECK(g.fFirst == doctest::Approx(g.expectFirst).epsilon(1e-9));
     CHECK(g.fLast == doctest::Approx(g.expectLast).epsilon(1e-9));
 }

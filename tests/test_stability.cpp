@@ -47,7 +47,7 @@ TEST_CASE("the stability limit of the study's smallest pair is the damped centra
     Pair p(Integrator::VELOCITY_VERLET, 0.5);
     // two 2 mm nylon grains: m_eff = m/2 = 1.893e-5 kg, w0 = sqrt(k/m_eff) = 7.962e4 1/s, zeta = gamma/(2 m_eff w0)
     const double meff = sphereMass(2e-3) / 2, w0 = std::sqrt(1.2e5 / meff), z = 0.1417 / (2 * meff * w0);
-    CHECK(p.limit == doctest::Approx(2 / w0 * (std::sqrt(1 + z * z) - z)).epsilon(1e-12));
+    CHECK(p.limit == doctest::Approx(2 / w0 * (std::sqrt(1 + z * z) - z)).epsilon(1e-12)); // rounding only
     CHECK(p.limit > 20e-6); // 22.6 us against the paper's 1.1 us
 }
 
@@ -79,7 +79,8 @@ void resting(Sim& s, double dtOverLimit, bool check) {
 } // namespace
 
 TEST_CASE("a time step just inside the limit is stable; beyond it the run is refused, or caught if forced") {
-    // just inside (0.95 of the limit): 20 000 steps of a grain at rest stay at rest
+    // just inside (0.95 of the limit): 20 000 steps of a grain at rest stay at rest, its kinetic energy below 1e-6 of
+    // m g r (measured 1e-27: rounding; an oscillation that grows every step passes any such bound)
     Sim inside;
     resting(inside, 0.95, true);
     CHECK_NOTHROW(inside.solve());
@@ -97,7 +98,7 @@ TEST_CASE("a time step just inside the limit is stable; beyond it the run is ref
 
 TEST_CASE("at the paper's t_c/50 both integrators give the restitution of the spring-dashpot formula") {
     // theory for this pair: e from eta = gamma/(2 m_eff) and omega; velocity Verlet within 1 %, symplectic Euler
-    // (first order in the dashpot) within 3 %: measured 0.2 % and 1.6 %
+    // (first order in the dashpot) within 3 %: measured 0.07 % for both
     const double meff = sphereMass(2e-3) / 2;
     const Oscillator th{1.2e5, 0.1417, meff};
     const double tc = th.contactTime();
