@@ -51,8 +51,9 @@ endif()
 # A fill killed after a checkpoint and resumed ends bit-identical to an uninterrupted one.
 add_test(NAME fill_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fill_resume.sh $<TARGET_FILE:fill>)
 
-# The study's regression from the shipped bed (data/): pinned reference impact, log vs .fstat, analytic vs simulated
-# flight, weight on the walls. One ctest per case so that they run in parallel.
+# The study's regression from the shipped bed (data/): pinned reference impact, log vs .fstat, the same bits on one
+# and two threads, analytic vs simulated flight, weight on the walls. One ctest per case so that they run in parallel
+# (each filter matches one case; a filter that matches none would pass silently).
 add_executable(reference_tests main.cpp test_reference.cpp)
 target_link_libraries(reference_tests PRIVATE dpm dpm_analysis doctest::doctest)
 target_include_directories(reference_tests PRIVATE ${PROJECT_SOURCE_DIR})
@@ -60,9 +61,10 @@ target_compile_definitions(reference_tests PRIVATE DPM_SOURCE_DATA="${PROJECT_SO
                            DPM_IMPACT_PROGRAM="$<TARGET_FILE:impact>")
 add_dependencies(reference_tests impact)
 add_test(NAME reference_impact COMMAND reference_tests -tc=reference*)
+add_test(NAME reference_threads COMMAND reference_tests "-tc=the reference impact gives*")
 add_test(NAME reference_flight COMMAND reference_tests -tc=starting*)
 add_test(NAME reference_weight COMMAND reference_tests -tc=with*)
-set_tests_properties(reference_impact reference_flight reference_weight PROPERTIES LABELS regression)
+set_tests_properties(reference_impact reference_threads reference_flight reference_weight PROPERTIES LABELS regression)
 
 # Long (opt-in): the shipped beds in data/ are still what the drivers produce.
 add_test(NAME regenerate_data COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_data.sh ${PROJECT_BINARY_DIR})
