@@ -170,8 +170,9 @@ inline void fillBox(Sim& s, const LinearViscoelasticSlidingFrictionSpecies& spec
                [&] { return Vec3D(rnd(-vMax, vMax), rnd(-vMax, vMax), rnd(-vMax, vMax)); });
 }
 
-/// 300 frictional grains and a 1 cm particle in the closed box under gravity; returns every particle's position,
-/// velocity and spin, and every wall's force, after `steps` steps, and the number of list builds.
+/// 300 frictional grains and a 1 cm particle in the closed box under gravity, run until tMax with `configure`'s
+/// settings; returns every particle's position, velocity and spin, every wall's force and the dissipated energies at
+/// the end, and the number of list builds.
 inline std::pair<std::vector<Vec3D>, std::uint64_t> boxRun(std::uint64_t seed, double tMax,
                                                            const std::function<void(Sim&)>& configure) {
     Sim s;

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+// The outputs' number format: formatG10 writes what fmt's {:.10g} writes, character for character.
 #include "core/FormatG10.h"
 
 #include <doctest/doctest.h>

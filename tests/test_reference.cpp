@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The study's regression: the reference impact (M_w = 3.4914 kg, v0 = 10 m/s) from the shipped bed, pinned at the
 // values this code produces (the run is deterministic), each printed beside the paper's; the per-step F_base log
-// against the .fstat; the analytic free flight against a simulated one; the bed's weight on the walls at rest.
+// against the .fstat; the same bits on one and two threads; the analytic free flight against a simulated one; the
+// bed's weight on the walls at rest.
 #include "TestHelpers.h"
 #include "analysis/Readers.h"
 #include "core/DPMBase.h"
