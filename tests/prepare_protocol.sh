@@ -4,15 +4,18 @@
 # lower, and the bed is in static equilibrium (base force + what the side walls carry = the weight). A second prepare,
 # killed (SIGKILL) while the base is being lowered and continued with --resume, ends with the same particle and wall
 # states bit for bit (the protocol's options come from the checkpoint).
-# Usage: prepare_protocol.sh FILL_DIR PREPARE_PROGRAM WORKDIR
-#   FILL_DIR holds fill.restart and fill.json of `fill --N 2000 --seed 3 --restitution 0.5 --settle-tolerance 1e-6`
-#   (the small_bed test)
+# Usage: prepare_protocol.sh SMALL_BED_FOLDER_FILE PREPARE_PROGRAM
+#   SMALL_BED_FOLDER_FILE names the folder that holds fill.restart and fill.json of
+#   `fill --N 2000 --seed 3 --restitution 0.5 --settle-tolerance 1e-6` (the small_bed test, small_bed.sh); the bed is
+#   copied into this test's temporary folder, removed when the test passes
 set -u
 . "$(dirname "$0")/kill_after_checkpoint.sh"
-filldir=$1 prepare=$2 work=$3
-rm -rf "$work"; mkdir -p "$work"
+. "$(dirname "$0")/work_folder.sh"
+prepare=$2
+filldir=$(cat "$1" 2>/dev/null) || { echo "FAIL: no settled bed: $1 missing (run the small_bed test first)"; exit 1; }
 [ -f "$filldir/fill.json" ] || { echo "FAIL: no settled bed in $filldir (run the small_bed test first)"; exit 1; }
-ln -s "$(cd "$filldir" && pwd)" "$work/fill"
+make_work_folder prepare-protocol
+cp -r "$filldir" "$work/fill"
 pargs="--from $work/fill/fill.restart --wall-friction 1 --base-drop 1e-3 --drop-speed 0.02 --settle-tolerance 1e-6"
 pargs="$pargs --checkpoint-every 0.01"
 "$prepare" $pargs --out "$work/prep" > "$work/prep.log" 2>&1 || { echo "FAIL: prepare exited $?"; tail -3 "$work/prep.log"; exit 1; }
@@ -38,6 +41,7 @@ done
 # Without the drop nothing moves (the fill's walls carry 0.4 %).
 awk -v a="$S1" -v b="$S0" -v w="$W" 'BEGIN{exit !(a - b > 0.005*w)}' ||
   { echo "FAIL: the side walls carry $S1 N after the drop, not 0.5 % of the weight more than $S0 N"; status=1; }
+# the lowering's last step lands the base at -1 mm: exact but for rounding (1 nm, 1e-6 of the drop)
 awk -v z="$Z" 'BEGIN{exit !((z + 1e-3)^2 < 1e-18)}' || { echo "FAIL: base at $Z m, not -1e-3 m"; status=1; }
 state() { grep -E '^(BaseParticle|MovableWall|InfiniteWall|timeStep)' "$1" | sort; }
 if ! diff -q <(state "$work/prep/prepare.restart") <(state "$work/killed/prepare.restart") > /dev/null; then
