@@ -4,7 +4,7 @@ import math
 import subprocess
 from pathlib import Path
 
-from .common import isfin
+from .common import isfin, log
 from .constants import PALETTE
 
 
@@ -89,3 +89,23 @@ class Figure:
     def as_json(self):
         return {"title": self.title, "file": self.png if self.ok else None, "ok": self.ok, "sweeps": self.sweeps,
                 "note": self.note}
+
+
+class FigureList:
+    """The report's figures in order (self.figures), each rendered with self.plot."""
+
+    def figure(self, key, title, png, sweeps):
+        fig = Figure(key, title, png, sweeps)
+        self.figures.append(fig)
+        return fig
+
+    def render(self, fig, script, **kw):
+        log("render %s" % fig.png)
+        fig.ok, msg = self.plot.render(fig.png, script, **kw)
+        if not fig.ok:
+            fig.note = (fig.note + "; " if fig.note else "") + msg
+            log("  FAILED: %s" % msg)
+
+    def panels(self, n):
+        cols = 1 if n == 1 else 2
+        return int(math.ceil(n / cols)), cols
