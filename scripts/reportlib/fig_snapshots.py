@@ -5,8 +5,7 @@ from .plotting import gp_palette, gp_str
 
 
 class SnapshotFigure:
-    """fig04."""
-
+    """fig04 and the choice of its three frames."""
     def fig04(self):
         fig = self.figure("fig4", "Fig. 4: side view of the bed before, during and after the impact", "fig04_snapshots.png",
                           ["table1 (reference run)"])
@@ -31,6 +30,32 @@ class SnapshotFigure:
             fig.note = "%s has no frames" % path
             return
         summ = read_summary(self.run_dir(src))
+        times, choice, tc = self._snapshot_choice(fig, frames, summ)
+        panels, vmax, ztop, xlo, xhi = self._snapshot_panels(path, frames, times, choice, tc)
+        zlo = min(p[4] for p in panels)
+        ztop = ztop + 0.1 * (ztop - zlo)
+        lay = [(0.25, 0.5), (0.0, 0.0), (0.5, 0.0)]
+        s = [gp_palette(), "set cbrange [0:%g]" % vmax, "set multiplot", "unset key",
+             "set xlabel 'x [m]'", "set ylabel 'z [m]'", "set size ratio -1",
+             "set xrange [%g:%g]" % (xlo, xhi), "set yrange [%g:%g]" % (zlo, ztop)]
+        for k, (label, dt, gfile, pfile, _) in enumerate(panels):
+            ox, oy = lay[k]
+            s += ["set origin %g,%g" % (ox, oy), "set size 0.5,0.5",
+                  "set title %s" % gp_str("%s: %s" % (label, dt))]
+            s.append("set colorbox" if k == 0 else "unset colorbox")
+            s.append("set cblabel '|v| [m/s]'")
+            s.append("plot %s using 1:2:3:4 with circles lc palette fs solid 1.0 noborder, "
+                     "%s using 1:2:3 with circles lc rgb 'black' fs solid 1.0 noborder" % (gp_str(gfile), gp_str(pfile)))
+        s.append("unset multiplot")
+        fig.caption = ("x-z projection of the bed of %s; grains coloured by their speed |v| (0 to %s m/s, the 99th "
+                       "percentile over the three frames), the projectile in black." % (fig.sweeps[0], fmt(vmax, 3)))
+        aspect = (ztop - zlo) / max(xhi - xlo, 1e-12)
+        height = int(min(1400, max(500, 2 * (600 * 0.72 * aspect + 130))))
+        self.render(fig, "\n".join(s), width=1200, height=height)
+
+    def _snapshot_choice(self, fig, frames, summ):
+        """The three frames shown: before contact, nearest the peak and the last (else first, middle and last);
+        returns the frames' times on the run's clock, [(label, frame index)] and t_contact (nan if unusable)."""
         tc, tp = fnum(summ.get("t_contact_s")), fnum(summ.get("t_peak_s"))
         t0 = fnum(summ.get("t_start_s"))  # .data frames carry the simulation clock, the log the run's own
         times = [fr[0] - (t0 if isfin(t0) else 0.0) for fr in frames]
@@ -46,6 +71,11 @@ class SnapshotFigure:
             choice = [("first", 0), ("middle", len(frames) // 2), ("last", len(frames) - 1)]
             tc = float("nan")
             fig.note = "no t_contact_s before the first frame: first, middle and last frames shown"
+        return times, choice, tc
+
+    def _snapshot_panels(self, path, frames, times, choice, tc):
+        """Each chosen frame's grains and projectile as data files; the panels, the colour scale's top speed and
+        the extent (z top, x range) over the three frames."""
         panels, vmax, ztop, xlo, xhi = [], 1e-6, 0.0, None, None
         for label, i in choice:
             _, off, n, bounds = frames[i]
@@ -67,23 +97,4 @@ class SnapshotFigure:
                                    [(float("nan"),) * 4], "x z r |v|")
             dt = "t − t_c = %s ms" % fmt((t - tc) * 1e3, 3) if isfin(tc) else "t = %s ms" % fmt(t * 1e3, 3)
             panels.append((label, dt, gfile, pfile, bounds[2]))
-        zlo = min(p[4] for p in panels)
-        ztop = ztop + 0.1 * (ztop - zlo)
-        lay = [(0.25, 0.5), (0.0, 0.0), (0.5, 0.0)]
-        s = [gp_palette(), "set cbrange [0:%g]" % vmax, "set multiplot", "unset key",
-             "set xlabel 'x [m]'", "set ylabel 'z [m]'", "set size ratio -1",
-             "set xrange [%g:%g]" % (xlo, xhi), "set yrange [%g:%g]" % (zlo, ztop)]
-        for k, (label, dt, gfile, pfile, _) in enumerate(panels):
-            ox, oy = lay[k]
-            s += ["set origin %g,%g" % (ox, oy), "set size 0.5,0.5",
-                  "set title %s" % gp_str("%s: %s" % (label, dt))]
-            s.append("set colorbox" if k == 0 else "unset colorbox")
-            s.append("set cblabel '|v| [m/s]'")
-            s.append("plot %s using 1:2:3:4 with circles lc palette fs solid 1.0 noborder, "
-                     "%s using 1:2:3 with circles lc rgb 'black' fs solid 1.0 noborder" % (gp_str(gfile), gp_str(pfile)))
-        s.append("unset multiplot")
-        fig.caption = ("x-z projection of the bed of %s; grains coloured by their speed |v| (0 to %s m/s, the 99th "
-                       "percentile over the three frames), the projectile in black." % (fig.sweeps[0], fmt(vmax, 3)))
-        aspect = (ztop - zlo) / max(xhi - xlo, 1e-12)
-        height = int(min(1400, max(500, 2 * (600 * 0.72 * aspect + 130))))
-        self.render(fig, "\n".join(s), width=1200, height=height)
+        return panels, vmax, ztop, xlo, xhi

@@ -14,8 +14,15 @@ class Fits:
         if not an.available:
             self.notes.append("The analyse binary %s was not found: every fit is reported as failed." % an.path)
         self.analyse = an
+        self._fit_eq7_soft_stiff(an)
+        self._fit_eq9(an)
+        self._fit_eq11(an)
+        self._fit_master(an)
+        self._fit_radii(an)
 
-        # Eq. 7, soft grains (Fig. 9)
+    def _fit_eq7_soft_stiff(self, an):
+        """Eq. 7 of the soft grains (Fig. 9; table1 at the static mass if fig9 has too few points) and the stiff
+        ones (Fig. 11)."""
         f = self.fits["eq7_soft"] = Fit("eq7_soft", "Eq. 7, k = 1.2e5 N/m (Fig. 9)")
         pts = [(self.speed(r), r["F_max_N"]) for r in self.sweep["fig9"] if isfin(self.speed(r))]
         if len(pts) < 4:
@@ -31,7 +38,9 @@ class Fits:
         self._fit_eq7(an, f, [(self.speed(r), r["F_max_N"]) for r in self.sweep["fig11"] if isfin(self.speed(r))],
                       "eq7_stiff", ["--stiff"])
 
-        # Eq. 9 on the reference velocity of table1
+    def _fit_eq9(self, an):
+        """Eq. 9 on the reference velocity of table1."""
+        fdir = an.workdir
         f = self.fits["eq9"] = Fit("eq9", "Eq. 9, Delta x(M_w)")
         groups = self.table1_by_v0()
         self.eq9_v0 = 10.0 if 10.0 in groups else (max(groups) if groups else None)
@@ -45,7 +54,10 @@ class Fits:
         else:
             f.message = "not enough table1 points with %s (%d; need 3)" % (dx, len(rows))
 
-        # Eq. 11 on the collapse of Fig. 10: (F_max - W*) / (a v^alpha), Eq. 7 of the soft static wall
+    def _fit_eq11(self, an):
+        """Eq. 11 on the collapse of Fig. 10: (F_max - W*) / (a v^alpha), Eq. 7 of the soft static wall; once with
+        dx0 and zeta fitted, once held at Eq. 9's."""
+        fdir = an.workdir
         self.collapse = []
         e7 = self.fits["eq7_soft"]
         f = self.fits["eq11"] = Fit("eq11", "Eq. 11, constant muK (Fig. 10), dx0 and zeta fitted with it")
@@ -75,7 +87,9 @@ class Fits:
             why = "the Eq. 7 fit failed" if not e7.ok else "%d table1 points" % len(self.collapse)
             f.message = f2.message = "not fitted: %s" % why
 
-        # Eq. 17, the master curve, on table1
+    def _fit_master(self, an):
+        """Eq. 17, the master curve, on table1, with the dynamic K~ of Eq. 13 and with constant muK."""
+        fdir = an.workdir
         pts = [(r["wall_mass_kg"], self.speed(r), r["F_max_N"]) for r in self.sweep["table1"] if isfin(self.speed(r))]
         for model in ("dynamic", "constant"):
             f = self.fits["master_" + model] = Fit("master_" + model, "Eq. 17 with %s (Fig. 13)" % (
@@ -99,7 +113,9 @@ class Fits:
                 elif an.run(f, base + start + ["--fix-displacement"], name):
                     f.note = ("the joint fit failed (%s); dx0, zeta held at Eq. 11's fit" % first)
 
-        # Eq. 7 per projectile radius (Fig. 12)
+    def _fit_radii(self, an):
+        """Eq. 7 per projectile radius (Fig. 12); W* held at the soft fit's when a radius has few speeds."""
+        e7 = self.fits["eq7_soft"]
         self.radius_fits = []
         by_r = {}
         for r in self.sweep["fig12"]:
