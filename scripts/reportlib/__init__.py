@@ -15,7 +15,8 @@ fig_snapshots  Fig. 4 from impact.data
 fig_force      Figs. 6-7, F_base(t) from impact.log
 fig_mass       Figs. 8, 10, 13 and Delta x: against the wall mass
 fig_speed      Figs. 9, 11, 12: against the impact speed
-markdown       report.md and summary.json
+markdown       report.md, one method per section
+summary        summary.json
 
 Report combines the parts as mixins: each module's class holds the methods of one concept and works on the state
 that Report.__init__ and SweepData.load set up (args, paths, runs, fits, checks, figures, notes).

@@ -1,5 +1,5 @@
-"""The fits the report delegates to the project's `analyse` CLI: one call per fit, its JSON read back, and the CSV tables
-it is given."""
+"""The fits the report delegates to the project's `analyse` CLI: one call per fit, its JSON read back, and the CSV
+tables it is given."""
 import csv
 import json
 import os

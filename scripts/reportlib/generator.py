@@ -10,11 +10,12 @@ from .fig_speed import SpeedFigures
 from .fits import Fits
 from .markdown import MarkdownReport
 from .plotting import FigureList, Plotter
+from .summary import SummaryJson
 from .sweep import SweepData
 
 
 class Report(SweepData, Fits, TrendChecks, FigureList, SnapshotFigure, ForceFigures, MassFigures, SpeedFigures,
-             MarkdownReport):
+             MarkdownReport, SummaryJson):
     """One report of one sweep directory; each part is a mixin of its own module, sharing the state set here and in
     SweepData.load."""
 
@@ -39,3 +40,8 @@ class Report(SweepData, Fits, TrendChecks, FigureList, SnapshotFigure, ForceFigu
         self.write()
         made = [f.png for f in self.figures if f.ok]
         log("%d figures: %s" % (len(made), ", ".join(made)))
+
+    def write(self):
+        self.write_markdown()
+        self.write_summary()
+        log("wrote %s and %s" % (self.out / "report.md", self.out / "summary.json"))

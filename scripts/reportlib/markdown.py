@@ -1,16 +1,16 @@
-"""The report's outputs: report.md (runs, the comparison with the paper, the trend checks, the figures, the
-fits' commands) and summary.json."""
+"""report.md: the runs and their wall-clock budget, our values beside the paper's, the trend checks, the figures, the
+fits' commands and the definitions."""
 import datetime
 import json
 import math
 from pathlib import Path
 
-from .common import fm, fmt, isfin, log, pm, rel, v0_label
+from .common import fm, fmt, isfin, pm, rel, v0_label
 from .constants import ALPHA_P_MIN, PAPER, SLID_M, SWEEPS
 
 
 class MarkdownReport:
-    """write and the tables it prints."""
+    """write_markdown: report.md, one method per section."""
 
     def comparison_rows(self):
         rows = []
@@ -97,7 +97,22 @@ class MarkdownReport:
         md.append("")
         return md
 
-    def write(self):
+    def write_markdown(self):
+        """report.md: the title and sources, the runs, the comparison with the paper, the trend checks, the figures,
+        the fits' commands and the definitions."""
+        md = self._md_head()
+        md += self._md_runs()
+        md += self._md_comparison()
+        md += ["## Trend checks", ""]
+        md += self._md_monotonic()
+        md += self._md_alpha_rp()
+        md += self._md_figures()
+        md += self._md_fits()
+        md += self._md_definitions()
+        (self.out / "report.md").write_text("\n".join(md) + "\n")
+
+    def _md_head(self):
+        """The title, what the report was made from, and the preamble."""
         a = self.args
         md = []
         title = a.title or "Reproduction of 'Impact on a granular bed with a movable wall': figures and comparison"
@@ -109,7 +124,11 @@ class MarkdownReport:
         if a.preamble:
             md.append(Path(a.preamble).read_text().rstrip())
             md.append("")
+        return md
 
+    def _md_runs(self):
+        """The runs by sweep, the wall-clock budget, the runs not done, the missing masses, the notes."""
+        md = []
         md.append("## Runs")
         md.append("")
         md.append("| sweep | done | not done | expected | wall-clock (sum) | max overlap ratio | max abs(energy error) |")
@@ -146,7 +165,11 @@ class MarkdownReport:
             md.append("")
             md += ["- " + n for n in self.notes]
             md.append("")
+        return md
 
+    def _md_comparison(self):
+        """Our fitted values beside the paper's, and the notes and failures of the fits."""
+        md = []
         md.append("## Comparison with the paper")
         md.append("")
         md.append("Ours ± one standard uncertainty (analyse's s^2 (J^T J)^-1); difference = (ours − paper) / paper.")
@@ -168,9 +191,11 @@ class MarkdownReport:
         if srcs:
             md += srcs
             md.append("")
+        return md
 
-        md.append("## Trend checks")
-        md.append("")
+    def _md_monotonic(self):
+        """The monotonic F_max(M_w) check, per v0."""
+        md = []
         mono = self.checks["monotonic"]
         md.append("### %s: %s" % (mono["status"], mono["statement"]))
         md.append("")
@@ -203,6 +228,11 @@ class MarkdownReport:
                     line += "."
                 md.append(line)
         md.append("")
+        return md
+
+    def _md_alpha_rp(self):
+        """The alpha(r_p) check: Eq. 7 per projectile radius and the consistency of the alphas."""
+        md = []
         ar = self.checks["alpha_rp"]
         md.append("### %s: %s" % (ar["status"], ar["statement"]))
         md.append("")
@@ -230,7 +260,11 @@ class MarkdownReport:
                           fmt(ar["p_value"], 2), ALPHA_P_MIN, ar["worst_pair_m"][0] * 1e3, ar["worst_pair_m"][1] * 1e3,
                           fmt(ar["worst_pair_sigmas"], 3)))
         md.append("")
+        return md
 
+    def _md_figures(self):
+        """Each figure with its sweeps and caption, or why it was not produced."""
+        md = []
         md.append("## Figures")
         md.append("")
         for fig in self.figures:
@@ -245,7 +279,11 @@ class MarkdownReport:
             else:
                 md.append("*Not produced*: %s." % (fig.note or "no data"))
             md.append("")
+        return md
 
+    def _md_fits(self):
+        """Each fit's status, its analyse commands and their output."""
+        md = []
         md.append("## Fits (analyse)")
         md.append("")
         md.append("Input tables are in `fits/`, analyse's JSON beside them; the commands, re-runnable from `fits/`:")
@@ -260,7 +298,11 @@ class MarkdownReport:
                     md.append(f.stdout)
                 md.append("```")
                 md.append("")
+        return md
 
+    def _md_definitions(self):
+        """What the report's quantities are and which runs each fit uses."""
+        md = []
         md.append("## Definitions")
         md.append("")
         md += [
@@ -274,31 +316,4 @@ class MarkdownReport:
             "- Eq. 9 is fitted to the table1 runs at v0 = %s m/s." % (v0_label(self.eq9_v0) if self.eq9_v0 else "—"),
         ]
         md.append("")
-        (self.out / "report.md").write_text("\n".join(md) + "\n")
-
-        summary = {
-            "generated": datetime.datetime.now().isoformat(timespec="seconds"),
-            "sweep_out": str(self.sweep_out), "analyse": str(self.analyse.path),
-            "counts": {s: {"done": len([r for r in self.runs if r["sweep"] == s]),
-                           "not_done": len([r for r in self.failed if r["sweep"] == s])} for s in SWEEPS},
-            "failed_runs": [{k: r[k] for k in ("sweep", "run", "status", "dir")} for r in self.failed],
-            "paper": PAPER,
-            "fits": {k: f.as_json() for k, f in self.fits.items()},
-            "reference": self.reference,
-            "checks": self.checks,
-            "figures": {f.key: f.as_json() for f in self.figures},
-            "notes": self.notes,
-        }
-        with open(self.out / "summary.json", "w") as fh:
-            json.dump(_json_safe(summary), fh, indent=2)
-        log("wrote %s and %s" % (self.out / "report.md", self.out / "summary.json"))
-
-
-def _json_safe(x):
-    if isinstance(x, float):
-        return x if math.isfinite(x) else None
-    if isinstance(x, dict):
-        return {str(k): _json_safe(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_json_safe(v) for v in x]
-    return x
+        return md
