@@ -9,7 +9,7 @@ from .plotting import gp_palette, gp_str
 
 
 class MassFigures:
-    """fig08, fig10, fig13, fig_dx."""
+    """fig08, fig10, fig13 and fig_dx."""
 
     def fig08(self):
         fig = self.figure("fig8", "Fig. 8: F_max vs M_w, one series per v0", "fig08_fmax_vs_mass.png", ["table1"])

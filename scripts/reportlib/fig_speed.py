@@ -7,7 +7,7 @@ from .plotting import gp_str
 
 
 class SpeedFigures:
-    """fig09, fig11, fig12."""
+    """fig09, fig11 and fig12."""
 
     def fig09(self):
         fig = self.figure("fig9", "Fig. 9: F_max vs impact speed at M_w = 3.49 kg with the Eq. 7 fit",

@@ -7,7 +7,7 @@ from .constants import PAPER, SWEEPS
 
 
 class SummaryJson:
-    """write_summary."""
+    """write_summary: summary.json from the state the other parts filled."""
 
     def write_summary(self):
         summary = {
