@@ -4,14 +4,13 @@
 # bytes a step reads or writes, from bench). It shows where the cost per grain steps up: when the working set
 # outgrows the last-level cache (docs/performance.md, "Throughput against the bed's size").
 # Rounds are outermost, as in bench-table.sh. Writes docs/bench-sizes.csv (every run) and docs/bench-sizes.md
-# (medians). About 4 minutes a round and thread count on 2 cores. Reads the bed from $DPM_SHARED/bench/.
+# (medians). About 4 minutes a round and thread count on 2 cores. The bed: data/bed-12568.txt.
 # Usage: scripts/bench-sizes.sh [ROUNDS (3)] [THREADS (1)]   e.g. scripts/bench-sizes.sh 3 "1 2"
 set -eu
 cd "$(dirname "$0")/.."
 rounds=${1:-3}
 threads=${2:-1}
-shared=${DPM_SHARED:-../shared}
-bed=$shared/bench/bed-12568.txt
+bed=data/bed-12568.txt
 scripts/build.sh >/dev/null
 csv=docs/bench-sizes.csv
 rm -f "$csv.tmp"

@@ -6,7 +6,7 @@
 # table the medians and the performance goals (scripts/bench-goals.py).
 # Each round also runs two one-thread copies of the benchmark bed at once (default build): what the machine's two
 # cores give to independent work, the ceiling against which two threads are read.
-# Needs $DPM_SHARED/bench/ (the benchmark bed and the LIGGGHTS runner liggghts/run; not part of this repository).
+# The bed: data/bed-12568.txt; LIGGGHTS: scripts/liggghts/run.
 # Writes docs/bench.csv, docs/bench-liggghts.csv, docs/bench-pair.csv, docs/bench-table.md and docs/throughput.png
 # (gnuplot). About 35 minutes on 2 cores.
 # Usage: scripts/bench-table.sh [ROUNDS] [BUILDS]   (BUILDS: a subset of "default sse2 native", the default all
@@ -15,8 +15,7 @@ set -eu
 cd "$(dirname "$0")/.."
 rounds=${1:-3}
 builds=${2:-default sse2 native}
-shared=${DPM_SHARED:-../shared}
-bed=$shared/bench/bed-12568.txt
+bed=data/bed-12568.txt
 scripts/build.sh >/dev/null
 if [[ " $builds " == *" native "* ]]; then
   cmake -S . -B build-native -DCMAKE_BUILD_TYPE=Release -DDPM_NATIVE=ON -DDPM_BUILD_TESTS=OFF >/dev/null
@@ -37,8 +36,8 @@ one() { # build label threads liggghts-figure round bench-args... (DPM_SIMD from
 # Rounds outermost: each round runs LIGGGHTS and every configuration once, so that a slow spell of the machine
 # touches all configurations alike instead of all the runs of one (ratios are formed within a round).
 for r in $(seq "$rounds"); do
-  l1=$("$shared/bench/liggghts/run" 1 5000 | awk '{print $(NF-1)}')
-  l2=$("$shared/bench/liggghts/run" 2 5000 | awk '{print $(NF-1)}')
+  l1=$(scripts/liggghts/run 1 5000 | awk '{print $(NF-1)}')
+  l2=$(scripts/liggghts/run 2 5000 | awk '{print $(NF-1)}')
   printf '%s,1,%s\n%s,2,%s\n' "$r" "$l1" "$r" "$l2" >> "$lig.tmp"
   # two independent one-thread runs at once (the bench's last line ends with its particle-timesteps/s)
   build/bench --bed "$bed" --steps 5000 > "$pair.a" & build/bench --bed "$bed" --steps 5000 > "$pair.b"; wait

@@ -1,16 +1,15 @@
 #!/usr/bin/env bash
 # Runs this project's bench and the peer LIGGGHTS alternately on the same settled bed, ROUNDS times each (default 3),
-# and prints both medians and their ratio. Run it on an otherwise idle machine. Needs $DPM_SHARED/bench/ (the
-# benchmark bed and the LIGGGHTS runner liggghts/run; not part of this repository).
+# and prints both medians and their ratio. Run it on an otherwise idle machine. The bed:
+# data/bed-12568.txt; LIGGGHTS: scripts/liggghts/run.
 # Usage: scripts/bench-vs-liggghts.sh [ROUNDS] [STEPS] [THREADS]
 set -eu
 cd "$(dirname "$0")/.."
 rounds=${1:-3} steps=${2:-5000} threads=${3:-1}
-shared=${DPM_SHARED:-../shared}
 ours=() peer=()
 for i in $(seq 1 "$rounds"); do
-  o=$(build/bench --bed "$shared/bench/bed-12568.txt" --steps "$steps" --threads "$threads" | tail -1)
-  p=$("$shared/bench/liggghts/run" "$threads" "$steps" | tail -1)
+  o=$(build/bench --bed data/bed-12568.txt --steps "$steps" --threads "$threads" | tail -1)
+  p=$(scripts/liggghts/run "$threads" "$steps" | tail -1)
   echo "round $i: $o"
   echo "round $i: $p"
   ours+=("$(echo "$o" | awk '{print $(NF-1)}')")

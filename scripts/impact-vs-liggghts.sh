@@ -2,21 +2,20 @@
 # The 5 mm and 40 mm impacts of the benchmark (build/bench --projectile R) against the peer LIGGGHTS on the same bed
 # with the same projectile (scripts/liggghts/in.impact), alternately, ROUNDS times (default 3): prints each run, the
 # 40 mm run's throughput over the 5 mm one's per round for both codes, and the medians. Both time from the
-# projectile's contact on. Run it on an otherwise idle machine. Needs $DPM_SHARED/bench/ (the benchmark bed and
-# LIGGGHTS's contact model liggghts/in.model; not part of this repository).
+# projectile's contact on. Run it on an otherwise idle machine. The bed:
+# data/bed-12568.txt; LIGGGHTS's contact model: scripts/liggghts/in.model.
 # Usage: scripts/impact-vs-liggghts.sh [ROUNDS] [STEPS (3000)] [THREADS (1)]
 set -eu
 cd "$(dirname "$0")/.."
 rounds=${1:-3} steps=${2:-3000} threads=${3:-1}
-shared=$(cd "${DPM_SHARED:-../shared}" && pwd)
 here=$(pwd)
 command -v liggghts >/dev/null || { apt-get update -qq && apt-get install -y -qq --no-install-recommends liggghts >/dev/null; }
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
-cp "$shared/bench/liggghts/in.model" scripts/liggghts/in.impact "$work/"
-bed=$shared/bench/bed-12568.txt
+cp scripts/liggghts/in.model scripts/liggghts/in.impact "$work/"
+bed=$here/data/bed-12568.txt
 # the bed as LIGGGHTS data (as the LIGGGHTS benchmark runner writes it)
 awk 'BEGIN{n=0} !/^#/ && NF==4 {n++; x[n]=$1; y[n]=$2; z[n]=$3; r[n]=$4}
-     END{print "LIGGGHTS data: shared settled bed\n"; print n " atoms"; print "2 atom types\n";
+     END{print "LIGGGHTS data: the benchmark bed\n"; print n " atoms"; print "2 atom types\n";
          print "-0.005 0.105 xlo xhi"; print "-0.005 0.165 ylo yhi"; print "-0.005 0.30 zlo zhi\n"; print "Atoms\n";
          for(i=1;i<=n;i++) printf "%d 1 %.17g 1130 %.17g %.17g %.17g\n", i, 2*r[i], x[i], y[i], z[i]}' "$bed" > "$work/bed.data"
 # the projectile's centre at contact above the bed centre (0.05, 0.08), as the benchmark places it

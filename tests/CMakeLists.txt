@@ -100,3 +100,9 @@ add_test(NAME bench_goals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_goals_test.s
 add_test(NAME report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh ${PROJECT_SOURCE_DIR}/scripts/report.py
          $<TARGET_FILE:analyse>)
 set_tests_properties(report PROPERTIES TIMEOUT 120)
+
+# The repository stands alone: no reference outside it, relative names in data/, bench's default bed shipped.
+add_test(NAME standalone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/standalone.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:bench>)
+# Long (opt-in): a clone alone in a temporary folder builds and runs the reference impact, bench and analyse.
+add_test(NAME standalone_clone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/standalone_clone.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(standalone_clone PROPERTIES LABELS long TIMEOUT 3600)

@@ -28,6 +28,7 @@ void MovableWall::release(double mass, double eta) {
 
 double MovableWall::gravity() const { return owner_ ? owner_->getGravity().getLength() : 9.8; }
 
+// the base's friction on the wall: mu* M_w g with the effective coefficient mu* = eta M_w (paper Sec. II C)
 double MovableWall::getFrictionForce() const { return eta_ * mass_ * mass_ * gravity(); }
 
 void MovableWall::checkSettings() const {

@@ -74,8 +74,8 @@ void lawLoop(PairBatch& b, int n, const PairLawConstants& K, const Parameters p)
         const double meff = PerMass ? b.meff[c] : 0.0;
         // the contact law (Eqs. 3-5), the spring turned with the centres' relative velocity
         contact::Components s{b.sx[c], b.sy[c], b.sz[c]};
-        const contact::Outcome o = contact::linearSpringDashpot<true>(p.at(c), overlap, {nx, ny, nz},
-                                                                      {vrx, vry, vrz}, {vcx, vcy, vcz}, invd, meff, dt, s);
+        const contact::Outcome o = contact::linearSpringDashpot<true>(
+            p.at(c), overlap, {nx, ny, nz}, {vrx, vry, vrz}, {vcx, vcy, vcz}, invd, meff, dt, s);
         const double fn = o.fn, fx = o.ft.x, fy = o.ft.y, fz = o.ft.z;
         b.eN[c] = o.eNormal;
         b.eTS[c] = o.eTangential;
@@ -108,15 +108,15 @@ void wallLoop(WallBatch& b, int n, double dt, const Parameters p) {
         // the contact law (Eqs. 3-5) with the contact's normal, from the wall into the grain; a plane does not turn
         // the spring (no inverse distance: the turning term times 0)
         contact::Components s{b.sx[c], b.sy[c], b.sz[c]};
-        const contact::Outcome o = contact::linearSpringDashpot<true>(p.at(c), overlap, {mx, my, mz},
-                                                                      {vrx, vry, vrz}, {vrx, vry, vrz}, 0.0, meff, dt, s);
+        const contact::Outcome o = contact::linearSpringDashpot<true>(
+            p.at(c), overlap, {mx, my, mz}, {vrx, vry, vrz}, {vrx, vry, vrz}, 0.0, meff, dt, s);
         const double fn = o.fn, fx = o.ft.x, fy = o.ft.y, fz = o.ft.z;
         b.eN[c] = o.eNormal;
         b.eTS[c] = o.eTangential;
         b.slides[c] = o.sliding ? 1.0 : 0.0;
         b.sx[c] = s.x, b.sy[c] = s.y, b.sz[c] = s.z;
         b.fn[c] = fn, b.ftx[c] = fx, b.fty[c] = fy, b.ftz[c] = fz;
-        b.fc[c] = fn < 0.0 ? 0.0 : fn; // std::max(fn, 0.0)
+        b.fc[c] = fn < 0.0 ? 0.0 : fn; // std::max(fn, 0.0); fn and fc summed over a wall's contacts: Eq. 6's F_base
         // the force on the grain, its torque arm x f_t, and the wall's torque (x + arm - point) x F
         const double Fx = fn * mx + fx, Fy = fn * my + fy, Fz = fn * mz + fz;
         b.Fdx[c] = Fx, b.Fdy[c] = Fy, b.Fdz[c] = Fz;

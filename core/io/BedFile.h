@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// \file BedFile.h
-/// Plain "x y z r" particle files (metres; '#' starts a comment), such as ../shared/bench/bed-12568.txt.
+/// Plain "x y z r" particle files (metres; '#' starts a comment), such as data/bed-12568.txt.
 #include "core/Vec3D.h"
 
 #include <string>

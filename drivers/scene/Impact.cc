@@ -124,7 +124,7 @@ void Impact::recordStep() {
     const auto* base = wallHandler.getObject(BASE);
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const analysis::ImpactRow row{getTime() - start_,
-                                  base->getNormalForce(),
+                                  base->getNormalForce(), // Eq. 6: F_base, the base's normal forces summed
                                   base->getCompressiveNormalForce(),
                                   wall_->getX(),
                                   projectile_ ? projectile_->getPosition().Z : nan,
