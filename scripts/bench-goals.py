@@ -153,7 +153,7 @@ if len(sys.argv) > 3:
     share = [rate(bed2[k]) / together[k] for k in bed2 if k in together]
     if ceiling:
         out.append("")
-        out.append(f"The host's two cores on independent work (two one-thread runs of the bed at once, each round): "
+        out.append(f"The machine's two cores on independent work (two one-thread runs of the bed at once, each round): "
                    f"together {med(ceiling):.2f}x one run alone ({fmt(ceiling)}). The two threads of one run did "
                    f"{100 * med(share):.0f} % of what the two copies did together ({', '.join(f'{100 * x:.0f}' for x in share)} %): "
                    f"1.8x one run alone, the two-thread goal, is {180 / med(ceiling):.0f} % of that ceiling.")
@@ -161,6 +161,6 @@ steal = [float(r['steal_pct']) for r in rows if r.get('steal_pct')]
 if steal:
     out.append("")
     out.append(f"CPU time stolen by the hypervisor during these runs (bench's steal_pct): median {med(steal):.1f} %, "
-               f"largest {max(steal):.1f} %. Other guests of a shared host also slow a run without stealing (caches, "
-               "memory bandwidth), so a quiet steal figure does not prove a quiet sitting.")
+               f"largest {max(steal):.1f} %. Other guests of a shared machine also slow a run without stealing (caches, "
+               "memory bandwidth), so a quiet steal figure does not prove a quiet machine.")
 print("\n".join(out))
