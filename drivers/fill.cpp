@@ -105,12 +105,8 @@ void report(const scene::Fill& fill, const Options& o, const driver::RunClock& c
     driver::Json j;
     j.add("settled", fill.isSettled()).add("t_s", fill.getTime()).add("steps", static_cast<double>(fill.getNumberOfTimeSteps()));
     scene::summariseBed(fill, o.p, "fill", j);
-    j.add("column_height_m", fill.getColumnHeight())
-        .add("wall_s", clock.seconds)
-        .add("particle_steps_per_s", clock.rate())
-        .addOptions(given)
-        .write(o.out + "/fill.json");
-    driver::writeEffectiveOptions(o.out + "/fill.ini", given, "fill");
+    j.add("column_height_m", fill.getColumnHeight());
+    driver::writeRunRecord(j, clock, given, o.out, "fill");
 }
 
 } // namespace

@@ -101,11 +101,7 @@ void report(const scene::Prepare& prep, const Options& o, double t0, const drive
         .add("t_s", prep.getTime())
         .add("base_z_m", prep.wallHandler.getObject(scene::BASE)->getPosition().Z);
     scene::summariseBed(prep, prep.p, "prepare", j);
-    j.add("wall_s", clock.seconds)
-        .add("particle_steps_per_s", clock.rate())
-        .addOptions(given)
-        .write(o.out + "/prepare.json");
-    driver::writeEffectiveOptions(o.out + "/prepare.ini", given, "prepare");
+    driver::writeRunRecord(j, clock, given, o.out, "prepare");
 }
 
 } // namespace

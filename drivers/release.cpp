@@ -106,12 +106,8 @@ void report(scene::Release& r, const Options& o, const driver::RunClock& clock, 
         .add("dx_final_m", r.displacement())
         .add("dx_max_m", r.maxDisplacement())
         .add("F_base_N", r.wallHandler.getObject(scene::BASE)->getNormalForce())
-        .add("F_wall_N", r.wall()->getForce().X)
-        .add("wall_s", clock.seconds)
-        .add("particle_steps_per_s", clock.rate())
-        .addOptions(given)
-        .write(o.out + "/release.json");
-    driver::writeEffectiveOptions(o.out + "/release.ini", given, "release");
+        .add("F_wall_N", r.wall()->getForce().X);
+    driver::writeRunRecord(j, clock, given, o.out, "release");
 }
 
 } // namespace

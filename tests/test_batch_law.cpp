@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The batch contact law (core/PairBatch.h) against the scalar law (core/ContactLaw.h), lane by lane, for grain
-// pairs and walls, in every SIMD variant this processor runs; and whole trajectories whatever the variant.
+// The batch contact law (core/contact/BatchLaw.inc) against the scalar call of the same law
+// (core/contact/ContactLaw.h), lane by lane, for grain pairs and walls, in every SIMD variant this processor runs; and
+// whole trajectories whatever the variant.
 #include "TestHelpers.h"
 #include "core/contact/ContactLaw.h"
 #include "core/Error.h"
@@ -260,7 +261,7 @@ TEST_CASE("the wall batch law performs the scalar wall contact's operations, lan
 }
 
 TEST_CASE("trajectories are bit-identical whatever the SIMD variant of the contact law") {
-    // The batch law is compiled for SSE2, AVX2 and AVX-512 (core/PairBatch.h) from one source, without fused
+    // The batch law is compiled for SSE2, AVX2 and AVX-512 (core/engine/InstructionSet.h) from one source, without fused
     // multiply-adds: each lane performs the same IEEE operations, so every variant this processor runs agrees with
     // the SSE2 baseline bit for bit (variants the processor lacks are skipped and reported).
     const auto base = boxRun(17, 3e-3, [](Sim&) { setPairLaw("sse2"); }).first;

@@ -324,7 +324,7 @@ TEST_CASE("a wall lists the large and fast particles only near it, and they find
 }
 
 TEST_CASE("the cells' candidate search keeps exactly the pairs within reach, the same in every SIMD variant") {
-    // The full build's search (CellRowsInput in core/PairBatch.h) on a grid of 4 x 3 x 5 unit cells in a shuffled
+    // The full build's search (CellRowsInput in core/engine/CellRows.h) on a grid of 4 x 3 x 5 unit cells in a shuffled
     // order, with grains sorted by it: radii 0.1-0.3 and a skin of 0.3, so every pair within reach (r_i + r_j + skin
     // <= 0.9) lies in one cell or two neighbouring ones and the search must find all of them (brute force), each once
     // from its earlier slot. Some grains are fixed (two fixed grains make no pair); cells hold 0 to about 12 grains,

@@ -3,7 +3,7 @@
 /// \file LinearSpringDashpot.h
 /// THE contact law of the code, written once (the paper's Eqs. 3-5; MercuryDPM's LinearViscoelasticNormalSpecies with
 /// SlidingFrictionSpecies, k_t > 0). Every contact is computed by this one body: the grain pairs and the wall contacts
-/// of the force pass (core/simd/PairLaw.inc, one copy per instruction set, lane by lane), the forces recomputed for
+/// of the force pass (core/contact/BatchLaw.inc, one copy per instruction set, lane by lane), the forces recomputed for
 /// output and the Interaction views (core/contact/ContactLaw.h), and the tests.
 ///
 ///   v_n = v_rel . n,                  gamma_n = gamma_0 + gamma_m m_eff                 (Eq. 4, or one constant)

@@ -2,7 +2,7 @@
 #pragma once
 /// \file PairBatch.h
 /// A batch of touching grain pairs, gathered into arrays (one per quantity) so that the contact law runs as a
-/// branch-free loop the compiler vectorises. The law is compiled once per instruction set (core/simd/: SSE2, the
+/// branch-free loop the compiler vectorises. The law is compiled once per instruction set (core/engine/simd/: SSE2, the
 /// x86-64 baseline; AVX2; AVX-512) and chosen at run time from what the processor supports; every variant performs
 /// the same IEEE operations in the same order on each lane (no FMA contraction), so all give the same bits.
 /// This header holds data only (and the contact law, whose code has internal linkage): the per-ISA files must not

@@ -197,6 +197,13 @@ RunClock timedSolve(DPMBase& sim, const std::function<void()>& after) {
     return c;
 }
 
+void writeRunRecord(Json& j, const RunClock& clock, const po::variables_map& given, const std::string& out,
+                    const std::string& program) {
+    j.add("wall_s", clock.seconds).add("particle_steps_per_s", clock.rate()).addOptions(given);
+    j.write(out + "/" + program + ".json");
+    writeEffectiveOptions(out + "/" + program + ".ini", given, program);
+}
+
 double timeShare(const DPMBase::Timers& T, double x) { return T.total > 0 ? 100.0 * x / T.total : 0.0; }
 
 std::string timeShareText(const DPMBase::Timers& T) {

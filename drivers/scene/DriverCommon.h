@@ -81,6 +81,11 @@ struct RunClock {
 /// not at all), timed; `after` runs before the clock stops (e.g. committing a log).
 RunClock timedSolve(DPMBase& sim, const std::function<void()>& after = {});
 
+/// The end of a phase's record j: its wall-clock time and throughput, then every option, written to
+/// <out>/<program>.json, and the effective options to <out>/<program>.ini.
+void writeRunRecord(Json& j, const RunClock& clock, const po::variables_map& given, const std::string& out,
+                    const std::string& program);
+
 /// A share of a timed run's steps' wall-clock time (DPMBase::setTiming), in per cent.
 double timeShare(const DPMBase::Timers& T, double x);
 /// Where a timed run's steps went: "forces 81.7 %, neighbour search 0.0 %, integration 12.1 %, walls 6.1 %, output
@@ -97,7 +102,7 @@ std::string reducedThreadsText(const DPMBase& sim, std::uint64_t steps);
 /// fewer threads"; nothing on one thread.
 void printThreadUse(const char* program, const DPMBase& sim, std::uint64_t steps);
 /// How OpenMP's idle threads wait, as the environment sets it: "GOMP_SPINCOUNT=3000" (the engine's default, set
-/// before libgomp starts; core/DPMBase.cc) or the user's OMP_WAIT_POLICY / GOMP_SPINCOUNT.
+/// before libgomp starts; core/engine/Threads.cc) or the user's OMP_WAIT_POLICY / GOMP_SPINCOUNT.
 std::string openmpWaitText();
 
 /// main() body wrapper: one-line error and exit status 2 for every failure; no output is left behind (the engine
