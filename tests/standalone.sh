@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The repository needs nothing outside it. Usage: standalone.sh SOURCE_DIR BENCH_PROGRAM
-#  - no tracked file refers to a folder beside the repository (../shared);
+#  - no tracked file refers to a folder beside the repository (the shared folder of its development);
 #  - the restart files in data/ record their names without a folder;
 #  - bench, given no bed, finds its default bed in data/ (run from a folder of its own).
 set -u
@@ -8,8 +8,9 @@ src=$1 bench=$2
 . "$(dirname "$0")/work_folder.sh"
 make_work_folder standalone
 status=0
-refs=$(git -C "$src" grep -I -l '\.\./shared' -- . 2>/dev/null || true)
-if [ -n "$refs" ]; then echo "FAIL: tracked files refer to ../shared:"; echo "$refs"; status=1; fi
+beside='\.\./'"shared" # (spelled in two parts, so that this file does not match it)
+refs=$(git -C "$src" grep -I -l "$beside" -- . 2>/dev/null || true)
+if [ -n "$refs" ]; then echo "FAIL: tracked files refer to a folder beside the repository:"; echo "$refs"; status=1; fi
 for f in "$src"/data/*.restart; do
   name=$(head -1 "$f" | awk '{for (i = 1; i < NF; ++i) if ($i == "name") print $(i + 1)}')
   case "$name" in
