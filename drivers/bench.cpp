@@ -36,7 +36,7 @@ po::options_description optionTable(Options& o) {
     opts.add_options()("bed", po::value(&o.bed)->default_value(o.bed), "bed file, columns x y z r [m]")(
         "steps", po::value(&o.steps)->default_value(o.steps), "timed steps")(
         "warmup", po::value(&o.warmup)->default_value(o.warmup), "untimed steps before (after --settle)")(
-        "threads", po::value(&o.threads)->default_value(1), "threads of the force loop")(
+
         "adapt-threads", po::bool_switch(&o.adaptThreads),
         "let the passes drop to one thread while the cores are shared, as the other programs do (default: all "
         "--threads at every step, the figure asked for)")(
@@ -49,6 +49,7 @@ po::options_description optionTable(Options& o) {
         "v0", po::value(&o.v0)->default_value(o.v0), "its speed at contact [m/s]")(
         "liggghts", po::value(&o.liggghts)->default_value(0), "LIGGGHTS's particle-timesteps/s, for the ratio")(
         "csv", po::value(&o.csv), "append the result as a row to this CSV file");
+    driver::addThreadsOption(opts, o.threads);
     return opts;
 }
 

@@ -47,10 +47,10 @@ po::options_description optionTable(Options& o) {
         "t-max", po::value(&o.tMax)->default_value(o.tMax), "give up after this simulated time [s]")(
         "checkpoint-every", po::value(&o.checkpointEvery)->default_value(o.checkpointEvery),
         "simulated time between checkpoints [s]")("resume", "continue an interrupted fill from <out>/fill.restart")(
-        "vtk-every", po::value(&o.vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
-        "threads", po::value(&o.threads)->default_value(1), "threads of the force loop (same result for any number)");
+        "vtk-every", po::value(&o.vtkEvery)->default_value(0), "ParaView output every n steps (0: none)");
     o.settling.addOptions(opts);
     scene::addContactOptions(opts, p, o.damping);
+    driver::addThreadsOption(opts, o.threads);
     return opts;
 }
 

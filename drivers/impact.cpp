@@ -60,8 +60,8 @@ po::options_description optionTable(Options& o) {
         "fstat-every", po::value(&p.fstatEvery)->default_value(p.fstatEvery), "steps between .fstat frames")(
         "vtk-every", po::value(&o.vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
         "data-every", po::value(&o.dataEvery)->default_value(0),
-        "impact.data (MercuryDPM's xballs format: positions, velocities, radii) every n steps (0: none)")(
-        "threads", po::value(&o.threads)->default_value(1), "threads of the force loop (same result for any number)");
+        "impact.data (MercuryDPM's xballs format: positions, velocities, radii) every n steps (0: none)");
+    driver::addThreadsOption(opts, o.threads);
     return opts;
 }
 

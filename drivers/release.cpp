@@ -46,8 +46,8 @@ po::options_description optionTable(Options& o) {
         "simulated time between checkpoints (release.restart) [s]")(
         "resume", "continue an interrupted release from <out>/release.restart (--from is not read; a --t-max given "
                   "again replaces the checkpoint's)")(
-        "vtk-every", po::value(&o.vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
-        "threads", po::value(&o.threads)->default_value(1), "threads of the force loop (same result for any number)");
+        "vtk-every", po::value(&o.vtkEvery)->default_value(0), "ParaView output every n steps (0: none)");
+    driver::addThreadsOption(opts, o.threads);
     return opts;
 }
 

@@ -58,11 +58,25 @@ class Task:
         j = json.load(open(self.result))
         return bool(j.get("settled", j.get("at_rest", False)))
 
-    def command(self, binary):
-        cmd = [os.path.join(binary, self.kind)] + self.args + ["--out", self.outdir]
+    def command(self, binary, threads=1):
+        cmd = [os.path.join(binary, self.kind)] + self.args + ["--out", self.outdir, "--threads", str(threads)]
         if self.kind in ("fill", "release") and os.path.exists(os.path.join(self.outdir, self.kind + ".restart")):
             cmd.append("--resume")  # a killed fill or release continues from its last checkpoint
         return cmd
+
+
+def available_cores():
+    """The cores this process may use, as the programs count them: OMP_NUM_THREADS when set, else its CPU affinity."""
+    try:
+        n = int(os.environ.get("OMP_NUM_THREADS", "").split(",")[0])
+    except ValueError:
+        n = 0
+    return n if n >= 1 else len(os.sched_getaffinity(0))
+
+
+def threads_per_job(jobs):
+    """Each of `jobs` runs at once gets an equal share of the cores (at least one), so that they do not oversubscribe."""
+    return max(1, available_cores() // jobs)
 
 
 def speed_setup(v):
@@ -178,7 +192,9 @@ def last_progress(path):
 def run(tasks, out, binary, jobs):
     pending = [t for t in tasks if not t.done()]
     total, skipped = len(tasks), len(tasks) - len(pending)
-    print(f"sweep: {total} runs, {skipped} already done, {len(pending)} to run with {jobs} at once", flush=True)
+    threads = threads_per_job(jobs)
+    print(f"sweep: {total} runs, {skipped} already done, {len(pending)} to run with {jobs} at once, {threads} "
+          f"thread{'s' if threads > 1 else ''} each", flush=True)
     by_name = {t.name: t for t in tasks}
     running, finished, failed, t0, last_status = [], 0, 0, time.time(), time.time()
     durations = []
@@ -196,7 +212,7 @@ def run(tasks, out, binary, jobs):
             if all(d.done() for d in deps):
                 os.makedirs(os.path.dirname(t.outdir) or ".", exist_ok=True)
                 log = open(t.outdir + ".log", "w")
-                t.proc = subprocess.Popen(t.command(binary), stdout=log, stderr=subprocess.STDOUT)
+                t.proc = subprocess.Popen(t.command(binary, threads), stdout=log, stderr=subprocess.STDOUT)
                 t.start = time.time()
                 running.append(t)
                 pending.remove(t)
@@ -282,7 +298,7 @@ def main():
     argv += (["--masses", a.masses] if a.masses else []) + (["--v0", a.v0] if a.v0 else [])
     if a.dry_run:
         for t in tasks:
-            print(("done  " if t.done() else "to do ") + " ".join(t.command(a.bin)))
+            print(("done  " if t.done() else "to do ") + " ".join(t.command(a.bin, threads_per_job(a.jobs))))
         return 0
     os.makedirs(a.out, exist_ok=True)
     if a.slurm:
@@ -298,7 +314,7 @@ def main():
         if t.done():
             return 0
         os.makedirs(os.path.dirname(t.outdir) or ".", exist_ok=True)
-        return subprocess.call(t.command(a.bin))
+        return subprocess.call(t.command(a.bin, available_cores()))  # the cores the scheduler gave this task
     return 1 if run(tasks, a.out, a.bin, a.jobs) else 0
 
 

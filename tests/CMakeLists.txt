@@ -106,3 +106,17 @@ add_test(NAME standalone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/standalone.sh ${PRO
 # Long (opt-in): a clone alone in a temporary folder builds and runs the reference impact, bench and analyse.
 add_test(NAME standalone_clone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/standalone_clone.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(standalone_clone PROPERTIES LABELS long TIMEOUT 3600)
+
+# --threads defaults to the cores the process may use: OMP_NUM_THREADS when set (else its CPU affinity, capped by the
+# OpenMP thread limit); and the sweep divides them between its --jobs (each of 2 jobs gets 4 / 2 = 2 threads).
+foreach(program impact fill release prepare bench)
+  add_test(NAME threads_default_${program} COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=3 $<TARGET_FILE:${program}> --help)
+  set_tests_properties(threads_default_${program} PROPERTIES PASS_REGULAR_EXPRESSION "--threads arg \\(=3\\)")
+endforeach()
+add_test(NAME threads_default_limit COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=8 OMP_THREAD_LIMIT=2
+         $<TARGET_FILE:impact> --help)
+set_tests_properties(threads_default_limit PROPERTIES PASS_REGULAR_EXPRESSION "--threads arg \\(=2\\)")
+add_test(NAME sweep_threads_per_job COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=4 python3
+         ${PROJECT_SOURCE_DIR}/drivers/sweep.py reduced --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-dry-run --jobs 2 --dry-run)
+set_tests_properties(sweep_threads_per_job PROPERTIES PASS_REGULAR_EXPRESSION "release .*--threads 2[^0-9]"
+                     FAIL_REGULAR_EXPRESSION "--threads [13-9]")

@@ -6,6 +6,11 @@
 #include <algorithm>
 #include <cstdlib>
 #include <string>
+#include <thread>
+
+#ifdef __linux__
+#include <sched.h>
+#endif
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -48,6 +53,25 @@ void Threads::setRequested(int n) {
         if (v != "0" && v != "1") fail("DPM_ADAPT_THREADS='{}' must be 0 (every thread at every step) or 1 (the default)", v);
         adapt_ = v == "1";
     }
+}
+
+int Threads::available() {
+#ifdef _OPENMP
+    const int limit = std::min(256, omp_get_thread_limit());
+#else
+    const int limit = 1;
+#endif
+    int n = 0;
+    if (const char* e = std::getenv("OMP_NUM_THREADS")) n = std::atoi(e); // "4" or "4,2" (the outermost level)
+    if (n < 1) {
+#ifdef __linux__
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        if (sched_getaffinity(0, sizeof set, &set) == 0) n = CPU_COUNT(&set);
+#endif
+        if (n < 1) n = static_cast<int>(std::thread::hardware_concurrency());
+    }
+    return std::clamp(n, 1, std::max(1, limit));
 }
 
 void Threads::afterStep(double stepSeconds, std::uint64_t step) {

@@ -48,6 +48,9 @@ public:
     /// runtime's dynamic adjustment is switched off (each is an error otherwise). Reads DPM_ADAPT_THREADS (0: every
     /// thread at every step; 1, the default: one thread while the cores are shared).
     void setRequested(int n);
+    /// The threads this process may use: OMP_NUM_THREADS when set (its first value), else the CPUs it may run on
+    /// (its affinity mask), at most the OpenMP thread limit (OMP_THREAD_LIMIT) and 256. The programs' default.
+    static int available();
     int requested() const { return requested_; }
     /// The threads the next step's passes use.
     int active() const { return active_; }

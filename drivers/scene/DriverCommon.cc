@@ -117,6 +117,13 @@ void writeEffectiveOptions(const std::string& path, const po::variables_map& giv
     std::filesystem::rename(path + ".tmp", path);
 }
 
+void addThreadsOption(po::options_description& opts, int& threads) {
+    threads = Threads::available();
+    opts.add_options()("threads", po::value(&threads)->default_value(threads),
+                       "threads of the force loop and the integration (default: the cores this process may use, "
+                       "OMP_NUM_THREADS when set; the same result for any number)");
+}
+
 void requireInRange(const char* option, double v, double lo, double hi, const char* unit) {
     if (!(v >= lo && v <= hi))
         fail("--{} {} {} is out of range; allowed: [{}, {}] {}", option, v, unit, lo, hi, unit);

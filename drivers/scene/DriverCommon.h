@@ -34,6 +34,10 @@ std::string optionText(const po::variable_value& v);
 void writeEffectiveOptions(const std::string& path, const po::variables_map& given, const std::string& program);
 
 /// A one-line error naming the option, its value and the allowed range.
+/// The --threads option: the force loop's and the integration's threads, by default every core this process may use
+/// (Threads::available: OMP_NUM_THREADS when set). The result is the same bits for any number.
+void addThreadsOption(po::options_description& opts, int& threads);
+
 void requireInRange(const char* option, double v, double lo, double hi, const char* unit);
 void requirePositive(const char* option, double v, const char* unit);
 
