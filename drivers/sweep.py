@@ -38,7 +38,7 @@ STIFF_K = 1.2e6
 STIFF_TC = 55e-6 * math.sqrt(1.2e5 / STIFF_K)
 COLUMNS = ["sweep", "run", "status", "wall_mass_kg", "v0_mps", "h0_m", "projectile_radius_m", "stiffness_Npm",
            "v_impact_mps", "W_star_N", "F_max_N", "t_peak_s", "t_contact_s", "dx_max_m", "dx_release_m",
-           "max_overlap_ratio", "energy_error", "time_step_s", "wall_s", "dir"]
+           "max_overlap_ratio", "energy_error", "time_step_s", "wall_s", "threads", "dir"]
 
 
 class Task:
@@ -161,6 +161,7 @@ def write_results(out, tasks):
             for c in ("v_impact_mps", "W_star_N", "F_max_N", "t_peak_s", "t_contact_s", "dx_max_m", "max_overlap_ratio",
                       "energy_error", "time_step_s", "wall_s"):
                 row[c] = s.get(c, "")
+            row["threads"] = s.get("input_threads", 1)
             rel = os.path.join(os.path.dirname(t.args[1]), "release.json")
             if os.path.exists(rel):  # the wall's displacement during the release (the paper's Eq. 10 width)
                 row["dx_release_m"] = json.load(open(rel)).get("dx_final_m", "")
@@ -189,15 +190,60 @@ def last_progress(path):
         return ""
 
 
+class SweepRecord:
+    """DIR/sweep.json: the wall-clock of each invocation of the sweep (start, end, jobs, threads per run, runs done
+    in it), rewritten atomically after every run; the report's budget adds them up (a resumed sweep has several)."""
+
+    def __init__(self, out, jobs, threads):
+        self.path = os.path.join(out, "sweep.json")
+        try:
+            self.invocations = json.load(open(self.path)).get("invocations", [])
+        except (OSError, ValueError):
+            self.invocations = []
+        self.me = {"start": time.time(), "end": time.time(), "jobs": jobs, "threads": threads, "runs": 0}
+        self.invocations.append(self.me)
+
+    def update(self, runs):
+        self.me["end"], self.me["runs"] = time.time(), runs
+        with open(self.path + ".tmp", "w") as f:
+            json.dump({"invocations": self.invocations}, f, indent=1)
+        os.replace(self.path + ".tmp", self.path)
+
+
+def eta_seconds(pending, running, durations, jobs, now):
+    """The time left: each pending run costs the mean of the finished runs of its kind and sweep (else of its kind,
+    else of all), each running one that mean less its time so far; the sum shared by the jobs."""
+    def cost(t):
+        for key in ((t.kind, t.meta.get("sweep")), (t.kind, None), (None, None)):
+            d = durations.get(key)
+            if d:
+                return sum(d) / len(d)
+        return 0.0
+    left = sum(cost(t) for t in pending) + sum(max(0.0, cost(t) - (now - t.start)) for t in running)
+    return left / max(1, jobs)
+
+
+def priority(t):
+    """Longest first, where the order is free: the fills (every release waits on them), the releases from the lightest
+    wall on (a lighter wall slides longer), then the impacts, the stiff grains' first (their time step is a third)."""
+    if t.kind == "fill":
+        return (0, 0.0)
+    if t.kind == "release":
+        return (1, float(t.args[3]))
+    return (2, 0.0 if t.meta.get("stiffness_Npm", 1.2e5) > 1.2e5 else 1.0)
+
+
 def run(tasks, out, binary, jobs):
-    pending = [t for t in tasks if not t.done()]
+    pending = sorted((t for t in tasks if not t.done()), key=priority)
     total, skipped = len(tasks), len(tasks) - len(pending)
     threads = threads_per_job(jobs)
     print(f"sweep: {total} runs, {skipped} already done, {len(pending)} to run with {jobs} at once, {threads} "
           f"thread{'s' if threads > 1 else ''} each", flush=True)
     by_name = {t.name: t for t in tasks}
     running, finished, failed, t0, last_status = [], 0, 0, time.time(), time.time()
-    durations = []
+    durations = {}  # (kind, sweep), (kind, None), (None, None): the finished runs' wall-clock times
+    record = SweepRecord(out, jobs, threads)
+    record.update(0)
     while pending or running:
         for t in list(pending):
             if len(running) >= jobs:
@@ -226,7 +272,9 @@ def run(tasks, out, binary, jobs):
             t.status = "done" if ok else "failed"
             finished += 1
             failed += not ok
-            durations.append(dt)
+            if ok:
+                for key in ((t.kind, t.meta.get("sweep")), (t.kind, None), (None, None)):
+                    durations.setdefault(key, []).append(dt)
             detail = ""
             if ok and t.kind == "impact":
                 s = json.load(open(t.result))
@@ -234,8 +282,8 @@ def run(tasks, out, binary, jobs):
             elif not ok:
                 tail = open(t.outdir + ".log").read().strip().splitlines()[-1:] or [""]
                 detail = f": FAILED (exit {t.proc.returncode}): {tail[0]}"
-            left = len(pending) + len(running)
-            eta = sum(durations) / len(durations) * left / max(1, jobs)
+            eta = eta_seconds(pending, running, durations, jobs, time.time())
+            record.update(finished)
             print(f"[{finished + skipped}/{total} done, {len(running)} running, {failed} failed, ETA {eta / 60:.0f} min] "
                   f"{t.name} in {dt:.0f} s{detail}", flush=True)
             write_results(out, tasks)
@@ -244,6 +292,7 @@ def run(tasks, out, binary, jobs):
             for t in running:
                 print(f"    {t.name} ({time.time() - t.start:.0f} s): {last_progress(t.outdir + '.log')}", flush=True)
     rows = write_results(out, tasks)
+    record.update(finished)
     print(f"sweep: done in {time.time() - t0:.0f} s; {len(rows)} impacts in {os.path.join(out, 'results.csv')}; "
           f"{failed} failed", flush=True)
     return failed

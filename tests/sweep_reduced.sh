@@ -32,6 +32,14 @@ awk -v a="$dxl" -v b="$dxh" 'BEGIN{exit !(a > 5*b)}' || { echo "FAIL: the light 
 # resumable: a second call runs nothing
 python3 "$here/drivers/sweep.py" reduced --out "$work" --bin "$build" --after-peak 0.003 > "$work.again.log" 2>&1
 grep -q "4 already done, 0 to run" "$work.again.log" || { echo "FAIL: second call re-ran finished runs"; cat "$work.again.log"; status=1; }
+# the sweep's own wall-clock record: both invocations, the first with the 4 runs it ran
+python3 - "$work/sweep.json" <<'PY' || { echo "FAIL: sweep.json"; cat "$work/sweep.json"; status=1; }
+import json, sys
+inv = json.load(open(sys.argv[1]))["invocations"]
+assert len(inv) == 2 and inv[0]["runs"] == 4 and inv[1]["runs"] == 0, inv
+assert all(i["end"] >= i["start"] for i in inv) and inv[0]["jobs"] == 2, inv
+PY
+[ -n "$(col threads 1.0474)" ] || { echo "FAIL: results.csv has no threads column"; status=1; }
 # the analysis tool reproduces the runner's numbers from the log
 "$build/analyse" reduce "$work/reduced/M1.0474-v10" > "$work.reduce.log" 2>&1 || { echo "FAIL: analyse reduce"; cat "$work.reduce.log"; status=1; }
 # what the release did to the bed under the impact (scripts/bed-depth.py): neither wall slid (at most 0.1 mm), so both

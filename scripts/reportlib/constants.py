@@ -23,7 +23,7 @@ ALPHA_P_MIN = 0.05  # the alpha(r_p) check: alphas consistent at the 95 % level
 NOMINAL_V0 = [(10.0, "10"), (10 / math.sqrt(2), "10/√2"), (10 / math.sqrt(4), "10/√4"), (10 / math.sqrt(8), "10/√8")]
 REQUIRED = ["sweep", "status", "wall_mass_kg", "v0_mps", "F_max_N", "dir"]
 NUMERIC = ["wall_mass_kg", "v0_mps", "h0_m", "projectile_radius_m", "stiffness_Npm", "v_impact_mps", "W_star_N",
-           "F_max_N", "t_peak_s", "dx_max_m", "dx_release_m", "max_overlap_ratio", "energy_error", "wall_s"]
+           "F_max_N", "t_peak_s", "dx_max_m", "dx_release_m", "max_overlap_ratio", "energy_error", "wall_s", "threads"]
 SWEEPS = ["table1", "fig9", "fig11", "fig12"]
 SLID_M = 1e-3  # a wall whose release moved it more than this [m] "slid" (the trend check's split)
 # rainbow from blue (largest mass) to red (lightest), as in the paper's Figs. 7, 8 and 13

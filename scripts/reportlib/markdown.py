@@ -65,37 +65,52 @@ class MarkdownReport:
         return rows
 
     def budget_table(self):
-        """The wall-clock budget by part: the fills and releases of the sweep directory (their fill.json /
-        release.json) and the done impacts of each sweep (results.csv). Every run uses one core, so the sum is
-        core-time; a run that was resumed after a kill records only the time of its last part."""
+        """The budget by part: the fills and releases of the sweep directory (their fill.json / release.json) and the
+        done impacts of each sweep (results.csv), in core-seconds (a run's wall-clock times its threads; a run
+        resumed after a kill records only its last part), and the sweep's own wall-clock (sweep.json: the sum of its
+        invocations)."""
         parts = []
         for kind, result in (("fill", "fill.json"), ("release", "release.json")):
             times = []
             for p in sorted((self.sweep_out / (kind + "s")).glob("*/" + result)):
                 try:
-                    w = json.load(open(p)).get("wall_s")
+                    j = json.load(open(p))
                 except (OSError, ValueError):
                     continue
+                w, n = j.get("wall_s"), j.get("input_threads", 1)
                 if isinstance(w, (int, float)) and math.isfinite(w):
-                    times.append(float(w))
+                    times.append(float(w) * (n if isinstance(n, (int, float)) and n >= 1 else 1))
             parts.append((kind + "s", times))
         for s in SWEEPS:
-            parts.append(("impacts, " + s, [r["wall_s"] for r in self.runs if r["sweep"] == s and isfin(r["wall_s"])]))
+            parts.append(("impacts, " + s, [r["wall_s"] * (r.get("threads") if isfin(r.get("threads")) else 1)
+                                            for r in self.runs if r["sweep"] == s and isfin(r["wall_s"])]))
         parts = [(name, t) for name, t in parts if t]
         if not parts:
             return []
-        md = ["Wall-clock budget (one core per run; a resumed run counts only its last part):", "",
-              "| part | runs | per run: min / median / max | sum |", "|---|---|---|---|"]
+        md = ["Budget (core-seconds: a run's wall-clock times its threads; a resumed run counts only its last part):",
+              "", "| part | runs | per run: min / median / max | sum |", "|---|---|---|---|"]
         total = 0.0
         for name, t in parts:
             t = sorted(t)
             total += sum(t)
-            md.append("| %s | %d | %.0f / %.0f / %.0f s | %.0f s (%.2f h) |" % (
+            md.append("| %s | %d | %.0f / %.0f / %.0f core-s | %.0f core-s (%.2f core-h) |" % (
                 name, len(t), t[0], t[len(t) // 2], t[-1], sum(t), sum(t) / 3600))
-        md.append("| all | %d | | %.0f s (%.2f h); on two cores at best %.2f h |" % (
-            sum(len(t) for _, t in parts), total, total / 3600, total / 7200))
+        md.append("| all | %d | | %.0f core-s (%.2f core-h) |" % (sum(len(t) for _, t in parts), total, total / 3600))
         md.append("")
+        md += self.sweep_wall_clock()
         return md
+
+    def sweep_wall_clock(self):
+        """The sweep's wall-clock from its record (sweep.json), or a line saying it has none."""
+        try:
+            inv = json.load(open(self.sweep_out / "sweep.json")).get("invocations", [])
+        except (OSError, ValueError):
+            return ["The sweep's wall-clock is not recorded (no sweep.json).", ""]
+        wall = sum(max(0.0, i.get("end", 0) - i.get("start", 0)) for i in inv)
+        jobs = sorted({(i.get("jobs"), i.get("threads")) for i in inv})
+        how = ", ".join("%s jobs x %s threads" % j for j in jobs)
+        return ["Wall-clock of the sweep: %.0f s (%.2f h) in %d invocation%s (%s)." % (
+            wall, wall / 3600, len(inv), "" if len(inv) == 1 else "s", how), ""]
 
     def write_markdown(self):
         """report.md: the title and sources, the runs, the comparison with the paper, the trend checks, the figures,
