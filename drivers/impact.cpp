@@ -57,6 +57,8 @@ po::options_description optionTable(Options& o) {
         "unchecked-time-step", po::bool_switch(&o.unchecked),
         "accept a time step above the stability limit (to map where the integrators fail)")(
         "after-peak", po::value(&p.afterPeak)->default_value(p.afterPeak), "run time after the peak of F_base [s]")(
+        "until-wall-rest", po::bool_switch(&p.untilWallRest),
+        "run on after --after-peak until the movable wall has been at rest 1 ms (dx_max complete)")(
         "fstat-every", po::value(&p.fstatEvery)->default_value(p.fstatEvery), "steps between .fstat frames")(
         "vtk-every", po::value(&o.vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
         "data-every", po::value(&o.dataEvery)->default_value(0),

@@ -14,6 +14,9 @@ Sweeps (paper Sec. III-IV):
            its own fill and release first (Fig. 11)
   fig12    projectile radius 5, 10, 20, 40 mm at the four v0 (16 impacts; Fig. 12)
   reduced  a few masses at one velocity (3.4914 and 1.0474 kg, v0 = 10 m/s): the pipeline end to end, for the tests
+The table1 impacts stop 3 ms after the peak once the movable wall has been at rest 1 ms (--table1-after-peak; their
+dx_max is then complete), the others --after-peak after it (docs/study-budget.md). Runs start longest first where
+their order is free; each of the --jobs runs at once gets an equal share of the cores (--threads).
 Every run is a separate process of build/fill, build/release or build/impact with its output in its own directory;
 a run whose result file exists is skipped, so a killed sweep continues where it stopped. DIR/results.csv holds one
 row per impact (all parameters and outputs), rewritten (atomically) after every run. Progress: one line per finished
@@ -92,7 +95,7 @@ def table1_masses():
     return [float(r.split(",")[0]) for r in rows[1:]]
 
 
-def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None):
+def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_after_peak=0.003):
     tasks, by_name = [], {}
 
     def add(t):
@@ -105,9 +108,11 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None):
         return add(Task(f"release{tag}-{mass:g}", "release", os.path.join(out, "releases", f"{tag or 'bed'}-{mass:g}"),
                         ["--from", source, "--wall-mass", f"{mass:g}", "--t-max", "10"]))
 
-    def impact(sweep, name, rel, v0, h0=H0, rp=0.005, k=None):
+    def impact(sweep, name, rel, v0, h0=H0, rp=0.005, k=None, after=after_peak, wall_rest=False):
         args = ["--from", os.path.join(rel.outdir, "release.restart"), "--v0", f"{v0:.10g}", "--h0", f"{h0:.10g}",
-                "--projectile-radius", f"{rp:g}", "--after-peak", f"{after_peak:g}"]
+                "--projectile-radius", f"{rp:g}", "--after-peak", f"{after:g}"]
+        if wall_rest:  # on until the wall stops: its largest displacement (docs/study-budget.md)
+            args += ["--until-wall-rest"]
         if k:
             args += ["--stiffness", f"{k:g}"]
         meta = dict(sweep=sweep, run=name, wall_mass_kg=rel.args[3], v0_mps=v0, h0_m=h0, projectile_radius_m=rp,
@@ -121,9 +126,13 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None):
             for m in ms:
                 rel = release(m)
                 for v0 in vs:
-                    t = impact(sweep, f"M{m:g}-v{v0:.4g}", rel, v0)
-                    if sweep == "table1" and m == REFERENCE_MASS and v0 == 10.0:
-                        t.args += ["--data-every", "1500"]  # frames for the Fig. 4 snapshots (about 60 MB)
+                    if sweep != "table1":
+                        impact(sweep, f"M{m:g}-v{v0:.4g}", rel, v0)
+                    elif m == REFERENCE_MASS and v0 == 10.0:  # frames for the Fig. 4 snapshots (about 60 MB), after too
+                        t = impact(sweep, f"M{m:g}-v{v0:.4g}", rel, v0, wall_rest=True)
+                        t.args += ["--data-every", "1500"]
+                    else:
+                        impact(sweep, f"M{m:g}-v{v0:.4g}", rel, v0, after=table1_after_peak, wall_rest=True)
         elif sweep == "fig9":
             rel = release(REFERENCE_MASS)
             for v in SPEEDS:
@@ -328,7 +337,11 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--bin", default=os.path.join(REPO, "build"))
     ap.add_argument("--bed", default=os.path.join(REPO, "data", "fill.restart"), help="settled bed (a fill's restart)")
-    ap.add_argument("--after-peak", type=float, default=0.02, help="impact run time after the peak [s]")
+    ap.add_argument("--after-peak", type=float, default=0.02, help="impact run time after the peak [s] (fig9, fig11, "
+                    "fig12, reduced: at 0.25 m/s the peak comes 14 ms after contact)")
+    ap.add_argument("--table1-after-peak", type=float, default=0.003,
+                    help="table1's impacts (v0 >= 3.5 m/s: the peak within 1.3 ms of contact) run this long after the "
+                    "peak, and on until the wall has been at rest 1 ms [s]")
     ap.add_argument("--masses", help="comma-separated wall masses instead of the sweep's")
     ap.add_argument("--v0", help="comma-separated v0 instead of the sweep's")
     ap.add_argument("--dry-run", action="store_true")
@@ -342,8 +355,9 @@ def main():
         sys.exit(f"error: --bed '{a.bed}' does not exist")
     a.out, a.bed, a.bin = os.path.abspath(a.out), os.path.abspath(a.bed), os.path.abspath(a.bin)
     floats = lambda s: [float(x) for x in s.split(",")] if s else None
-    tasks = build_tasks(a.sweeps, a.out, a.bed, a.after_peak, floats(a.masses), floats(a.v0))
-    argv = a.sweeps + ["--out", a.out, "--bed", a.bed, "--bin", a.bin, "--after-peak", f"{a.after_peak:g}"]
+    tasks = build_tasks(a.sweeps, a.out, a.bed, a.after_peak, floats(a.masses), floats(a.v0), a.table1_after_peak)
+    argv = a.sweeps + ["--out", a.out, "--bed", a.bed, "--bin", a.bin, "--after-peak", f"{a.after_peak:g}",
+                       "--table1-after-peak", f"{a.table1_after_peak:g}"]
     argv += (["--masses", a.masses] if a.masses else []) + (["--v0", a.v0] if a.v0 else [])
     if a.dry_run:
         for t in tasks:

@@ -62,9 +62,11 @@ target_compile_definitions(reference_tests PRIVATE DPM_SOURCE_DATA="${PROJECT_SO
 add_dependencies(reference_tests impact)
 add_test(NAME reference_impact COMMAND reference_tests -tc=reference*)
 add_test(NAME reference_threads COMMAND reference_tests "-tc=the reference impact gives*")
+add_test(NAME reference_short COMMAND reference_tests "-tc=stopping 3 ms*")
 add_test(NAME reference_flight COMMAND reference_tests -tc=starting*)
 add_test(NAME reference_weight COMMAND reference_tests -tc=with*)
-set_tests_properties(reference_impact reference_threads reference_flight reference_weight PROPERTIES LABELS regression)
+set_tests_properties(reference_impact reference_threads reference_short reference_flight reference_weight
+                     PROPERTIES LABELS regression)
 
 # Long (opt-in): the shipped beds in data/ are still what the drivers produce.
 add_test(NAME regenerate_data COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_data.sh ${PROJECT_BINARY_DIR})

@@ -116,6 +116,32 @@ TEST_CASE("the reference impact gives the same bits on one and two threads, its 
     }
 }
 
+TEST_CASE("stopping 3 ms after the peak once the wall is at rest gives the 20 ms run's peak, W* and dx_max") {
+    // The sweep's table1 impacts stop 3 ms after the peak, and only once the movable wall has been at rest 1 ms
+    // (--until-wall-rest; docs/study-budget.md). The simulation up to the stop is the 20 ms run's, so the reductions
+    // are the pinned ones, bit for bit (the same tolerances as the pins: libm's last digit in the set-up), and the
+    // wall's largest displacement is complete: the reference wall moves only during the peak (1.5638e-5 m).
+    const test::TempDir tmp("reference-short");
+    const std::string dir = runImpact(tmp, "short", "--after-peak 0.003 --until-wall-rest");
+    const auto s = analysis::readJson(dir + "/summary.json");
+    CHECK(s.number("W_star_N") == doctest::Approx(PINNED_W_STAR).epsilon(1e-9));
+    CHECK(s.number("F_max_N") == doctest::Approx(PINNED_F_MAX).epsilon(1e-9));
+    CHECK(std::abs(s.number("t_peak_s") - PINNED_T_PEAK) < 0.55e-6);
+    CHECK(s.number("dx_max_m") == doctest::Approx(1.5638106768189886e-05).epsilon(1e-9));
+    // it stopped where it should: at the later of 3 ms past the peak and 1 ms after the wall's last motion (here the
+    // latter: the wall moves until 2.25 ms after the peak), within two steps (1.1 us each)
+    const auto log = analysis::readTable(dir + "/impact.log");
+    const auto time = log.get("time"), v = log.get("v_wall"), F = log.get("F_base");
+    const std::size_t peak = std::max_element(F.begin(), F.end()) - F.begin();
+    std::size_t moved = 0;
+    for (std::size_t r = 0; r < v.size(); ++r)
+        if (v[r] != 0) moved = r;
+    REQUIRE(moved > peak); // the reference wall is still sliding after the peak
+    const double due = std::max(time[peak] + 3e-3, time[moved] + 1e-3);
+    CHECK(time.back() >= due - 1e-9);
+    CHECK(time.back() < due + 2.2e-6);
+}
+
 TEST_CASE("starting the projectile at h0 gives the same peak as the analytic start, within the chaotic spread") {
     // The grain dynamics is chaotic: a shift of the projectile's start changes the peak. We measure the spread over
     // analytic starts at several placement gaps (0.1, 0.5, 1, 2 mm: all give the same impact speed) and require the

@@ -137,7 +137,9 @@ void Impact::recordStep() {
     if (phase_ == Phase::REST && observed_.restComplete()) phase_ = Phase::PLACE;
     if (!impact) return;
     trackEnergyBalance();
-    if (observed_.inContact() && row.time - observed_.peak().peak().time >= p.afterPeak) done_ = true;
+    if (wall_->isSliding()) wallMovedAt_ = row.time;
+    const bool wallDone = !p.untilWallRest || wallMovedAt_ < 0 || row.time - wallMovedAt_ >= p.wallRestTime;
+    if (observed_.inContact() && row.time - observed_.peak().peak().time >= p.afterPeak && wallDone) done_ = true;
 }
 
 void Impact::trackEnergyBalance() {

@@ -33,6 +33,11 @@ struct ImpactParameters : SceneParameters {
     double placementGap = 1e-4;      ///< gap between projectile and the highest grain beneath it at placement [m]
     double offsetX = 0, offsetY = 0; ///< impact point relative to the centre of the footprint [m]
     double afterPeak = 0.02;         ///< run this long after the peak of F_base [s]: shows the drop and the return
+    /// Run on, after afterPeak, until the movable wall has been at rest for wallRestTime: a wall the impact set
+    /// sliding slides on for up to some 0.1 s after the peak, and its largest displacement (dx_max) is reached only
+    /// when it stops (docs/study-budget.md). F_max, its time and W* do not depend on it.
+    bool untilWallRest = false;
+    double wallRestTime = 1e-3;      ///< [s]
     bool flight = false;             ///< simulate the free fall from h0
     unsigned fstatEvery = 100;       ///< steps between .fstat frames of the wall contacts
 };
@@ -97,6 +102,7 @@ private:
     double start_ = 0, weight_ = 0;
     double zContact_ = 0, zPlace_ = 0, vPlace_ = 0, vImpactAnalytic_ = 0, placeTime_ = 0;
     bool done_ = false;
+    double wallMovedAt_ = -1; ///< the last time [s, the run's clock] the movable wall moved (-1: never)
     std::uint64_t placeStep_ = 0;
     double energyBase_ = 0, energyError_ = 0;
     bool energyBaseSet_ = false;
