@@ -95,7 +95,8 @@ def table1_masses():
     return [float(r.split(",")[0]) for r in rows[1:]]
 
 
-def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_after_peak=0.003):
+def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_after_peak=0.003,
+                release_tolerance=1e-5):
     tasks, by_name = [], {}
 
     def add(t):
@@ -106,7 +107,8 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_afte
 
     def release(mass, source=bed, tag=""):
         return add(Task(f"release{tag}-{mass:g}", "release", os.path.join(out, "releases", f"{tag or 'bed'}-{mass:g}"),
-                        ["--from", source, "--wall-mass", f"{mass:g}", "--t-max", "10"]))
+                        ["--from", source, "--wall-mass", f"{mass:g}", "--t-max", "10",
+                         "--settle-tolerance", f"{release_tolerance:g}"]))
 
     def impact(sweep, name, rel, v0, h0=H0, rp=0.005, k=None, after=after_peak, wall_rest=False):
         args = ["--from", os.path.join(rel.outdir, "release.restart"), "--v0", f"{v0:.10g}", "--h0", f"{h0:.10g}",
@@ -342,6 +344,10 @@ def main():
     ap.add_argument("--table1-after-peak", type=float, default=0.003,
                     help="table1's impacts (v0 >= 3.5 m/s: the peak within 1.3 ms of contact) run this long after the "
                     "peak, and on until the wall has been at rest 1 ms [s]")
+    ap.add_argument("--release-tolerance", type=float, default=1e-5,
+                    help="a release ends once the wall rests and the grains' kinetic energy is below this x M g d "
+                    "(release's default is 1e-7; 1e-5 moves W* and F_max by at most 0.1 %% and 0.25 %%, far inside "
+                    "the bed-to-bed spread: docs/speed-accuracy.md)")
     ap.add_argument("--masses", help="comma-separated wall masses instead of the sweep's")
     ap.add_argument("--v0", help="comma-separated v0 instead of the sweep's")
     ap.add_argument("--dry-run", action="store_true")
@@ -355,9 +361,11 @@ def main():
         sys.exit(f"error: --bed '{a.bed}' does not exist")
     a.out, a.bed, a.bin = os.path.abspath(a.out), os.path.abspath(a.bed), os.path.abspath(a.bin)
     floats = lambda s: [float(x) for x in s.split(",")] if s else None
-    tasks = build_tasks(a.sweeps, a.out, a.bed, a.after_peak, floats(a.masses), floats(a.v0), a.table1_after_peak)
+    tasks = build_tasks(a.sweeps, a.out, a.bed, a.after_peak, floats(a.masses), floats(a.v0), a.table1_after_peak,
+                        a.release_tolerance)
     argv = a.sweeps + ["--out", a.out, "--bed", a.bed, "--bin", a.bin, "--after-peak", f"{a.after_peak:g}",
-                       "--table1-after-peak", f"{a.table1_after_peak:g}"]
+                       "--table1-after-peak", f"{a.table1_after_peak:g}", "--release-tolerance",
+                       f"{a.release_tolerance:g}"]
     argv += (["--masses", a.masses] if a.masses else []) + (["--v0", a.v0] if a.v0 else [])
     if a.dry_run:
         for t in tasks:
