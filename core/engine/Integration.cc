@@ -62,13 +62,9 @@ Displacements ParticleIntegration::kickAndDrift(ParticleHandler& P, Integrator m
             if (k < nSmall) disp.see(d2);
         }
         threadDisp_[threadIndex()] = disp;
-        if (T > 1)
-            threads.particleShares.addBusy(threadIndex(), T,
-                                           std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count());
+        threads.particleWorkDone(threadIndex(), T, from);
     }
-    if (T > 1)
-        threads.timePass(threads.particleShares,
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - passFrom).count());
+    threads.particlePassDone(T, passFrom);
     Displacements all;
     for (const Displacements& d : threadDisp_) all.see(d.firstSq), all.see(d.secondSq);
     finiteState = finite != 0;
@@ -88,13 +84,9 @@ void ParticleIntegration::halfKick(ParticleHandler& P, double h, Threads& thread
             P.v[k] = ParticleHandler::halfKick(P.v[k], P.f[k], P.invM[k], h);
             P.w[k] = ParticleHandler::halfKick(P.w[k], P.t[k], P.invI[k], h);
         }
-        if (T > 1)
-            threads.particleShares.addBusy(threadIndex(), T,
-                                           std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count());
+        threads.particleWorkDone(threadIndex(), T, from);
     }
-    if (T > 1)
-        threads.timePass(threads.particleShares,
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - passFrom).count());
+    threads.particlePassDone(T, passFrom);
 }
 
 } // namespace dpm

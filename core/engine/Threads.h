@@ -8,6 +8,7 @@
 #include "core/engine/ThreadGovernor.h"
 #include "core/engine/ThreadIndex.h"
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <utility>
@@ -94,6 +95,17 @@ public:
         if (!timers_) return;
         timers_->waits += most - mean;
         timers_->overhead += std::max(0.0, wall - most);
+    }
+    /// The particle passes' timing: thread t's working time since `from`, for their load balance (T > 1 only)...
+    void particleWorkDone(int t, int T, std::chrono::steady_clock::time_point from) {
+        if (T > 1) particleShares.addBusy(t, T, secondsSince(from));
+    }
+    /// ... and the whole pass's time since `passFrom`, for the waits (T > 1 only).
+    void particlePassDone(int T, std::chrono::steady_clock::time_point passFrom) {
+        if (T > 1) timePass(particleShares, secondsSince(passFrom));
+    }
+    static double secondsSince(std::chrono::steady_clock::time_point t) {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     }
     /// Where timePass adds the waits (null: not timing).
     void setTimers(StepTimers* t) { timers_ = t; }

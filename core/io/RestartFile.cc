@@ -154,28 +154,27 @@ void DPMBase::parseRestart(std::istream& is, const std::string& path) {
 
 void DPMBase::parseRestartRun(RestartLines& in) {
     const std::string& path = in.path;
-    auto next = [&](const char* what) { return in.next(what); };
-    auto head = next("header");
+    auto head = in.next("header");
     if (head.tokens().empty() || head.tokens()[0] != "dpm-impact-restart")
         fail("restart file '{}' is not a restart file of this code (first word '{}')", path,
              head.tokens().empty() ? "" : head.tokens()[0]);
     const std::string name = head.after("name");
-    readFileLine(next("dataFile line"), dataFile);
-    readFileLine(next("fStatFile line"), fStatFile);
-    readFileLine(next("eneFile line"), eneFile);
-    readFileLine(next("restartFile line"), restartFile);
+    readFileLine(in.next("dataFile line"), dataFile);
+    readFileLine(in.next("fStatFile line"), fStatFile);
+    readFileLine(in.next("eneFile line"), eneFile);
+    readFileLine(in.next("restartFile line"), restartFile);
     // the stored name is the file's name without its folder: the outputs go beside the restart file
     setName((std::filesystem::path(path).parent_path() / std::filesystem::path(name).filename()).string());
-    auto dom = next("domain line");
+    auto dom = in.next("domain line");
     min_ = {dom.getDouble("xMin"), dom.getDouble("yMin"), dom.getDouble("zMin")};
     max_ = {dom.getDouble("xMax"), dom.getDouble("yMax"), dom.getDouble("zMax")};
-    auto tl = next("time line");
+    auto tl = in.next("time line");
     dt_ = tl.getDouble("timeStep");
     time_ = tl.getDouble("time");
     step_ = static_cast<std::uint64_t>(tl.getInt("ntimeSteps"));
     timeMax_ = tl.getDouble("timeMax");
     if (tl.has("integrator")) integrator_ = integratorFromString(tl.after("integrator"));
-    auto gl = next("gravity line");
+    auto gl = in.next("gravity line");
     gravity_ = gl.getVec3D("gravity");
     std::array<std::uint64_t, 4> st{};
     for (int i = 0; i < 4; ++i) st[i] = parseUnsigned(gl.after("random", i), "random");
@@ -191,12 +190,11 @@ void DPMBase::parseRestartRun(RestartLines& in) {
 }
 
 long long DPMBase::parseRestartWalls(RestartLines& in) {
-    auto next = [&](const char* what) { return in.next(what); };
-    auto wl = next("Walls line");
+    auto wl = in.next("Walls line");
     wallHandler.clear();
     const auto nw = parseInt(wl.after("Walls"), "Walls");
     for (long long i = 0; i < nw; ++i) {
-        auto l = next("wall line");
+        auto l = in.next("wall line");
         auto w = WallHandler::create(l.tokens().at(0));
         w->read(l);
         wallHandler.add(std::move(w));
@@ -206,12 +204,11 @@ long long DPMBase::parseRestartWalls(RestartLines& in) {
 
 long long DPMBase::parseRestartParticles(RestartLines& in) {
     const std::string& path = in.path;
-    auto next = [&](const char* what) { return in.next(what); };
-    auto pl = next("Particles line");
+    auto pl = in.next("Particles line");
     particleHandler.clear();
     const auto np = parseInt(pl.after("Particles"), "Particles");
     for (long long i = 0; i < np; ++i) {
-        auto l = next("particle line");
+        auto l = in.next("particle line");
         if (l.getInt("id") != i) fail("restart file '{}': particle {} is listed as id {}", path, i, l.getInt("id"));
         const auto sp = l.getInt("indSpecies");
         if (sp < 0 || sp >= speciesHandler.getNumberOfObjects())
@@ -237,12 +234,11 @@ long long DPMBase::parseRestartParticles(RestartLines& in) {
 
 void DPMBase::parseRestartInteractions(RestartLines& in, long long np, long long nw) {
     const std::string& path = in.path;
-    auto next = [&](const char* what) { return in.next(what); };
-    auto il = next("Interactions line");
+    auto il = in.next("Interactions line");
     const auto ni = parseInt(il.after("Interactions"), "Interactions");
     records_.clear();
     for (long long i = 0; i < ni; ++i) {
-        auto l = next("interaction line");
+        auto l = in.next("interaction line");
         const Vec3D spring = l.getVec3D("slidingSpring");
         const double fn = l.getDouble("normalForce");
         const Vec3D ft = l.getVec3D("tangentialForce");
