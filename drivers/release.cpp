@@ -42,6 +42,8 @@ po::options_description optionTable(Options& o) {
         "check-every", po::value(&o.checkEvery)->default_value(o.checkEvery), "steps between rest checks")(
         "log-every", po::value(&o.logEvery)->default_value(o.logEvery), "steps between wall-log lines")(
         "t-max", po::value(&o.tMax)->default_value(o.tMax), "give up after this simulated time [s]")(
+        "time-step-factor", po::value(&o.p.timeStepFactor)->default_value(o.p.timeStepFactor),
+        "dt = factor x t_c, t_c from the bed's stiffness (default: the bed's own time step, the fill's t_c/50)")(
         "checkpoint-every", po::value(&o.checkpointEvery)->default_value(o.checkpointEvery),
         "simulated time between checkpoints (release.restart) [s]")(
         "resume", "continue an interrupted release from <out>/release.restart (--from is not read; a --t-max given "
@@ -55,9 +57,22 @@ void checkOptions(Options& o, const po::variables_map& given) {
     driver::requireInRange("wall-mass", o.p.wallMass, 1e-3, 1e3, "kg");
     driver::requireInRange("eta", o.p.eta, 0, 1e3, "1/kg");
     driver::requirePositive("t-max", o.tMax, "s");
+    driver::requireInRange("time-step-factor", o.p.timeStepFactor, 1e-4, 1, "");
     driver::requirePositive("checkpoint-every", o.checkpointEvery, "s");
     if (o.checkEvery == 0 || o.logEvery == 0) fail("--check-every and --log-every must be >= 1");
     o.resume = given.count("resume") > 0;
+}
+
+/// --time-step-factor: dt = factor x t_c, with t_c = 55 us scaled to the bed's stiffness as in Sec. IV B (a bed file's
+/// stiffness is the scene's). A resumed release keeps its checkpoint's time step, so the factor must give the same.
+void setTimeStep(scene::Release& r, const Options& o) {
+    scene::SceneParameters p = o.p;
+    if (r.speciesHandler.getNumberOfObjects() > 0)
+        p.setStiffnessKeepingRestitution(r.speciesHandler.getObject(0)->getStiffness());
+    if (r.resumed && r.getTimeStep() != p.timeStep())
+        fail("--time-step-factor {} gives dt = {} s; the checkpoint of this release runs at {} s", o.p.timeStepFactor,
+             p.timeStep(), r.getTimeStep());
+    r.setTimeStep(p.timeStep());
 }
 
 /// The bed (the fill's restart, a bed file, or the checkpoint of an interrupted release) and the outputs.
@@ -77,6 +92,7 @@ void setUp(scene::Release& r, const Options& o, const po::variables_map& given) 
     } else if (scene::isRestartFile(r.from)) {
         r.readRestartFile(r.from);
     }
+    if (given.count("time-step-factor") && !given["time-step-factor"].defaulted()) setTimeStep(r, o);
     r.setName(o.out + "/release");
     r.dataFile.setFileType(FileType::NO_FILE);
     r.fStatFile.setFileType(FileType::NO_FILE);

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Sweeps of the paper reproduction: independent runs of the drivers, resumable, a results table.
 
-  drivers/sweep.py SWEEP [SWEEP ...] --out DIR [--jobs 2] [--bin build] [--bed data/fill.restart]
+  drivers/sweep.py SWEEP [SWEEP ...] --out DIR [--jobs 2] [--bin build] [--bed data/fill.restart | --fill-seed N]
   drivers/sweep.py table1 --out sweep --dry-run               # list the runs
   drivers/sweep.py table1 fig9 --out sweep --slurm submit.sh  # a Slurm job-array script instead of running here
 
@@ -14,7 +14,8 @@ Sweeps (paper Sec. III-IV):
            its own fill and release first (Fig. 11)
   fig12    projectile radius 5, 10, 20, 40 mm at the four v0 (16 impacts; Fig. 12)
   reduced  a few masses at one velocity (3.4914 and 1.0474 kg, v0 = 10 m/s): the pipeline end to end, for the tests
-The table1 impacts stop 3 ms after the peak once the movable wall has been at rest 1 ms (--table1-after-peak; their
+The releases run at dt = t_c/10 (--release-time-step-factor; the impacts at the paper's t_c/50), to 1e-5 M g d
+(--release-tolerance). The table1 impacts stop 3 ms after the peak once the movable wall has been at rest 1 ms (--table1-after-peak; their
 dx_max is then complete), the others --after-peak after it (docs/study-budget.md). Runs start longest first where
 their order is free; each of the --jobs runs at once gets an equal share of the cores (--threads).
 Every run is a separate process of build/fill, build/release or build/impact with its output in its own directory;
@@ -96,7 +97,7 @@ def table1_masses():
 
 
 def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_after_peak=0.003,
-                release_tolerance=1e-5):
+                release_tolerance=1e-5, release_time_step_factor=0.1, fill_seed=None):
     tasks, by_name = [], {}
 
     def add(t):
@@ -105,10 +106,19 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_afte
             tasks.append(t)
         return by_name[t.name]
 
+    bed_fill = None
+    if fill_seed is not None:  # the sweep's own bed instead of --bed (seed 1 is the shipped data/fill.restart)
+        bed_fill = add(Task(f"fill-seed{fill_seed}", "fill", os.path.join(out, "fills", f"seed{fill_seed}"),
+                            ["--seed", str(fill_seed)]))
+        bed = os.path.join(bed_fill.outdir, "fill.restart")
+
     def release(mass, source=bed, tag=""):
+        args = ["--from", source, "--wall-mass", f"{mass:g}", "--t-max", "10", "--settle-tolerance",
+                f"{release_tolerance:g}"]
+        if release_time_step_factor:  # 0: the bed's own time step
+            args += ["--time-step-factor", f"{release_time_step_factor:g}"]
         return add(Task(f"release{tag}-{mass:g}", "release", os.path.join(out, "releases", f"{tag or 'bed'}-{mass:g}"),
-                        ["--from", source, "--wall-mass", f"{mass:g}", "--t-max", "10",
-                         "--settle-tolerance", f"{release_tolerance:g}"]))
+                        args, [bed_fill.name] if bed_fill and source == bed else []))
 
     def impact(sweep, name, rel, v0, h0=H0, rp=0.005, k=None, after=after_peak, wall_rest=False):
         args = ["--from", os.path.join(rel.outdir, "release.restart"), "--v0", f"{v0:.10g}", "--h0", f"{h0:.10g}",
@@ -348,6 +358,11 @@ def main():
                     help="a release ends once the wall rests and the grains' kinetic energy is below this x M g d "
                     "(release's default is 1e-7; 1e-5 moves W* and F_max by at most 0.1 %% and 0.25 %%, far inside "
                     "the bed-to-bed spread: docs/speed-accuracy.md)")
+    ap.add_argument("--release-time-step-factor", type=float, default=0.1,
+                    help="the releases' time step dt = factor x t_c (0: the bed's own, the fill's t_c/50; the impacts "
+                    "keep t_c/50 whatever the release used; docs/speed-accuracy.md)")
+    ap.add_argument("--fill-seed", type=int, help="make the bed with build/fill --seed N first, instead of --bed "
+                    "(seed 1 gives the shipped data/fill.restart, bit for bit)")
     ap.add_argument("--masses", help="comma-separated wall masses instead of the sweep's")
     ap.add_argument("--v0", help="comma-separated v0 instead of the sweep's")
     ap.add_argument("--dry-run", action="store_true")
@@ -362,10 +377,11 @@ def main():
     a.out, a.bed, a.bin = os.path.abspath(a.out), os.path.abspath(a.bed), os.path.abspath(a.bin)
     floats = lambda s: [float(x) for x in s.split(",")] if s else None
     tasks = build_tasks(a.sweeps, a.out, a.bed, a.after_peak, floats(a.masses), floats(a.v0), a.table1_after_peak,
-                        a.release_tolerance)
+                        a.release_tolerance, a.release_time_step_factor, a.fill_seed)
     argv = a.sweeps + ["--out", a.out, "--bed", a.bed, "--bin", a.bin, "--after-peak", f"{a.after_peak:g}",
                        "--table1-after-peak", f"{a.table1_after_peak:g}", "--release-tolerance",
-                       f"{a.release_tolerance:g}"]
+                       f"{a.release_tolerance:g}", "--release-time-step-factor", f"{a.release_time_step_factor:g}"]
+    argv += ["--fill-seed", str(a.fill_seed)] if a.fill_seed is not None else []
     argv += (["--masses", a.masses] if a.masses else []) + (["--v0", a.v0] if a.v0 else [])
     if a.dry_run:
         for t in tasks:

@@ -12,9 +12,9 @@ build=$1
 here=$(cd "$(dirname "$0")/.." && pwd)
 make_work_folder sweep-reduced
 work=$work/sweep
-# (the releases at release's own rest tolerance, so that the heavy wall's bed is the shipped one)
+# (the releases at release's own rest tolerance and time step, so that the heavy wall's bed is the shipped one)
 python3 "$here/drivers/sweep.py" reduced --out "$work" --bin "$build" --after-peak 0.003 --release-tolerance 1e-7 \
-  --jobs 2 > "$work.log" 2>&1 ||
+  --release-time-step-factor 0 --jobs 2 > "$work.log" 2>&1 ||
   { echo "FAIL: sweep exited $?"; tail -5 "$work.log"; exit 1; }
 csv=$work/results.csv
 [ -f "$csv" ] || { echo "FAIL: no results.csv"; exit 1; }
@@ -33,7 +33,7 @@ awk -v a="$Flight" -v b="$Fheavy" 'BEGIN{exit !(a < b)}' ||
 awk -v a="$dxl" -v b="$dxh" 'BEGIN{exit !(a > 5*b)}' || { echo "FAIL: the light wall moved $dxl m, not 5 times more than $dxh m"; status=1; }
 # resumable: a second call runs nothing
 python3 "$here/drivers/sweep.py" reduced --out "$work" --bin "$build" --after-peak 0.003 --release-tolerance 1e-7 \
-  > "$work.again.log" 2>&1
+  --release-time-step-factor 0 > "$work.again.log" 2>&1
 grep -q "4 already done, 0 to run" "$work.again.log" || { echo "FAIL: second call re-ran finished runs"; cat "$work.again.log"; status=1; }
 # the sweep's own wall-clock record: both invocations, the first with the 4 runs it ran
 python3 - "$work/sweep.json" <<'PY' || { echo "FAIL: sweep.json"; cat "$work/sweep.json"; status=1; }
