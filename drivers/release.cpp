@@ -70,8 +70,8 @@ void setTimeStep(scene::Release& r, const Options& o) {
     if (r.speciesHandler.getNumberOfObjects() > 0)
         p.setStiffnessKeepingRestitution(r.speciesHandler.getObject(0)->getStiffness());
     if (r.resumed && r.getTimeStep() != p.timeStep())
-        fail("--time-step-factor {} gives dt = {} s; the checkpoint of this release runs at {} s", o.p.timeStepFactor,
-             p.timeStep(), r.getTimeStep());
+        fail("--time-step-factor {} gives dt = {:.6g} s; the checkpoint of this release runs at {:.6g} s",
+             o.p.timeStepFactor, p.timeStep(), r.getTimeStep());
     r.setTimeStep(p.timeStep());
 }
 

@@ -2,7 +2,8 @@
 # release --resume: a release killed (SIGKILL) while the light wall slides, then continued with --resume, ends with the
 # same particle and wall states bit for bit as an uninterrupted run, and writes the same wall log (the log lines after
 # the last checkpoint are dropped and rewritten). Both runs stop at --t-max 0.03 s, before the wall comes to rest, so
-# they must also exit with status 3 and the "not at rest" error.
+# they must also exit with status 3 and the "not at rest" error. With --time-step-factor the release runs at that
+# step, and a resume at another step is refused.
 # Usage: release_resume.sh SMALL_BED_FOLDER_FILE RELEASE_PROGRAM   (the file names the folder of the small_bed
 # test's bed, small_bed.sh; the bed is copied into this test's temporary folder, removed when the test passes)
 set -u
@@ -37,5 +38,15 @@ if ! cmp -s "$work/full/release-wall.log" "$work/killed/release-wall.log"; then
 fi
 dx=$(tail -1 "$work/full/release-wall.log" | awk '{print $2}')
 awk -v d="$dx" 'BEGIN{exit !(d > 0)}' || { echo "FAIL: the wall did not move ($dx m): the test would not exercise a sliding wall"; status=1; }
+# --time-step-factor: dt = 0.1 t_c = 5.5e-6 s (t_c = 55 us at the bed's k = 1.2e5 N/m) in place of the fill's t_c/50,
+# and a resume with another factor is refused (it would not end as the uninterrupted run)
+"$release" $args --time-step-factor 0.1 --out "$work/coarse" > "$work/coarse.log" 2>&1
+dt=$(awk '/^timeStep/ {print $2}' "$work/coarse/release.restart")
+awk -v d="$dt" 'BEGIN{exit !((d - 5.5e-6)^2 < (1e-12 * 5.5e-6)^2)}' ||
+  { echo "FAIL: --time-step-factor 0.1 ran at dt = $dt s, not 5.5e-06 s"; status=1; }
+"$release" --out "$work/coarse" --resume --time-step-factor 0.05 > "$work/coarse-resume.log" 2>&1
+rc=$?
+{ [ $rc = 2 ] && grep -q "the checkpoint of this release runs at 5.5e-06 s" "$work/coarse-resume.log"; } ||
+  { echo "FAIL: a resume at another time step exited $rc"; tail -2 "$work/coarse-resume.log"; status=1; }
 [ $status = 0 ] && echo "ok: killed at t = $killedAt s while the wall slid ($dx m by the end), resumed: same state and wall log"
 exit $status

@@ -25,6 +25,8 @@ cli_error(release_mass "--wall-mass 0 kg is out of range; allowed: \\[0.001, 100
           $<TARGET_FILE:release> --wall-mass 0 --out @TMP@/release_mass)
 cli_error(release_resume_missing "cannot open restart file '.*release_resume_missing/release.restart'"
           $<TARGET_FILE:release> --resume --out @TMP@/release_resume_missing)
+cli_error(release_time_step "time step 4.95e-05 s exceeds the stability limit"
+          $<TARGET_FILE:release> --time-step-factor 0.9 --out @TMP@/release_time_step)
 cli_error(impact_simd "unknown SIMD variant 'neon' \\(auto, avx512, avx2, sse2\\)"
           ${CMAKE_COMMAND} -E env DPM_SIMD=neon $<TARGET_FILE:impact>
           --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out @TMP@/impact_simd)
