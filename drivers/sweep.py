@@ -16,8 +16,9 @@ Sweeps (paper Sec. III-IV):
   reduced  a few masses at one velocity (3.4914 and 1.0474 kg, v0 = 10 m/s): the pipeline end to end, for the tests
 The releases run at dt = t_c/10 (--release-time-step-factor; the impacts at the paper's t_c/50), to 1e-5 M g d
 (--release-tolerance). The table1 impacts stop 3 ms after the peak once the movable wall has been at rest 1 ms
-(--table1-after-peak; their dx_max is then complete), the others --after-peak after it (docs/study-budget.md). Runs start longest first where
-their order is free; each of the --jobs runs at once gets an equal share of the cores (--threads).
+(--table1-after-peak; their dx_max is then complete), the others --after-peak after it (docs/study-budget.md).
+Runs start longest first where their order is free; each of the --jobs runs at once gets an equal share of the
+cores (--threads).
 Every run is a separate process of build/fill, build/release or build/impact with its output in its own directory;
 a run whose result file exists is skipped, so a killed sweep continues where it stopped. DIR/results.csv holds one
 row per impact (all parameters and outputs), rewritten (atomically) after every run. Progress: one line per finished
