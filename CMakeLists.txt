@@ -51,6 +51,7 @@ add_library(dpm
   core/io/BedFile.cc
   core/io/File.cc
   core/io/OutputFiles.cc
+  core/io/RunOutputs.cc
   core/io/RestartFile.cc
   core/io/TextIO.cc
   core/io/VtkWriter.cc

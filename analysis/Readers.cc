@@ -15,9 +15,7 @@ namespace dpm::analysis {
 
 namespace {
 std::ifstream open(const std::string& path, const char* what) {
-    std::ifstream in(path);
-    if (!in) fail("cannot open {} file '{}': {}", what, path, std::strerror(errno));
-    return in;
+    return openInputFile(path, fmt::format("{} file", what));
 }
 std::vector<double> numbers(const std::vector<std::string>& t, const std::string& where, std::size_t from = 0) {
     std::vector<double> v;

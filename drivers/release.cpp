@@ -118,6 +118,7 @@ void report(scene::Release& r, const Options& o, const driver::RunClock& clock, 
     driver::printThreadUse("release", r, clock.steps);
     driver::Json j;
     j.add("at_rest", r.isAtRest())
+        .add("N", static_cast<double>(r.particleHandler.getNumberOfObjects()))
         .add("t_release_s", r.getTime() - r.releaseTime())
         .add("dx_final_m", r.displacement())
         .add("dx_max_m", r.maxDisplacement())

@@ -6,13 +6,13 @@
 /// dt/t_c,min in [0.005, 3] (10 halvings); writes stability.csv and stability.png (gnuplot) in --out, where the runs
 /// of the impact program go too.
 ///   stability --out stability-map
+#include "core/io/File.h"
 #include "scene/DriverCommon.h"
 #include "scene/Stability.h"
 
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
 #include <utility>
 
 using namespace dpm;
@@ -72,8 +72,8 @@ int main(int argc, char** argv) {
              {std::pair{"verlet", Integrator::VELOCITY_VERLET}, std::pair{"euler", Integrator::SYMPLECTIC_EULER},
               std::pair{"explicit-euler", Integrator::EXPLICIT_EULER}})
             mapIntegrator(s, o, name, integrator, csv, dat, row);
-        std::ofstream(o.out + "/stability.csv") << csv;
-        std::ofstream(o.out + "/stability.dat") << dat;
+        writeFileAtomically(o.out + "/stability.csv", csv);
+        writeFileAtomically(o.out + "/stability.dat", dat);
         scene::plotStabilityMap(o.out, s.tcMin);
         return 0;
     });

@@ -232,15 +232,30 @@ class SweepRecord:
         os.replace(self.path + ".tmp", self.path)
 
 
-def eta_seconds(pending, running, durations, jobs, now):
-    """The time left: each pending run costs the mean of the finished runs of its kind and sweep (else of its kind,
-    else of all), each running one that mean less its time so far; the sum shared by the jobs."""
+def impact_steps(t):
+    """A lower bound of an impact's time steps before any impact has finished: the 5 ms rest window, the peak (1.5 ms
+    after contact at v >= 3 m/s, 15 ms below), --after-peak, 1 ms at rest with --until-wall-rest; dt = t_c/50."""
+    a = t.args
+    after = float(a[a.index("--after-peak") + 1])
+    v0, h0 = float(a[a.index("--v0") + 1]), float(a[a.index("--h0") + 1])
+    v = math.sqrt(v0 * v0 + 2 * G * max(0.0, h0 - BED_TOP))
+    dt = 0.02 * 55e-6 * math.sqrt(1.2e5 / t.meta.get("stiffness_Npm", 1.2e5))
+    return (0.005 + (0.0015 if v >= 3 else 0.015) + after + (0.001 if "--until-wall-rest" in a else 0)) / dt
+
+
+def eta_seconds(pending, running, durations, jobs, now, step_rate=None):
+    """The time left: each pending run costs the mean of the finished runs of its kind and sweep (else of its kind;
+    an impact before any has finished, impact_steps at the step rate measured so far, step_rate [steps/s]; else the
+    mean of all), each running one that cost less its time so far; the sum shared by the jobs."""
     def cost(t):
-        for key in ((t.kind, t.meta.get("sweep")), (t.kind, None), (None, None)):
+        for key in ((t.kind, t.meta.get("sweep")), (t.kind, None)):
             d = durations.get(key)
             if d:
                 return sum(d) / len(d)
-        return 0.0
+        if t.kind == "impact" and step_rate:
+            return impact_steps(t) / step_rate
+        d = durations.get((None, None))
+        return sum(d) / len(d) if d else 0.0
     left = sum(cost(t) for t in pending) + sum(max(0.0, cost(t) - (now - t.start)) for t in running)
     return left / max(1, jobs)
 
@@ -264,6 +279,7 @@ def run(tasks, out, binary, jobs):
     by_name = {t.name: t for t in tasks}
     running, finished, failed, t0, last_status = [], 0, 0, time.time(), time.time()
     durations = {}  # (kind, sweep), (kind, None), (None, None): the finished runs' wall-clock times
+    rates, grains = [], None  # the finished runs' particle-steps/s; the bed's grains (a fill's or release's record)
     record = SweepRecord(out, jobs, threads)
     record.update(0)
     while pending or running:
@@ -297,6 +313,10 @@ def run(tasks, out, binary, jobs):
             if ok:
                 for key in ((t.kind, t.meta.get("sweep")), (t.kind, None), (None, None)):
                     durations.setdefault(key, []).append(dt)
+                record_json = json.load(open(t.result))
+                if isinstance(record_json.get("particle_steps_per_s"), (int, float)):
+                    rates.append(record_json["particle_steps_per_s"])
+                grains = record_json.get("N", grains) if t.kind != "impact" else grains
             detail = ""
             if ok and t.kind == "impact":
                 s = json.load(open(t.result))
@@ -304,7 +324,8 @@ def run(tasks, out, binary, jobs):
             elif not ok:
                 tail = open(t.outdir + ".log").read().strip().splitlines()[-1:] or [""]
                 detail = f": FAILED (exit {t.proc.returncode}): {tail[0]}"
-            eta = eta_seconds(pending, running, durations, jobs, time.time())
+            step_rate = sum(rates) / len(rates) / grains if rates and grains else None
+            eta = eta_seconds(pending, running, durations, jobs, time.time(), step_rate)
             record.update(finished)
             print(f"[{finished + skipped}/{total} done, {len(running)} running, {failed} failed, ETA {eta / 60:.0f} min] "
                   f"{t.name} in {dt:.0f} s{detail}", flush=True)

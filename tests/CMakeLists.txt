@@ -118,6 +118,9 @@ endforeach()
 add_test(NAME threads_default_limit COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=8 OMP_THREAD_LIMIT=2
          $<TARGET_FILE:impact> --help)
 set_tests_properties(threads_default_limit PROPERTIES PASS_REGULAR_EXPRESSION "--threads arg \\(=2\\)")
+add_test(NAME output_lock COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_lock.sh $<TARGET_FILE:fill> $<TARGET_FILE:impact>
+         ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
+add_test(NAME sweep_eta COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_eta.py ${PROJECT_SOURCE_DIR})
 add_test(NAME sweep_threads_per_job COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=4 python3
          ${PROJECT_SOURCE_DIR}/drivers/sweep.py reduced --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-dry-run --jobs 2 --dry-run)
 set_tests_properties(sweep_threads_per_job PROPERTIES PASS_REGULAR_EXPRESSION "release .*--threads 2[^0-9]"

@@ -43,3 +43,30 @@ cli_error(prepare_drop "--base-drop 0.05 m is out of range; allowed: \\[0, 0.01\
           $<TARGET_FILE:prepare> --base-drop 0.05 --out @TMP@/prepare_drop)
 cli_error(prepare_not_restart "is not a restart file of fill"
           $<TARGET_FILE:prepare> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out @TMP@/prepare_not_restart)
+# A write that fails (DPM_FAIL_OUTPUT=<name>: every write to that output fails as on a full disk) at each of an
+# impact's outputs (a short impact on the shipped bed, slow enough that no overlap warning joins the error line): the
+# run removes the files it had already finished, so nothing is left
+foreach(output impact.fstat impact.ene impact.log impact.data summary.json impact.ini)
+  cli_error(impact_write_${output} "cannot write output file .*${output}.*: No space left on device"
+            ${CMAKE_COMMAND} -E env DPM_FAIL_OUTPUT=${output} $<TARGET_FILE:impact> --data-every 1000 --threads 1
+            --from ${PROJECT_SOURCE_DIR}/data/released-3.4914.restart --v0 3 --rest-window 0.001 --after-peak 0.0005
+            --out @TMP@/impact_write_${output})
+endforeach()
+cli_error(release_write_checkpoint "cannot write output file .*release.restart.*: No space left on device"
+          ${CMAKE_COMMAND} -E env DPM_FAIL_OUTPUT=release.restart $<TARGET_FILE:release>
+          --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out @TMP@/release_write_checkpoint)
+# a negative count is refused, not wrapped to 4294967295
+cli_error(impact_negative_count "--fstat-every -1 is out of range; it must be a whole number >= 0"
+          $<TARGET_FILE:impact> --fstat-every -1 --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt
+          --out @TMP@/impact_negative_count)
+cli_error(release_negative_count "--check-every -5 is out of range; it must be a whole number >= 0"
+          $<TARGET_FILE:release> --check-every -5 --out @TMP@/release_negative_count)
+# inputs that are not regular files: refused at once, not read as empty or forever
+cli_error(impact_config_folder "config file '.*' is not a regular file"
+          $<TARGET_FILE:impact> --config ${CMAKE_CURRENT_SOURCE_DIR}/data --out @TMP@/impact_config_folder)
+cli_error(impact_from_device "cannot read bed or restart file '/dev/zero': not a regular file"
+          $<TARGET_FILE:impact> --from /dev/zero --out @TMP@/impact_from_device)
+cli_error(analyse_device "cannot read .* '/dev/zero': not a regular file" $<TARGET_FILE:analyse> reduce /dev/zero)
+# an output folder that cannot be made (even root cannot write into /proc)
+cli_error(impact_folder_unwritable "cannot create output directory '/proc/dpm-impact-out'"
+          $<TARGET_FILE:impact> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out /proc/dpm-impact-out)

@@ -12,8 +12,7 @@
 namespace dpm {
 
 std::vector<BedParticle> readBedFile(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) fail("cannot open bed file '{}': {}", path, std::strerror(errno));
+    std::ifstream in = openInputFile(path, "bed file");
     std::vector<BedParticle> bed;
     std::string line;
     std::size_t lineNo = 0;

@@ -2,6 +2,7 @@
 #include "core/io/File.h"
 
 #include "core/Error.h"
+#include "core/io/RunOutputs.h"
 
 #include <cerrno>
 #include <cstring>
@@ -44,18 +45,43 @@ void File::openIfNeeded() {
     if (!fp_) fail("cannot write output file {}: {}", tmp_, std::strerror(errno));
 }
 
+namespace {
+
+/// Gives `tmp` its final name `path` and records it as this run's (RunOutputs.h); the temporary is removed if the
+/// rename fails.
+void makeFinal(const std::string& tmp, const std::string& path) {
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+        std::error_code ignored;
+        std::filesystem::remove(tmp, ignored);
+        fail("cannot write output file {}: {}", path, ec.message());
+    }
+    runOutputs::add(path);
+}
+
+[[noreturn]] void writeFailed(const std::string& path, int err) {
+    fail("cannot write output file {}: {}", path, std::strerror(err));
+}
+
+/// errno of a failed write (a fault injected for the tests reads as a full disk).
+int writeError(const std::string& path) { return runOutputs::injectedFault(path) ? ENOSPC : errno; }
+
+} // namespace
+
 void File::closeAndRename() {
-    if (std::fclose(fp_) != 0) fail("cannot close output file {}: {}", tmp_, std::strerror(errno));
-    fp_ = nullptr;
-    std::filesystem::rename(tmp_, finalName());
+    std::FILE* fp = fp_;
+    fp_ = nullptr; // closed below whatever happens: abort() must not close it again
+    if (std::fclose(fp) != 0 || runOutputs::injectedFault(finalName())) writeFailed(tmp_, writeError(finalName()));
+    makeFinal(tmp_, finalName());
     tmp_.clear();
 }
 
 void File::flushBuffer() {
     if (buf_.empty()) return;
     openIfNeeded();
-    if (std::fwrite(buf_.data(), 1, buf_.size(), fp_) != buf_.size())
-        fail("cannot write output file {}: {}", tmp_, std::strerror(errno));
+    if (std::fwrite(buf_.data(), 1, buf_.size(), fp_) != buf_.size() || runOutputs::injectedFault(finalName()))
+        writeFailed(tmp_, writeError(finalName()));
     buf_.clear();
 }
 
@@ -84,8 +110,9 @@ std::uint64_t File::flushForCheckpoint() {
     if (type_ != FileType::ONE_FILE) return 0;
     flushBuffer();
     if (!fp_) return 0;
-    std::fflush(fp_);
-    return checkpointBytes_ = static_cast<std::uint64_t>(std::ftell(fp_));
+    const long size = std::fflush(fp_) == 0 ? std::ftell(fp_) : -1;
+    if (size < 0) writeFailed(tmp_, errno);
+    return checkpointBytes_ = static_cast<std::uint64_t>(size);
 }
 
 void File::resume(std::uint64_t bytes) {
@@ -129,14 +156,16 @@ void File::abort() {
 void writeFileAtomically(const std::string& path, const std::string& content) {
     const std::string tmp = path + ".tmp";
     std::FILE* fp = std::fopen(tmp.c_str(), "wb");
-    if (!fp) fail("cannot write {}: {}", tmp, std::strerror(errno));
-    const bool ok = std::fwrite(content.data(), 1, content.size(), fp) == content.size();
-    if (std::fclose(fp) != 0 || !ok) {
+    if (!fp) writeFailed(tmp, errno);
+    bool ok = std::fwrite(content.data(), 1, content.size(), fp) == content.size();
+    ok = std::fclose(fp) == 0 && ok && !runOutputs::injectedFault(path);
+    if (!ok) {
+        const int err = writeError(path);
         std::error_code ec;
         std::filesystem::remove(tmp, ec);
-        fail("cannot write {}: {}", tmp, std::strerror(errno));
+        writeFailed(tmp, err);
     }
-    std::filesystem::rename(tmp, path);
+    makeFinal(tmp, path);
 }
 
 } // namespace dpm

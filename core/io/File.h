@@ -4,7 +4,8 @@
 /// An output file of the simulation (MercuryDPM: File), with its type and save count. Output is buffered and written
 /// under a temporary name: a stream (ONE_FILE) is written to "<name>.part" and renamed when the run finishes; a
 /// numbered or overwritten file (MULTIPLE_FILES, restart) is written to "<name>.tmp" and renamed when complete. A run
-/// that fails or is killed therefore never leaves a half-written file under a final name.
+/// that fails or is killed therefore never leaves a half-written file under a final name. Every write, flush and close
+/// is checked; a file with its final name is recorded as the run's (RunOutputs.h), so that a failing run removes it.
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -79,7 +80,8 @@ private:
     std::uint64_t checkpointBytes_ = 0;
 };
 
-/// Writes `content` to `path` atomically (temporary name, then rename).
+/// Writes `content` to `path` atomically (temporary name, then rename), every write checked; `path` is then one of
+/// this run's outputs (RunOutputs.h).
 void writeFileAtomically(const std::string& path, const std::string& content);
 
 } // namespace dpm

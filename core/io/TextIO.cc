@@ -3,6 +3,8 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <cstdlib>
 #include <iostream>
 #include <mutex>
@@ -36,6 +38,15 @@ std::vector<std::string> tokenize(std::string_view line) {
         i = j;
     }
     return out;
+}
+
+std::ifstream openInputFile(const std::string& path, std::string_view what) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) fail("cannot open {} '{}': {}", what, path, std::strerror(ENOENT));
+    if (!std::filesystem::is_regular_file(path, ec)) fail("cannot read {} '{}': not a regular file", what, path);
+    std::ifstream in(path);
+    if (!in) fail("cannot open {} '{}': {}", what, path, std::strerror(errno));
+    return in;
 }
 
 double parseDouble(std::string_view s, std::string_view what) {

@@ -8,6 +8,7 @@
 
 #include <charconv>
 #include <cstdint>
+#include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,10 @@ namespace dpm {
 /// Shortest decimal text that parses back to exactly x.
 std::string exact(double x);
 std::string exact(const Vec3D& v);
+
+/// Opens a text input for reading: a regular file only (a folder would read as empty, a device such as /dev/zero
+/// forever), else a one-line error naming `what` and `path`.
+std::ifstream openInputFile(const std::string& path, std::string_view what);
 
 /// Split a line on blanks.
 std::vector<std::string> tokenize(std::string_view line);

@@ -3,14 +3,18 @@
 
 #include "core/io/BedFile.h"
 #include "core/Error.h"
+#include "core/io/TextIO.h"
 
+#include <filesystem>
 #include <fstream>
 
 namespace dpm::scene {
 
 bool isRestartFile(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) fail("cannot open '{}' (expected a restart file or an 'x y z r' bed file)", path);
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec))
+        fail("cannot open '{}' (expected a restart file or an 'x y z r' bed file)", path);
+    std::ifstream in = openInputFile(path, "bed or restart file");
     std::string word;
     in >> word;
     return word == "dpm-impact-restart";

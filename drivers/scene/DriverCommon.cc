@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "DriverCommon.h"
 
+#include "core/io/File.h"
+#include "core/io/RunOutputs.h"
+
 #include <boost/make_shared.hpp>
 #include <cerrno>
 #include <chrono>
@@ -12,6 +15,8 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 namespace dpm::driver {
@@ -79,16 +84,46 @@ void printHelp(std::ostream& os, const po::options_description& opts) {
     os << help;
 }
 
+namespace {
+
+/// Boost reads "-1" into an unsigned option as 4294967295: a count or a cadence refuses a sign instead.
+void refuseNegativeCounts(const po::parsed_options& parsed, const po::variables_map& given) {
+    for (const auto& opt : parsed.options) {
+        const auto it = given.find(opt.string_key);
+        if (it == given.end() || opt.value.empty()) continue;
+        const auto& a = it->second.value();
+        if (!boost::any_cast<unsigned>(&a) && !boost::any_cast<std::uint64_t>(&a)) continue;
+        const std::string& v = opt.value.front();
+        const std::size_t first = v.find_first_not_of(" \t");
+        if (first != std::string::npos && v[first] == '-')
+            fail("--{} {} is out of range; it must be a whole number >= 0", opt.string_key, v);
+    }
+}
+
+/// An options file: a regular file of at most 1 MB (a folder or a device is refused, not read as empty or forever).
+void readConfigFile(const std::string& path, po::options_description& opts, po::variables_map& given) {
+    constexpr std::uintmax_t limit = 1u << 20;
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) fail("cannot open config file '{}'", path);
+    if (!std::filesystem::is_regular_file(path, ec)) fail("config file '{}' is not a regular file", path);
+    const auto size = std::filesystem::file_size(path, ec);
+    if (ec || size > limit) fail("config file '{}' has {} bytes; the limit is {}", path, size, limit);
+    std::ifstream in(path);
+    if (!in) fail("cannot open config file '{}'", path);
+    const po::parsed_options parsed = po::parse_config_file(in, opts);
+    po::store(parsed, given);
+    refuseNegativeCounts(parsed, given);
+}
+
+} // namespace
+
 bool parseOptions(int argc, char** argv, po::options_description& opts, po::variables_map& given) {
     opts.add_options()("help", "print this help and exit")("config", po::value<std::string>(),
                                                            "read options from an ini file (key = value per line)");
-    po::store(po::parse_command_line(argc, argv, opts), given);
-    if (given.count("config")) {
-        const std::string path = given["config"].as<std::string>();
-        std::ifstream in(path);
-        if (!in) fail("cannot open config file '{}'", path);
-        po::store(po::parse_config_file(in, opts), given);
-    }
+    const po::parsed_options parsed = po::parse_command_line(argc, argv, opts);
+    po::store(parsed, given);
+    refuseNegativeCounts(parsed, given);
+    if (given.count("config")) readConfigFile(given["config"].as<std::string>(), opts, given);
     if (given.count("help")) {
         printHelp(std::cout, opts);
         std::cout << '\n';
@@ -113,8 +148,7 @@ void writeEffectiveOptions(const std::string& path, const po::variables_map& giv
     std::string s = fmt::format("# effective options of {} (read back with --config)\n", program);
     for (const auto& [key, value] : given)
         if (key != "config" && key != "help" && !value.empty()) s += fmt::format("{} = {}\n", key, optionText(value));
-    std::ofstream(path + ".tmp") << s;
-    std::filesystem::rename(path + ".tmp", path);
+    writeFileAtomically(path, s);
 }
 
 void addThreadsOption(po::options_description& opts, int& threads) {
@@ -167,17 +201,25 @@ std::string Json::str() const {
     return s + "}\n";
 }
 
-void Json::write(const std::string& path) const {
-    std::ofstream(path + ".tmp") << str();
-    std::filesystem::rename(path + ".tmp", path);
-}
+void Json::write(const std::string& path) const { writeFileAtomically(path, str()); }
 
 void makeOutputDirectory(const std::string& dir) {
     std::error_code ec;
     const bool existed = std::filesystem::exists(dir);
     std::filesystem::create_directories(dir, ec);
     if (ec) fail("cannot create output directory '{}': {}", dir, ec.message());
-    if (!existed) createdDirectory() = dir;
+    if (!std::filesystem::is_directory(dir))
+        fail("cannot use '{}' as the output directory: it is not a directory", dir);
+    // one run per folder: the lock is the kernel's, so it ends with the process however the process ends
+    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) fail("cannot open output directory '{}': {}", dir, std::strerror(errno));
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        const int err = errno;
+        ::close(fd);
+        if (err == EWOULDBLOCK) fail("output directory '{}' is in use by another run (choose another --out)", dir);
+        fail("cannot lock output directory '{}': {}", dir, std::strerror(err));
+    }
+    if (!existed) createdDirectory() = dir; // only once the folder is this run's
 }
 
 ScratchDirectory::ScratchDirectory(const std::string& prefix) {
@@ -252,6 +294,7 @@ int run(const std::function<int()>& body) {
     } catch (const std::exception& e) {
         std::cerr << "error: " << e.what() << '\n';
     }
+    runOutputs::removeAll(); // what this run made final: a failed run leaves none of its files
     std::error_code ec;
     if (!createdDirectory().empty() && std::filesystem::is_empty(createdDirectory(), ec))
         std::filesystem::remove(createdDirectory(), ec);

@@ -3,6 +3,7 @@ fits' commands and the definitions."""
 import datetime
 import json
 import math
+import os
 from pathlib import Path
 
 from .common import fm, fmt, isfin, pm, rel, v0_label
@@ -67,35 +68,50 @@ class MarkdownReport:
     def budget_table(self):
         """The budget by part: the fills and releases of the sweep directory (their fill.json / release.json) and the
         done impacts of each sweep (results.csv), in core-seconds (a run's wall-clock times its threads; a run
-        resumed after a kill records only its last part), and the sweep's own wall-clock (sweep.json: the sum of its
-        invocations)."""
+        resumed after a kill records only its last part); each part's span of wall-clock (from its first run's start
+        to its last run's end, a run ending when its result file was written), and the sweep's own wall-clock
+        (sweep.json: the sum of its invocations)."""
+        def run(path, wall, threads):
+            """(core-seconds, start, end) of a run whose result file is path, or None."""
+            if not (isinstance(wall, (int, float)) and math.isfinite(wall)):
+                return None
+            n = threads if isinstance(threads, (int, float)) and threads >= 1 else 1
+            try:
+                end = os.path.getmtime(path)
+            except OSError:
+                end = float("nan")
+            return float(wall) * n, end - float(wall), end
+
         parts = []
         for kind, result in (("fill", "fill.json"), ("release", "release.json")):
-            times = []
+            runs = []
             for p in sorted((self.sweep_out / (kind + "s")).glob("*/" + result)):
                 try:
                     j = json.load(open(p))
                 except (OSError, ValueError):
                     continue
-                w, n = j.get("wall_s"), j.get("input_threads", 1)
-                if isinstance(w, (int, float)) and math.isfinite(w):
-                    times.append(float(w) * (n if isinstance(n, (int, float)) and n >= 1 else 1))
-            parts.append((kind + "s", times))
+                runs.append(run(p, j.get("wall_s"), j.get("input_threads", 1)))
+            parts.append((kind + "s", [r for r in runs if r]))
         for s in SWEEPS:
-            parts.append(("impacts, " + s, [r["wall_s"] * (r.get("threads") if isfin(r.get("threads")) else 1)
-                                            for r in self.runs if r["sweep"] == s and isfin(r["wall_s"])]))
+            runs = [run(self.sweep_out / r["dir"] / "summary.json", r["wall_s"], r.get("threads"))
+                    for r in self.runs if r["sweep"] == s and isfin(r["wall_s"])]
+            parts.append(("impacts, " + s, [r for r in runs if r]))
         parts = [(name, t) for name, t in parts if t]
         if not parts:
             return []
-        md = ["Budget (core-seconds: a run's wall-clock times its threads; a resumed run counts only its last part):",
-              "", "| part | runs | per run: min / median / max | sum |", "|---|---|---|---|"]
+        md = ["Budget (core-seconds: a run's wall-clock times its threads; a resumed run counts only its last part; "
+              "span: from the part's first start to its last end, the parts overlapping in time):", "",
+              "| part | runs | per run: min / median / max | sum | span of wall-clock |", "|---|---|---|---|---|"]
         total = 0.0
-        for name, t in parts:
-            t = sorted(t)
+        for name, runs in parts:
+            t = sorted(r[0] for r in runs)
             total += sum(t)
-            md.append("| %s | %d | %.0f / %.0f / %.0f core-s | %.0f core-s (%.2f core-h) |" % (
-                name, len(t), t[0], t[len(t) // 2], t[-1], sum(t), sum(t) / 3600))
-        md.append("| all | %d | | %.0f core-s (%.2f core-h) |" % (sum(len(t) for _, t in parts), total, total / 3600))
+            span = max(r[2] for r in runs) - min(r[1] for r in runs)
+            md.append("| %s | %d | %.0f / %.0f / %.0f core-s | %.0f core-s (%.2f core-h) | %s |" % (
+                name, len(t), t[0], t[len(t) // 2], t[-1], sum(t), sum(t) / 3600,
+                "%.0f s" % span if math.isfinite(span) else "—"))
+        md.append("| all | %d | | %.0f core-s (%.2f core-h) | |" % (sum(len(t) for _, t in parts), total,
+                                                                    total / 3600))
         md.append("")
         md += self.sweep_wall_clock()
         return md
