@@ -14,7 +14,7 @@ Sweeps (paper Sec. III-IV):
            its own fill and release first (Fig. 11)
   fig12    projectile radius 5, 10, 20, 40 mm at the four v0 (16 impacts; Fig. 12)
   reduced  a few masses at one velocity (3.4914 and 1.0474 kg, v0 = 10 m/s): the pipeline end to end, for the tests
-The releases run at dt = t_c/10 (--release-time-step-factor; the impacts at the paper's t_c/50), to 1e-5 M g d
+The releases run at the bed's own time step (t_c/50; --release-time-step-factor) to 1e-5 M g d
 (--release-tolerance). The table1 impacts stop 3 ms after the peak once the movable wall has been at rest 1 ms
 (--table1-after-peak; their dx_max is then complete), the others --after-peak after it (docs/study-budget.md).
 Runs start longest first where their order is free; each of the --jobs runs at once gets an equal share of the
@@ -98,7 +98,7 @@ def table1_masses():
 
 
 def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_after_peak=0.003,
-                release_tolerance=1e-5, release_time_step_factor=0.1, fill_seed=None):
+                release_tolerance=1e-5, release_time_step_factor=0, fill_seed=None):
     tasks, by_name = [], {}
 
     def add(t):
@@ -380,9 +380,10 @@ def main():
                     help="a release ends once the wall rests and the grains' kinetic energy is below this x M g d "
                     "(release's default is 1e-7; 1e-5 moves W* and F_max by at most 0.1 %% and 0.25 %%, far inside "
                     "the bed-to-bed spread: docs/speed-accuracy.md)")
-    ap.add_argument("--release-time-step-factor", type=float, default=0.1,
-                    help="the releases' time step dt = factor x t_c (0: the bed's own, the fill's t_c/50; the impacts "
-                    "keep t_c/50 whatever the release used; docs/speed-accuracy.md)")
+    ap.add_argument("--release-time-step-factor", type=float, default=0,
+                    help="the releases' time step dt = factor x t_c (0, the default: the bed's own, the fill's t_c/50; "
+                    "the impacts keep t_c/50 whatever the release used). 0.1 is five times cheaper but raises the mean "
+                    "F_max of the walls that slide by 13 %% at 10 m/s: docs/speed-accuracy.md")
     ap.add_argument("--fill-seed", type=int, help="make the bed with build/fill --seed N first, instead of --bed "
                     "(seed 1 gives the shipped data/fill.restart, bit for bit)")
     ap.add_argument("--masses", help="comma-separated wall masses instead of the sweep's")

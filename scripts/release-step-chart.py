@@ -14,7 +14,9 @@ import argparse
 import csv
 import math
 import os
+import subprocess
 import sys
+import tempfile
 
 V0S = [10 / math.sqrt(8), 10 / math.sqrt(4), 10 / math.sqrt(2), 10.0]
 HELD_M = 1e-3  # a wall that moved at most this far in its release held [m]
@@ -48,12 +50,30 @@ def mean_sd(xs):
     return m, (math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1)) if len(xs) > 1 else float("nan"))
 
 
+def plot(png, common, ref, new, label):
+    """F_max against M_w at each v0, both steps (gnuplot, as scripts/report.py draws its figures)."""
+    v0s = sorted({k[1] for k in common})
+    with tempfile.TemporaryDirectory() as d:
+        for i, v0 in enumerate(v0s):
+            with open(os.path.join(d, f"v{i}.dat"), "w") as f:
+                for k in sorted(k for k in common if k[1] == v0):
+                    f.write(f"{k[0]} {ref[k]['F_max_N']} {new[k]['F_max_N']}\n")
+        lines = [f"set terminal pngcairo size 900,600; set output '{png}'", "set logscale x; set xrange [0.2:4]",
+                 "set xlabel 'M_w [kg]'; set ylabel 'F_{base}^{max} [N]'", "set key bottom right font ',9'",
+                 "plot " + ", ".join(
+                     f"'{d}/v{i}.dat' u 1:2 w p pt 6 lc {i + 1} t 'v0 = {v0:.3g} m/s, releases at t_c/50', "
+                     f"'{d}/v{i}.dat' u 1:3 w p pt 2 lc {i + 1} t 'releases at {label}'" for i, v0 in enumerate(v0s))]
+        subprocess.run(["gnuplot"], input="\n".join(lines) + "\n", text=True, check=True)
+    print(f"wrote {png}")
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("results")
     ap.add_argument("--reference", default=os.path.join(here, "..", "docs", "data", "table1-release-dt50.csv"))
     ap.add_argument("--out", help="a figure of F_max against M_w, both steps")
+    ap.add_argument("--label", default="the other step", help="the sweep's step in the figure's key, e.g. t_c/10")
     a = ap.parse_args()
     new, ref = load(a.results, need_release=True), load(a.reference)
     common = sorted(set(new) & set(ref))
@@ -76,23 +96,7 @@ def main():
             line += " - | - | - |"
         print(line)
     if a.out:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(7, 4.5))
-        for i, v0 in enumerate(sorted({k[1] for k in common})):
-            keys = sorted(k for k in common if k[1] == v0)
-            ms = [k[0] for k in keys]
-            ax.plot(ms, [ref[k]["F_max_N"] for k in keys], "o", mfc="none", color=f"C{i}",
-                    label=f"v0 = {v0:.3g} m/s, releases at t_c/50")
-            ax.plot(ms, [new[k]["F_max_N"] for k in keys], "x", color=f"C{i}", label="the other step")
-        ax.set_xscale("log")
-        ax.set_xlabel("M_w [kg]")
-        ax.set_ylabel("F_base^max [N]")
-        ax.legend(fontsize=7, ncol=2)
-        fig.tight_layout()
-        fig.savefig(a.out, dpi=120)
-        print(f"wrote {a.out}")
+        plot(a.out, common, ref, new, a.label)
     return 0
 
 
