@@ -75,6 +75,44 @@ void setTimeStep(scene::Release& r, const Options& o) {
     r.setTimeStep(p.timeStep());
 }
 
+unsigned checkpointSteps(const scene::Release& r, const Options& o) {
+    const double dt = r.getTimeStep() > 0 ? r.getTimeStep() : r.p.timeStep();
+    return static_cast<unsigned>(std::max(1.0, std::round(o.checkpointEvery / dt)));
+}
+
+/// A resumed release runs on with the interrupted run's cadences and rest criterion (read from its checkpoint), so
+/// that its records are the uninterrupted run's; an option given again must agree with them.
+void keepCheckpointCadences(scene::Release& r, const Options& o, const po::variables_map& given) {
+    auto agree = [&](const char* name, double asGiven, double inCheckpoint) {
+        if (given.count(name) && !given[name].defaulted() && asGiven != inCheckpoint)
+            fail("--resume: --{} {} differs from the interrupted run's {} (a resumed run keeps its checkpoint's)",
+                 name, asGiven, inCheckpoint);
+    };
+    agree("check-every", o.checkEvery, r.checkEvery);
+    agree("log-every", o.logEvery, r.logEvery);
+    agree("settle-tolerance", o.settleTolerance, r.settleTolerance);
+    agree("min-time", o.minTime, r.minTime);
+    agree("checkpoint-every", o.checkpointEvery, r.checkpointEvery);
+}
+
+/// The options as the run used them: a resumed release records its checkpoint's values, not the defaults.
+po::variables_map whatRan(const scene::Release& r, po::variables_map given) {
+    if (!r.resumed) return given;
+    auto set = [&](const std::string& key, boost::any v) {
+        given.erase(key);
+        given.insert({key, po::variable_value(std::move(v), false)});
+    };
+    set("wall-mass", r.p.wallMass);
+    set("eta", r.p.eta);
+    set("check-every", r.checkEvery);
+    set("log-every", r.logEvery);
+    set("settle-tolerance", r.settleTolerance);
+    set("min-time", r.minTime);
+    set("checkpoint-every", r.checkpointEvery);
+    set("t-max", r.getTimeMax() - r.releaseTime());
+    return given;
+}
+
 /// The bed (the fill's restart, a bed file, or the checkpoint of an interrupted release) and the outputs.
 void setUp(scene::Release& r, const Options& o, const po::variables_map& given) {
     r.p = o.p;
@@ -83,12 +121,14 @@ void setUp(scene::Release& r, const Options& o, const po::variables_map& given) 
     r.minTime = o.minTime;
     r.checkEvery = o.checkEvery;
     r.logEvery = o.logEvery;
+    r.checkpointEvery = o.checkpointEvery;
     r.resumed = o.resume;
     r.wallLog.setBaseName(o.out + "/release-wall.log");
     r.wallLog.setFileType(FileType::ONE_FILE);
     if (r.resumed) {
         r.readRestartFile(o.out + "/release.restart");
         r.setResume(true);
+        keepCheckpointCadences(r, o, given);
     } else if (scene::isRestartFile(r.from)) {
         r.readRestartFile(r.from);
     }
@@ -99,8 +139,7 @@ void setUp(scene::Release& r, const Options& o, const po::variables_map& given) 
     r.eneFile.setFileType(FileType::ONE_FILE);
     r.eneFile.setSaveCount(r.checkEvery);
     r.restartFile.setFileType(FileType::ONE_FILE);
-    const double dt = r.getTimeStep() > 0 ? r.getTimeStep() : r.p.timeStep();
-    r.restartFile.setSaveCount(static_cast<unsigned>(std::max(1.0, std::round(o.checkpointEvery / dt))));
+    if (!r.resumed) r.restartFile.setSaveCount(checkpointSteps(r, o)); // a resume keeps the checkpoint's
     // --t-max counts from the release; a resume keeps the checkpoint's limit unless --t-max is given again
     if (!r.resumed) r.setTimeMax(r.getTime() + o.tMax); // the release starts now
     else if (!given["t-max"].defaulted()) r.setTimeMax(r.releaseTime() + o.tMax);
@@ -124,7 +163,7 @@ void report(scene::Release& r, const Options& o, const driver::RunClock& clock, 
         .add("dx_max_m", r.maxDisplacement())
         .add("F_base_N", r.wallHandler.getObject(scene::BASE)->getNormalForce())
         .add("F_wall_N", r.wall()->getForce().X);
-    driver::writeRunRecord(j, clock, given, o.out, "release");
+    driver::writeRunRecord(j, clock, whatRan(r, given), o.out, "release");
 }
 
 } // namespace

@@ -2,8 +2,10 @@
 # release --resume: a release killed (SIGKILL) while the light wall slides, then continued with --resume, ends with the
 # same particle and wall states bit for bit as an uninterrupted run, and writes the same wall log (the log lines after
 # the last checkpoint are dropped and rewritten). Both runs stop at --t-max 0.03 s, before the wall comes to rest, so
-# they must also exit with status 3 and the "not at rest" error. With --time-step-factor the release runs at that
-# step, and a resume at another step is refused.
+# they must also exit with status 3 and the "not at rest" error. The runs use cadences other than the defaults
+# (--check-every, --log-every, --checkpoint-every); the resume, given none of them, keeps the checkpoint's, so its
+# release.ene is the uninterrupted run's too and its release.ini records what ran; a resume given another cadence is
+# refused. With --time-step-factor the release runs at that step, and a resume at another step is refused.
 # Usage: release_resume.sh SMALL_BED_FOLDER_FILE RELEASE_PROGRAM   (the file names the folder of the small_bed
 # test's bed, small_bed.sh; the bed is copied into this test's temporary folder, removed when the test passes)
 set -u
@@ -16,7 +18,8 @@ make_work_folder release-resume
 cp -r "$filldir" "$work/fill"
 filldir=$work/fill
 # M_w = 0.1 kg: the 2000-grain bed pushes with 0.07 N against a friction threshold of 0.021 N, so the wall slides
-args="--from $filldir/fill.restart --wall-mass 0.1 --t-max 0.03 --checkpoint-every 0.01"
+# (cadences other than the defaults: the resumed run, given none of them, must take them from its checkpoint)
+args="--from $filldir/fill.restart --wall-mass 0.1 --t-max 0.03 --checkpoint-every 0.01 --check-every 100 --log-every 50"
 "$release" $args --out "$work/full" > "$work/full.log" 2>&1
 rc=$?
 status=0
@@ -26,6 +29,10 @@ t0=$(awk '/^timeStep/ {print $4}' "$filldir/fill.restart")
 killedAt=$(kill_after_checkpoint "$work/killed/release.restart" "$(awk -v t="$t0" 'BEGIN{print t + 0.02}')" "$work/killed.log" \
   "$release" $args --out "$work/killed")
 [ -f "$work/killed/release.json" ] && { echo "FAIL: the killed release wrote release.json"; status=1; }
+"$release" --out "$work/killed" --resume --check-every 200 > "$work/conflict.log" 2>&1
+rc=$?
+{ [ $rc = 2 ] && grep -q "check-every 200 differs from the interrupted run's 100" "$work/conflict.log"; } ||
+  { echo "FAIL: a resume with another --check-every exited $rc"; tail -2 "$work/conflict.log"; status=1; }
 "$release" --out "$work/killed" --resume > "$work/resumed.log" 2>&1
 rc=$?
 [ $rc = 3 ] || { echo "FAIL: the resumed release exited $rc, expected 3"; tail -3 "$work/resumed.log"; exit 1; }
@@ -33,9 +40,13 @@ state() { grep -E '^(BaseParticle|MovableWall|InfiniteWall|timeStep)' "$1" | sor
 if ! diff -q <(state "$work/full/release.restart") <(state "$work/killed/release.restart") > /dev/null; then
   echo "FAIL: killed at t = $killedAt s and resumed, the final state differs from the uninterrupted run"; status=1
 fi
-if ! cmp -s "$work/full/release-wall.log" "$work/killed/release-wall.log"; then
-  echo "FAIL: the resumed wall log differs from the uninterrupted one"; status=1
-fi
+for f in release-wall.log release.ene; do
+  cmp -s "$work/full/$f" "$work/killed/$f" || { echo "FAIL: the resumed $f differs from the uninterrupted one"; status=1; }
+done
+# the records say what ran (the checkpoint's mass and cadences), not the defaults of the options not given again
+for kv in "wall-mass = 0.1" "check-every = 100" "log-every = 50" "checkpoint-every = 0.01"; do
+  grep -qx "$kv" "$work/killed/release.ini" || { echo "FAIL: the resumed release.ini lacks '$kv'"; status=1; }
+done
 dx=$(tail -1 "$work/full/release-wall.log" | awk '{print $2}')
 awk -v d="$dx" 'BEGIN{exit !(d > 0)}' || { echo "FAIL: the wall did not move ($dx m): the test would not exercise a sliding wall"; status=1; }
 # --time-step-factor: dt = 0.1 t_c = 5.5e-6 s (t_c = 55 us at the bed's k = 1.2e5 N/m) in place of the fill's t_c/50,

@@ -19,6 +19,8 @@ void Release::actionsOnRestart() {
     if (!resumed) return releaseWall();
     wall_ = movableWall(*this); // an interrupted release: the wall is free, its state is in the file
     if (!wall_->isReleased()) fail("--resume: the wall in the checkpoint is not released");
+    p.wallMass = wall_->getMass(); // what the interrupted run released, for the records
+    p.eta = wall_->getEffectiveFriction() / wall_->getMass();
 }
 
 void Release::releaseWall() {
@@ -55,8 +57,10 @@ double Release::threshold() const {
 }
 
 std::string Release::writeUserRestartData() const {
-    return fmt::format("phase release releaseTime {} releasePosition {} maxDisplacement {} wallLogBytes {}",
-                       exact(releaseTime_), exact(x0_), exact(maxDx_), wallLog.getCheckpointBytes());
+    return fmt::format("phase release releaseTime {} releasePosition {} maxDisplacement {} wallLogBytes {} "
+                       "checkEvery {} logEvery {} settleTolerance {} minTime {} checkpointEvery {}",
+                       exact(releaseTime_), exact(x0_), exact(maxDx_), wallLog.getCheckpointBytes(), checkEvery,
+                       logEvery, exact(settleTolerance), exact(minTime), exact(checkpointEvery));
 }
 
 void Release::readUserRestartData(const std::string& line) {
@@ -67,6 +71,13 @@ void Release::readUserRestartData(const std::string& line) {
     x0_ = l.getDouble("releasePosition");
     maxDx_ = l.getDouble("maxDisplacement");
     wallLog.setCheckpointBytes(static_cast<std::uint64_t>(l.getInt("wallLogBytes")));
+    // the cadences and the rest criterion of the interrupted run (checkpoints written before they were kept there
+    // resume with the options given)
+    if (l.has("checkEvery")) checkEvery = static_cast<unsigned>(l.getInt("checkEvery"));
+    if (l.has("logEvery")) logEvery = static_cast<unsigned>(l.getInt("logEvery"));
+    if (l.has("settleTolerance")) settleTolerance = l.getDouble("settleTolerance");
+    if (l.has("minTime")) minTime = l.getDouble("minTime");
+    if (l.has("checkpointEvery")) checkpointEvery = l.getDouble("checkpointEvery");
 }
 
 } // namespace dpm::scene

@@ -23,6 +23,7 @@ public:
     SceneParameters p;
     std::string from; ///< fill restart file, or an "x y z r" bed file
     double settleTolerance = 1e-7, minTime = 0.02;
+    double checkpointEvery = 0.02; ///< simulated time between checkpoints [s] (the driver sets the save count)
     unsigned checkEvery = 500, logEvery = 100;
     File wallLog; ///< release-wall.log
     bool resumed = false;
