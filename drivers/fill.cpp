@@ -27,7 +27,7 @@ struct Options {
     double tMax = 5, checkpointEvery = 0.02;
     unsigned vtkEvery = 0;
     int threads = 1;
-    bool resume = false;
+    bool resume = false, checkpointGiven = false, tMaxGiven = false;
 };
 
 po::options_description optionTable(Options& o) {
@@ -69,6 +69,8 @@ void checkOptions(Options& o, const po::variables_map& given) {
     driver::requirePositive("checkpoint-every", o.checkpointEvery, "s");
     o.settling.checkOptions();
     o.resume = given.count("resume") > 0;
+    o.checkpointGiven = !given["checkpoint-every"].defaulted();
+    o.tMaxGiven = !given["t-max"].defaulted();
 }
 
 /// A new fill, or the checkpoint of an interrupted one; checkpoints every --checkpoint-every.
@@ -87,9 +89,11 @@ void setUp(scene::Fill& fill, const Options& o) {
         fill.fStatFile.setFileType(FileType::NO_FILE);
         fill.eneFile.setSaveCount(fill.settling.checkEvery);
     }
-    fill.setTimeMax(o.tMax);
+    // a resume keeps the checkpoint's limit and checkpoint cadence unless they are given again
+    if (!o.resume || o.tMaxGiven) fill.setTimeMax(o.tMax);
     fill.restartFile.setFileType(FileType::ONE_FILE);
-    fill.restartFile.setSaveCount(static_cast<unsigned>(std::max(1.0, std::round(o.checkpointEvery / fill.getTimeStep()))));
+    if (!o.resume || o.checkpointGiven)
+        fill.restartFile.setSaveCount(static_cast<unsigned>(std::max(1.0, std::round(o.checkpointEvery / fill.getTimeStep()))));
     fill.setVtkEvery(o.vtkEvery);
     fill.setNumberOfOMPThreads(o.threads);
     fill.setProgressInterval(1.0);

@@ -98,7 +98,9 @@ void Fill::printTime() const {
 }
 
 std::string Fill::writeUserRestartData() const {
-    return fmt::format("phase fill {} columnHeight {}", settling.write(), exact(columnHeight_));
+    // the rest criterion too: --resume takes it from here, not from the command line
+    return fmt::format("phase fill {} columnHeight {} settleTolerance {} checkEvery {}", settling.write(),
+                       exact(columnHeight_), exact(settling.tolerance), settling.checkEvery);
 }
 
 void Fill::readUserRestartData(const std::string& line) {
@@ -106,6 +108,8 @@ void Fill::readUserRestartData(const std::string& line) {
     if (!l.has("phase")) return; // a restart of another program: start the settling checks afresh
     settling.read(l);
     columnHeight_ = l.getDouble("columnHeight");
+    settling.tolerance = l.getDoubleOr("settleTolerance", settling.tolerance);
+    if (l.has("checkEvery")) settling.checkEvery = static_cast<unsigned>(l.getInt("checkEvery"));
 }
 
 } // namespace dpm::scene
