@@ -3,9 +3,12 @@
 // MercuryDPM's documented formats, which docs/file-formats.md lists).
 #include "TestHelpers.h"
 #include "analysis/Readers.h"
+#include "core/io/TextIO.h"
 
 #include <doctest/doctest.h>
+#include <cmath>
 #include <filesystem>
+#include <fmt/format.h>
 #include <fstream>
 
 using namespace dpm;
@@ -19,6 +22,18 @@ std::string writeText(const TempDir& dir, const std::string& name, const std::st
     return path;
 }
 } // namespace
+
+TEST_CASE("numbers are read strictly: decimal only, the whole token") {
+    // what every reader (restart, bed, .data, .fstat, .ene, logs) parses its numbers with
+    CHECK(parseDouble("1.5e-3", "x") == 1.5e-3);
+    CHECK(parseDouble("+2", "x") == 2.0);
+    CHECK(parseDouble("-0.25", "x") == -0.25);
+    CHECK(std::isnan(parseDouble("nan", "x"))); // the impact log's projectile columns before it is placed
+    for (const char* bad : {"0x10", "0x1p-3", " 1", "1 ", "1.5m", "", "+", "+-1", "1e999", "--1", "1,5"})
+        CHECK_THROWS_WITH_AS(parseDouble(bad, "the test"),
+                             doctest::Contains(fmt::format("cannot read '{}' as a number", bad).c_str()),
+                             std::runtime_error);
+}
 
 TEST_CASE("readers parse MercuryDPM's .data, .fstat, .ene and .restart layouts") {
     const TempDir dir("readers");

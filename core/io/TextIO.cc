@@ -50,17 +50,15 @@ std::ifstream openInputFile(const std::string& path, std::string_view what) {
 }
 
 double parseDouble(std::string_view s, std::string_view what) {
-    // from_chars first (correctly rounded, as strtod is: the same value, several times faster); it rejects a leading
-    // '+' and some writers' spellings of inf and nan, which strtod takes
-    double fast = 0;
-    const auto r = std::from_chars(s.data(), s.data() + s.size(), fast);
-    if (r.ec == std::errc() && r.ptr == s.data() + s.size()) return fast;
-    std::string tmp(s);
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(tmp.c_str(), &end);
-    if (tmp.empty() || end != tmp.c_str() + tmp.size())
-        fail("cannot read '{}' as a number for {}", tmp, what);
+    // strictly a decimal number, the whole text (correctly rounded by from_chars): an optional sign, digits, a
+    // fraction and an exponent, or inf / nan. No hexadecimal (strtod would read "0x10" as 16), no blanks, no trailing
+    // text; out of the range of a double is an error, not an infinity.
+    const std::string_view digits = !s.empty() && s.front() == '+' ? s.substr(1) : s;
+    double v = 0;
+    const auto r = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+    const bool twoSigns = !digits.empty() && digits.front() == '-' && s.front() == '+';
+    if (digits.empty() || twoSigns || r.ec != std::errc() || r.ptr != digits.data() + digits.size())
+        fail("cannot read '{}' as a number for {}", s, what);
     return v;
 }
 
