@@ -281,6 +281,8 @@ private:
     long long parseRestartWalls(RestartLines& in);
     long long parseRestartParticles(RestartLines& in);
     void parseRestartInteractions(RestartLines& in, long long np, long long nw);
+    /// Every species read: finite, stiffness and density > 0, dissipation and friction >= 0 (or a one-line error).
+    void checkRestartSpecies(const std::string& path) const;
     /// The .data, .fstat and .ene files (the restart file's checkpoint records their sizes).
     std::array<File*, 3> standardStreams();
     void progress();

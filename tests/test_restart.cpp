@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
 // Restart files: the round trip is bit for bit (tangential and rolling springs included), and unreadable,
-// truncated and corrupt files are refused.
+// truncated and corrupt files are refused, and so are impossible values under a valid checksum.
 #include "TestHelpers.h"
 #include "core/Error.h"
+
+#include <cstdint>
+#include <fmt/format.h>
 
 #include <doctest/doctest.h>
 #include <filesystem>
@@ -66,7 +69,7 @@ TEST_CASE("unreadable, truncated and corrupt restart files are refused") {
     good.setup = pour;
     good.setName(dir + "/good");
     good.restartFile.setFileType(FileType::ONE_FILE);
-    configure(good, 2e-4);
+    configure(good, 0.05); // 50 ms: the grains have landed, so the file holds contacts and their springs
     good.solve();
     std::ifstream in(dir + "/good.restart");
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -101,5 +104,39 @@ TEST_CASE("unreadable, truncated and corrupt restart files are refused") {
         Sim s;
         CHECK_NOTHROW(s.readRestartFile(dir + "/good.restart"));
         CHECK(s.particleHandler.getNumberOfObjects() == 200);
+    }
+    // impossible values under a valid checksum (the file re-signed after the edit): each refused, naming the field
+    const std::string body = text.substr(0, text.rfind("\nend ") + 1);
+    auto resigned = [&](const std::string& name, std::string b) {
+        std::uint64_t h = 1469598103934665603ULL; // FNV-1a 64, as the restart writer signs its files
+        for (unsigned char c : b) h = (h ^ c) * 1099511628211ULL;
+        return write(name, b + fmt::format("end {:016x}\n", h));
+    };
+    auto replaceValue = [&](std::string b, const std::string& lineStart, const std::string& key, const std::string& v) {
+        const std::size_t line = b.find("\n" + lineStart) + 1;
+        const std::size_t at =
+            lineStart == key ? line + key.size() + 1 : b.find(" " + key + " ", line) + key.size() + 2;
+        REQUIRE(line > 0);
+        REQUIRE(at < b.find('\n', line));
+        b.replace(at, b.find(' ', at) - at, v);
+        return b;
+    };
+    REQUIRE(body.find("\nInfiniteWall") != std::string::npos);
+    const struct {
+        const char* line;
+        const char* key;
+        const char* value;
+        const char* error;
+    } cases[] = {
+        {"InfiniteWall", "position", "nan", "position nan is not a finite number"},
+        {"BaseParticle id 7 ", "velocity", "-inf", "velocity -inf is not a finite number"},
+        {"timeStep", "timeStep", "1e-300", "timeStep 1e-300 s is out of range; allowed: [1e-12, 1] s"},
+        {"BaseParticle id 3 ", "radius", "0", "particle 3 has radius 0 m"},
+        {"LinearViscoelasticSlidingFrictionInteraction", "slidingSpring", "1e10", "m the contact allows"},
+    };
+    for (const auto& c : cases) {
+        Sim s;
+        CHECK_THROWS_WITH_AS(s.readRestartFile(resigned("edited.restart", replaceValue(body, c.line, c.key, c.value))),
+                             doctest::Contains(c.error), Error);
     }
 }

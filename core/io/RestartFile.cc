@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -132,7 +133,9 @@ struct RestartLines {
     KeyValueLine next(const char* what) {
         std::string line;
         if (!std::getline(is, line)) fail("restart file '{}': missing {}", path, what);
-        return KeyValueLine(tokenize(line), "restart file '" + path + "'");
+        KeyValueLine l(tokenize(line), "restart file '" + path + "'");
+        l.requireFinite();
+        return l;
     }
 };
 
@@ -142,6 +145,7 @@ void DPMBase::parseRestart(std::istream& is, const std::string& path) {
     std::string line;
     if (!std::getline(is, line)) fail("restart file '{}': missing species section", path);
     speciesHandler.read(is, line);
+    checkRestartSpecies(path);
     const long long nw = parseRestartWalls(in);
     const long long np = parseRestartParticles(in);
     parseRestartInteractions(in, np, nw);
@@ -168,11 +172,18 @@ void DPMBase::parseRestartRun(RestartLines& in) {
     auto dom = in.next("domain line");
     min_ = {dom.getDouble("xMin"), dom.getDouble("yMin"), dom.getDouble("zMin")};
     max_ = {dom.getDouble("xMax"), dom.getDouble("yMax"), dom.getDouble("zMax")};
+    if (!(min_.X < max_.X && min_.Y < max_.Y && min_.Z < max_.Z))
+        fail("restart file '{}': the domain's minimum ({}, {}, {}) m is not below its maximum ({}, {}, {}) m", path,
+             min_.X, min_.Y, min_.Z, max_.X, max_.Y, max_.Z);
     auto tl = in.next("time line");
     dt_ = tl.getDouble("timeStep");
     time_ = tl.getDouble("time");
     step_ = static_cast<std::uint64_t>(tl.getInt("ntimeSteps"));
     timeMax_ = tl.getDouble("timeMax");
+    if (!(dt_ >= 1e-12 && dt_ <= 1))
+        fail("restart file '{}': timeStep {} s is out of range; allowed: [1e-12, 1] s", path, dt_);
+    if (time_ < 0 || timeMax_ < 0)
+        fail("restart file '{}': time {} s and timeMax {} s must be >= 0", path, time_, timeMax_);
     if (tl.has("integrator")) integrator_ = integratorFromString(tl.after("integrator"));
     auto gl = in.next("gravity line");
     gravity_ = gl.getVec3D("gravity");
@@ -187,6 +198,20 @@ void DPMBase::parseRestartRun(RestartLines& in) {
     dissipation_.tangential = gl.getDouble("dissipatedTangential");
     dissipation_.sliding = gl.getDouble("dissipatedSliding");
     neighbours_.setSkin(gl.getDouble("skin"));
+    if (!(quanta_.force > 0 && quanta_.torque > 0 && quanta_.wallTorque > 0) || gl.getDouble("skin") < 0)
+        fail("restart file '{}': the force quanta must be > 0 and the skin >= 0", path);
+}
+
+void DPMBase::checkRestartSpecies(const std::string& path) const {
+    for (unsigned i = 0; i < speciesHandler.getNumberOfObjects(); ++i) {
+        const auto* s = speciesHandler.getObject(i);
+        const double k = s->getStiffness(), rho = s->getDensity(), g = s->getDissipation();
+        const double mu = s->getSlidingFrictionCoefficient();
+        if (!(k > 0 && std::isfinite(k) && rho > 0 && std::isfinite(rho) && g >= 0 && std::isfinite(g) && mu >= 0 &&
+              std::isfinite(mu)))
+            fail("restart file '{}': species {} has stiffness {} N/m, density {} kg/m^3, dissipation {} kg/s, friction "
+                 "{}; each must be finite, the first two > 0, the others >= 0", path, i, k, rho, g, mu);
+    }
 }
 
 long long DPMBase::parseRestartWalls(RestartLines& in) {
@@ -215,8 +240,12 @@ long long DPMBase::parseRestartParticles(RestartLines& in) {
             fail("restart file '{}': particle {} has species {} of {}", path, i, sp, speciesHandler.getNumberOfObjects());
         SphericalParticle p;
         p.setSpecies(speciesHandler.getObject(static_cast<unsigned>(sp)));
-        p.setRadius(l.getDouble("radius"));
-        p.setMass(l.getDouble("mass"));
+        const double radius = l.getDouble("radius"), mass = l.getDouble("mass");
+        if (!(radius > 0) || !(mass > 0))
+            fail("restart file '{}': particle {} has radius {} m and mass {} kg; both must be > 0", path, i, radius,
+                 mass);
+        p.setRadius(radius);
+        p.setMass(mass);
         p.setPosition(l.getVec3D("position"));
         p.setVelocity(l.getVec3D("velocity"));
         p.setAngularVelocity(l.getVec3D("angularVelocity"));
@@ -234,6 +263,18 @@ long long DPMBase::parseRestartParticles(RestartLines& in) {
 
 void DPMBase::parseRestartInteractions(RestartLines& in, long long np, long long nw) {
     const std::string& path = in.path;
+    auto radiusOf = [&](long long id) {
+        return particleHandler.r[particleHandler.slotOfId[static_cast<std::size_t>(id)]];
+    };
+    // a sliding spring is the tangential displacement of a contact, limited by Coulomb's law: longer than the grains
+    // it joins is damage (a 1e10 m spring would drive the contact's force, and the run would go on)
+    auto checkSpring = [&](const std::string& file, const Vec3D& s, double limit, long long a, long long other) {
+        const double len = std::sqrt(s.X * s.X + s.Y * s.Y + s.Z * s.Z);
+        if (len > limit)
+            fail("restart file '{}': the sliding spring of particle {} and {} {} is {} m long, more than the {} m the "
+                 "contact allows", file, a, other >= 0 ? "particle" : "wall", other >= 0 ? other : -1 - other, len,
+                 limit);
+    };
     auto il = in.next("Interactions line");
     const auto ni = parseInt(il.after("Interactions"), "Interactions");
     records_.clear();
@@ -247,12 +288,14 @@ void DPMBase::parseRestartInteractions(RestartLines& in, long long np, long long
             const auto a = parseInt(l.after("particleIds", 0), "particleIds");
             const auto b = parseInt(l.after("particleIds", 1), "particleIds");
             if (a < 0 || b < 0 || a >= np || b >= np) fail("restart file '{}': interaction with unknown particle", path);
+            checkSpring(path, spring, radiusOf(a) + radiusOf(b), a, b);
             neighbours_.addPendingPair(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), spring, rolling);
             records_.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), fn, ft, spring, rolling});
         } else {
             const auto a = parseInt(l.after("particleWallIds", 0), "particleWallIds");
             const auto w = parseInt(l.after("particleWallIds", 1), "particleWallIds");
             if (a < 0 || w < 0 || a >= np || w >= nw) fail("restart file '{}': wall interaction out of range", path);
+            checkSpring(path, spring, radiusOf(a), a, -1 - w);
             neighbours_.addPendingWall(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(w), spring, fn, ft,
                                        rolling);
         }

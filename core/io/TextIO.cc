@@ -77,6 +77,11 @@ std::uint64_t parseUnsigned(std::string_view s, std::string_view what) {
     return v;
 }
 
+double KeyValueLine::checked(double v, std::string_view key) const {
+    if (finiteOnly_ && !std::isfinite(v)) fail("{}: {} {} is not a finite number", context_, key, v);
+    return v;
+}
+
 int KeyValueLine::find(std::string_view key) const {
     for (std::size_t i = 0; i < t_.size(); ++i)
         if (t_[i] == key) return static_cast<int>(i);

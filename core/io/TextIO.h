@@ -39,17 +39,22 @@ public:
     bool has(std::string_view key) const { return find(key) >= 0; }
     /// The n-th token after `key` (0-based), or a dpm::Error naming the key and the line.
     const std::string& after(std::string_view key, int n = 0) const;
-    double getDouble(std::string_view key) const { return parseDouble(after(key), key); }
+    /// From now on every number read must be finite (a restart file: NaN or inf there is damage, not state).
+    void requireFinite() { finiteOnly_ = true; }
+    double getDouble(std::string_view key) const { return checked(parseDouble(after(key), key), key); }
     double getDoubleOr(std::string_view key, double fallback) const {
         return has(key) ? getDouble(key) : fallback;
     }
     long long getInt(std::string_view key) const { return parseInt(after(key), key); }
     Vec3D getVec3D(std::string_view key) const {
-        return {parseDouble(after(key, 0), key), parseDouble(after(key, 1), key), parseDouble(after(key, 2), key)};
+        return {checked(parseDouble(after(key, 0), key), key), checked(parseDouble(after(key, 1), key), key),
+                checked(parseDouble(after(key, 2), key), key)};
     }
 
 private:
     int find(std::string_view key) const;
+    double checked(double v, std::string_view key) const;
+    bool finiteOnly_ = false;
     std::vector<std::string> t_;
     std::string context_;
 };
