@@ -69,8 +69,8 @@ void checkOptions(Options& o, const po::variables_map& given) {
     driver::requirePositive("checkpoint-every", o.checkpointEvery, "s");
     o.settling.checkOptions();
     o.resume = given.count("resume") > 0;
-    o.checkpointGiven = !given["checkpoint-every"].defaulted();
-    o.tMaxGiven = !given["t-max"].defaulted();
+    o.checkpointGiven = driver::isGiven(given, "checkpoint-every");
+    o.tMaxGiven = driver::isGiven(given, "t-max");
 }
 
 /// A new fill, or the checkpoint of an interrupted one; checkpoints every --checkpoint-every.
@@ -93,7 +93,7 @@ void setUp(scene::Fill& fill, const Options& o) {
     if (!o.resume || o.tMaxGiven) fill.setTimeMax(o.tMax);
     fill.restartFile.setFileType(FileType::ONE_FILE);
     if (!o.resume || o.checkpointGiven)
-        fill.restartFile.setSaveCount(static_cast<unsigned>(std::max(1.0, std::round(o.checkpointEvery / fill.getTimeStep()))));
+        fill.restartFile.setSaveCount(driver::checkpointSteps(o.checkpointEvery, fill.getTimeStep()));
     fill.setVtkEvery(o.vtkEvery);
     fill.setNumberOfOMPThreads(o.threads);
     fill.setProgressInterval(1.0);

@@ -69,8 +69,8 @@ po::options_description optionTable(Options& o) {
 
 void checkOptions(Options& o, const po::variables_map& given) {
     auto& p = o.p;
-    p.wallMassGiven = !given["wall-mass"].defaulted();
-    p.stiffnessGiven = !given["stiffness"].defaulted();
+    p.wallMassGiven = driver::isGiven(given, "wall-mass");
+    p.stiffnessGiven = driver::isGiven(given, "stiffness");
     driver::requireInRange("wall-mass", p.wallMass, 1e-3, 1e3, "kg");
     driver::requireInRange("v0", p.v0, 0, 100, "m/s");
     driver::requireInRange("h0", p.releaseHeight, 0, 10, "m");

@@ -66,7 +66,7 @@ void checkOptions(Options& o, const po::variables_map& given) {
     driver::requirePositive("checkpoint-every", o.checkpointEvery, "s");
     o.settling.checkOptions();
     o.resume = given.count("resume") > 0;
-    o.checkpointGiven = !given["checkpoint-every"].defaulted();
+    o.checkpointGiven = driver::isGiven(given, "checkpoint-every");
     if (!o.resume && !scene::isRestartFile(o.from)) fail("--from '{}' is not a restart file of fill", o.from);
 }
 
@@ -85,7 +85,7 @@ void setUp(scene::Prepare& prep, const Options& o) {
     prep.eneFile.setSaveCount(prep.settling.checkEvery);
     prep.restartFile.setFileType(FileType::ONE_FILE);
     if (!prep.resumed || o.checkpointGiven) // a resume keeps the checkpoint's cadence unless it is given again
-        prep.restartFile.setSaveCount(static_cast<unsigned>(std::max(1.0, std::round(o.checkpointEvery / o.p.timeStep()))));
+        prep.restartFile.setSaveCount(driver::checkpointSteps(o.checkpointEvery, o.p.timeStep()));
     if (!prep.resumed) prep.setTimeMax(prep.getTime() + o.tMax);
     prep.setVtkEvery(o.vtkEvery);
     prep.setNumberOfOMPThreads(o.threads);

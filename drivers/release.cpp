@@ -75,16 +75,11 @@ void setTimeStep(scene::Release& r, const Options& o) {
     r.setTimeStep(p.timeStep());
 }
 
-unsigned checkpointSteps(const scene::Release& r, const Options& o) {
-    const double dt = r.getTimeStep() > 0 ? r.getTimeStep() : r.p.timeStep();
-    return static_cast<unsigned>(std::max(1.0, std::round(o.checkpointEvery / dt)));
-}
-
 /// A resumed release runs on with the interrupted run's cadences and rest criterion (read from its checkpoint), so
 /// that its records are the uninterrupted run's; an option given again must agree with them.
 void keepCheckpointCadences(scene::Release& r, const Options& o, const po::variables_map& given) {
     auto agree = [&](const char* name, double asGiven, double inCheckpoint) {
-        if (given.count(name) && !given[name].defaulted() && asGiven != inCheckpoint)
+        if (driver::isGiven(given, name) && asGiven != inCheckpoint)
             fail("--resume: --{} {} differs from the interrupted run's {} (a resumed run keeps its checkpoint's)",
                  name, asGiven, inCheckpoint);
     };
@@ -132,17 +127,18 @@ void setUp(scene::Release& r, const Options& o, const po::variables_map& given) 
     } else if (scene::isRestartFile(r.from)) {
         r.readRestartFile(r.from);
     }
-    if (given.count("time-step-factor") && !given["time-step-factor"].defaulted()) setTimeStep(r, o);
+    if (driver::isGiven(given, "time-step-factor")) setTimeStep(r, o);
     r.setName(o.out + "/release");
     r.dataFile.setFileType(FileType::NO_FILE);
     r.fStatFile.setFileType(FileType::NO_FILE);
     r.eneFile.setFileType(FileType::ONE_FILE);
     r.eneFile.setSaveCount(r.checkEvery);
     r.restartFile.setFileType(FileType::ONE_FILE);
-    if (!r.resumed) r.restartFile.setSaveCount(checkpointSteps(r, o)); // a resume keeps the checkpoint's
+    const double dt = r.getTimeStep() > 0 ? r.getTimeStep() : r.p.timeStep();
+    if (!r.resumed) r.restartFile.setSaveCount(driver::checkpointSteps(o.checkpointEvery, dt)); // or the checkpoint's
     // --t-max counts from the release; a resume keeps the checkpoint's limit unless --t-max is given again
     if (!r.resumed) r.setTimeMax(r.getTime() + o.tMax); // the release starts now
-    else if (!given["t-max"].defaulted()) r.setTimeMax(r.releaseTime() + o.tMax);
+    else if (driver::isGiven(given, "t-max")) r.setTimeMax(r.releaseTime() + o.tMax);
     r.setVtkEvery(o.vtkEvery);
     r.setNumberOfOMPThreads(o.threads);
     r.setProgressInterval(1.0);

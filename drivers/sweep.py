@@ -313,13 +313,12 @@ def run(tasks, out, binary, jobs):
             if ok:
                 for key in ((t.kind, t.meta.get("sweep")), (t.kind, None), (None, None)):
                     durations.setdefault(key, []).append(dt)
-                record_json = json.load(open(t.result))
-                if isinstance(record_json.get("particle_steps_per_s"), (int, float)):
-                    rates.append(record_json["particle_steps_per_s"])
-                grains = record_json.get("N", grains) if t.kind != "impact" else grains
+                s = json.load(open(t.result))  # the run's summary: its speed, and an impact's results
+                if isinstance(s.get("particle_steps_per_s"), (int, float)):
+                    rates.append(s["particle_steps_per_s"])
+                grains = s.get("N", grains) if t.kind != "impact" else grains
             detail = ""
             if ok and t.kind == "impact":
-                s = json.load(open(t.result))
                 detail = f": F_max = {s['F_max_N']:.2f} N, W* = {s['W_star_N']:.3f} N, v = {s['v_impact_mps']:.3f} m/s"
             elif not ok:
                 tail = open(t.outdir + ".log").read().strip().splitlines()[-1:] or [""]

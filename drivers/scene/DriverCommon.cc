@@ -167,6 +167,14 @@ void requirePositive(const char* option, double v, const char* unit) {
     if (!(v > 0) || !std::isfinite(v)) fail("--{} {} {} is out of range; it must be > 0", option, v, unit);
 }
 
+bool isGiven(const po::variables_map& given, const char* option) {
+    return given.count(option) > 0 && !given[option].defaulted();
+}
+
+unsigned checkpointSteps(double seconds, double dt) {
+    return static_cast<unsigned>(std::max(1.0, std::round(seconds / dt)));
+}
+
 Json& Json::add(const std::string& k, double v) {
     items_.emplace_back(k, std::isfinite(v) ? fmt::format("{}", v) : "null");
     return *this;

@@ -40,6 +40,10 @@ void addThreadsOption(po::options_description& opts, int& threads);
 
 void requireInRange(const char* option, double v, double lo, double hi, const char* unit);
 void requirePositive(const char* option, double v, const char* unit);
+/// The option was given (on the command line or in --config), not left at its default.
+bool isGiven(const po::variables_map& given, const char* option);
+/// Steps between checkpoints written every `seconds` of simulated time at time step dt (at least one).
+unsigned checkpointSteps(double seconds, double dt);
 
 /// Flat JSON object with keys in insertion order.
 class Json {
