@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Labels: (none) the default suite; long: opt-in checks that take minutes to hours (ctest -L long);
+# root: mounts a tmpfs, so it needs root (ctest -L root; skipped otherwise);
 # paraview: opens the VTK output in Debian's ParaView (ctest -L paraview).
 find_package(doctest REQUIRED)
 # One file per subject; shared set-up in TestHelpers.h.
@@ -120,6 +121,13 @@ add_test(NAME threads_default_limit COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THRE
 set_tests_properties(threads_default_limit PROPERTIES PASS_REGULAR_EXPRESSION "--threads arg \\(=2\\)")
 add_test(NAME output_lock COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_lock.sh $<TARGET_FILE:fill> $<TARGET_FILE:impact>
          ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
+# Opt-in (root: mounts a tmpfs; skipped otherwise): at every level of free space, in 2 KB steps from where the outputs
+# fit to nearly none, an impact and a release either end complete or fail with one line and leave no output.
+foreach(program impact release)
+  add_test(NAME disk_full_${program} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full.sh ${program}
+           $<TARGET_FILE:${program}> ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
+  set_tests_properties(disk_full_${program} PROPERTIES LABELS root SKIP_RETURN_CODE 77 TIMEOUT 1200)
+endforeach()
 add_test(NAME sweep_eta COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_eta.py ${PROJECT_SOURCE_DIR})
 add_test(NAME sweep_threads_per_job COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=4 python3
          ${PROJECT_SOURCE_DIR}/drivers/sweep.py reduced --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-dry-run --jobs 2 --dry-run)

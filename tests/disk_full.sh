@@ -1,0 +1,125 @@
+#!/usr/bin/env bash
+# Disk-full sweep (opt-in, label root: it mounts a tmpfs). A run whose disk fills up at any point of its writing must
+# either end complete (exit 0, every output present and the same as an unconstrained run's) or fail cleanly (exit 2,
+# one line on stderr naming the full disk, and its output folder gone: the run made it, so it removes it again). A
+# 3 MB tmpfs is filled with a filler file so that its free space steps down 2 KB at a time from where the whole
+# output set fits to nearly zero, and the run is repeated at each level; a table of the outcomes is printed.
+# Usage: disk_full.sh impact IMPACT_PROGRAM BED | disk_full.sh release RELEASE_PROGRAM BED   (BED: tests/data's
+# tiny bed). Exits 77 (ctest's skip) when not root or when the tmpfs cannot be mounted. Works in a temporary folder
+# of its own, unmounted and removed when the test passes (kept, with the failing levels' folders, when it fails).
+set -u
+. "$(dirname "$0")/work_folder.sh"
+kind=$1 program=$2 bed=$3
+step=2048
+skip() { echo "skipped: needs root to mount a tmpfs${1:+ ($1)}"; exit 77; }
+[ "$(id -u)" = 0 ] || skip
+case $kind in
+impact) # about 300 KB in six files, --fstat-every 1: the projectile (1 mm, slow enough that no overlap warning joins
+        # the error line) falls onto the base where the tiny bed has no grain; the run ends just after the peak
+  args=(--from "$bed" --threads 1 --fstat-every 1 --data-every 10 --projectile-radius 0.001 --v0 2 --h0 0.002
+        --placement-gap 2e-5 --rest-window 1e-5 --after-peak 1e-5)
+  outputs="impact.data impact.ene impact.fstat impact.ini impact.log summary.json" record=summary.json rewritten= ;;
+release) # about 150 KB; the checkpoint release.restart is rewritten (a second copy while it is replaced)
+  args=(--from "$bed" --threads 1 --log-every 10 --checkpoint-every 0.005)
+  outputs="release-wall.log release.ene release.ini release.json release.restart" record=release.json
+  rewritten=release.restart ;;
+*) echo "FAIL: unknown kind '$kind' (impact or release)"; exit 1 ;;
+esac
+make_work_folder "disk-full-$kind"
+mnt=$work/tmpfs out=$work/tmpfs/out
+mkdir "$mnt"
+if ! mount -t tmpfs -o size=3m tmpfs "$mnt" 2> "$work/mount.err"; then
+  reason=$(head -1 "$work/mount.err")
+  trap - EXIT
+  rm -rf "$work_folder"
+  skip "$reason"
+fi
+trap 'rc=$?; umount "$mnt" 2> /dev/null || umount -l "$mnt"; (exit $rc); end_work_folder' EXIT
+trap 'exit 130' INT HUP
+trap 'exit 143' TERM
+# the names in a folder, or in a list, sorted alike on one line
+names_in() { (cd "$1" 2> /dev/null && ls -A) | LC_ALL=C sort | tr '\n' ' '; }
+names_of() { printf '%s\n' $1 | LC_ALL=C sort | tr '\n' ' '; }
+free_bytes() { echo $(($(stat -f -c '%a * %S' "$mnt"))); }
+clear_tmpfs() { find "$mnt" -mindepth 1 -delete; }
+run() { timeout 120 "$program" "${args[@]}" --out "$out" > "$work/stdout" 2> "$work/stderr"; }
+# the record (.json) minus its wall-clock figures
+record_of() {
+  python3 -c 'import json, sys
+r = json.load(open(sys.argv[1]))
+for k in ("wall_s", "particle_steps_per_s"): r.pop(k, None)
+print(json.dumps(r, sort_keys=True))' "$1"
+}
+
+# the reference: the same run with room to spare, in the same folder (the .ini records the path)
+run
+rc=$?
+[ $rc = 0 ] || { echo "FAIL: the unconstrained $kind exited $rc"; cat "$work/stderr"; exit 1; }
+[ "$(names_in "$out")" = "$(names_of "$outputs")" ] ||
+  { echo "FAIL: the unconstrained $kind wrote $(names_in "$out"), expected $outputs"; exit 1; }
+used=$(($(stat -f -c '(%b - %f) * %S' "$mnt")))
+extra=0
+[ -n "$rewritten" ] && extra=$(($(stat -c '%b * %B' "$out/$rewritten")))
+mv "$out" "$work/reference"
+record_of "$work/reference/$record" > "$work/reference.record" ||
+  { echo "FAIL: the unconstrained run's $record is not JSON"; exit 1; }
+clear_tmpfs
+# from the room the outputs take, plus a second copy of a rewritten file and two pages, down to one step
+top=$(((used + extra + 8192 + step - 1) / step * step))
+[ "$top" -lt "$(free_bytes)" ] || { echo "FAIL: the outputs ($used bytes) do not fit the tmpfs"; exit 1; }
+
+# the outcome of one level: "a", "b", or "FAIL: why"
+outcome() {
+  local rc=$1 f lines
+  case $rc in
+  0)
+    [ "$(names_in "$out")" = "$(names_of "$outputs")" ] || { echo "FAIL: exit 0 with files: $(names_in "$out")"; return; }
+    for f in $outputs; do
+      [ -s "$out/$f" ] || { echo "FAIL: exit 0 with $f empty"; return; }
+      if [ "$f" = "$record" ]; then
+        [ "$(record_of "$out/$f" 2> /dev/null)" = "$(cat "$work/reference.record")" ] ||
+          { echo "FAIL: exit 0 with $f not the reference's (not JSON, or other values)"; return; }
+      else
+        cmp -s "$out/$f" "$work/reference/$f" ||
+          { echo "FAIL: exit 0 with $f not the reference's ($(wc -c < "$out/$f") of $(wc -c < "$work/reference/$f") bytes)"; return; }
+      fi
+    done
+    echo a ;;
+  2)
+    lines=$(wc -l < "$work/stderr")
+    [ "$lines" = 1 ] || { echo "FAIL: exit 2 with $lines lines on stderr: $(head -c 300 "$work/stderr" | tr '\n' '|')"; return; }
+    grep -q '^error: .*No space left on device' "$work/stderr" ||
+      { echo "FAIL: exit 2 with an error that does not name the full disk: $(cat "$work/stderr")"; return; }
+    [ ! -e "$out" ] || { echo "FAIL: exit 2 and the output folder left, with: $(names_in "$out")"; return; }
+    echo b ;;
+  124) echo "FAIL: timed out" ;;
+  *) echo "FAIL: exit $rc$([ $rc -gt 128 ] && echo " (signal $((rc - 128)))"): $(tail -1 "$work/stderr")" ;;
+  esac
+}
+
+levels=0 a=0 b=0 failures=0
+echo "$kind: free space from $((top / 1024)) KB down to $((step / 1024)) KB in $((step / 1024)) KB steps (outputs: $((used / 1024)) KB)"
+for ((level = top; level >= step; level -= step)); do
+  fallocate -l $(($(free_bytes) - level)) "$mnt/filler" || { echo "FAIL: cannot make the filler for $level bytes"; exit 1; }
+  free=$(free_bytes)
+  run
+  result=$(outcome $?)
+  stray=$(cd "$mnt" && ls -A | grep -vx -e filler -e out)
+  [ -n "$stray" ] && [ "${result:0:4}" != FAIL ] && result="FAIL: files beside the output folder: $stray"
+  levels=$((levels + 1))
+  case $result in
+  a) a=$((a + 1)) ;;
+  b) b=$((b + 1)) ;;
+  *)
+    failures=$((failures + 1))
+    echo "level $((level / 1024)) KB (free $free bytes): $result"
+    [ -e "$out" ] && cp -r "$out" "$work/failed-$level"
+    cp "$work/stderr" "$work/failed-$level.stderr" ;;
+  esac
+  clear_tmpfs
+done
+printf '%-8s %8s %8s %8s %8s\n' "$kind" levels "(a) ok" "(b) err" failures
+printf '%-8s %8d %8d %8d %8d\n' "" "$levels" "$a" "$b" "$failures"
+[ $a -gt 0 ] || { echo "FAIL: no level had room for the run"; exit 1; }
+[ $b -gt 0 ] || { echo "FAIL: no level ran out of room"; exit 1; }
+[ $failures = 0 ]
