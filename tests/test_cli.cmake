@@ -17,6 +17,14 @@ cli_error(impact_corrupt_restart "is corrupt|truncated"
 cli_error(impact_time_step "exceeds the stability limit"
           $<TARGET_FILE:impact> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --time-step-factor 0.9
           --out @TMP@/impact_time_step)
+# no grain beneath the impact point (the tiny bed's centre): the projectile's centre is placed r_p + --placement-gap
+# above the base (5.1 mm; 2.1 mm with r_p = 2 mm), read from the refusal of a release height just below it
+cli_error(impact_place_on_base "centre would be placed at z = 0.0051 m, above its release height h0 = 0.00509 m \\(0.0001 m above the base beneath it\\)"
+          $<TARGET_FILE:impact> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --h0 0.00509 --rest-window 1e-5
+          --out @TMP@/impact_place_on_base)
+cli_error(impact_place_radius "centre would be placed at z = 0.0021 m, above its release height h0 = 0.00209 m"
+          $<TARGET_FILE:impact> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --projectile-radius 0.002
+          --h0 0.00209 --rest-window 1e-5 --out @TMP@/impact_place_radius)
 cli_error(fill_option "unrecognised option '--bogus'"
           $<TARGET_FILE:fill> --bogus 3 --out @TMP@/fill_option)
 cli_error(fill_radius "--r-min -0.001 m is out of range; it must be > 0"

@@ -64,9 +64,11 @@ void Impact::applyStiffness() {
     static_cast<LinearViscoelasticSlidingFrictionParameters&>(*grain_) = makeSpecies(p, density);
 }
 
+double Impact::baseHeight() const { return wallHandler.getObject(BASE)->getPosition().Z; }
+
 double Impact::contactHeight() const {
     const double xc = 0.5 * p.X0 + p.offsetX, yc = 0.5 * p.Y0 + p.offsetY;
-    double z = 0;
+    double z = baseHeight() + p.projectileRadius; // no grain beneath the impact point: the projectile meets the base
     for (const SphericalParticle* g : particleHandler) {
         const Vec3D x = g->getPosition();
         const double reach = p.projectileRadius + g->getRadius();
@@ -83,7 +85,11 @@ void Impact::launchProjectile() {
     auto* s = speciesHandler.copyAndAddObject(steel);
     zContact_ = contactHeight();
     zPlace_ = p.flight ? p.releaseHeight : zContact_ + p.placementGap;
-    if (zPlace_ > p.releaseHeight) fail("the bed reaches above the release height h0 = {} m", p.releaseHeight);
+    const char* beneath = zContact_ > baseHeight() + p.projectileRadius ? "grains" : "base";
+    if (zPlace_ > p.releaseHeight)
+        fail("the projectile's centre would be placed at z = {} m, above its release height h0 = {} m ({} m above the "
+             "{} beneath it)",
+             zPlace_, p.releaseHeight, p.placementGap, beneath);
     vPlace_ = std::sqrt(p.v0 * p.v0 + 2 * p.gravity * (p.releaseHeight - zPlace_));
     vImpactAnalytic_ = std::sqrt(p.v0 * p.v0 + 2 * p.gravity * (p.releaseHeight - zContact_));
     SphericalParticle q;

@@ -9,8 +9,8 @@
 ///     options;
 ///  2. the apparent weight W* is the mean of F_base over the rest window of the bed at rest (Eq. 7's W*);
 ///  3. launchProjectile: the steel projectile's free fall is integrated analytically (nothing else moves meanwhile):
-///     it is placed a gap above the highest grain beneath it, with the speed sqrt(v0^2 + 2 g (h0 - z)) it has there
-///     (or at h0 with v0, to simulate the fall);
+///     it is placed a gap above the highest grain beneath it (above the base if there is none), with the speed
+///     sqrt(v0^2 + 2 g (h0 - z)) it has there (or at h0 with v0, to simulate the fall);
 ///  4. recordStep: F_base (Eq. 6: the sum of the base's normal forces on the grains, signed, and with tensile contacts
 ///     left out), the wall's x and velocity and the projectile's z and v_z are logged at every step to impact.log;
 ///  5. the run stops a set time after the maximum of F_base.
@@ -30,7 +30,7 @@ struct ImpactParameters : SceneParameters {
     std::string from;                ///< released bed: restart file of release or fill, or an "x y z r" bed file
     bool wallMassGiven = false, stiffnessGiven = false;
     double restWindow = 5e-3;        ///< window of the bed at rest for W* [s]
-    double placementGap = 1e-4;      ///< gap between projectile and the highest grain beneath it at placement [m]
+    double placementGap = 1e-4;      ///< gap above the highest grain (or base) beneath the projectile at placement [m]
     double offsetX = 0, offsetY = 0; ///< impact point relative to the centre of the footprint [m]
     double afterPeak = 0.02;         ///< run this long after the peak of F_base [s]: shows the drop and the return
     /// Run on, after afterPeak, until the movable wall has been at rest for wallRestTime: a wall the impact set
@@ -87,7 +87,10 @@ public:
 private:
     void releaseWall();
     void applyStiffness();
-    /// Height of the projectile's centre when it first touches a grain on its vertical path [m].
+    /// Height of the base [m]: 0, unless prepare lowered it.
+    double baseHeight() const;
+    /// Height of the projectile's centre when it first touches a grain on its vertical path, or the base when no grain
+    /// is beneath it [m].
     double contactHeight() const;
     /// The projectile feels a force other than gravity.
     bool projectileTouches() const;
