@@ -5,6 +5,7 @@
 #include "TestHelpers.h"
 #include "core/contact/ContactLaw.h"
 #include "core/Error.h"
+#include "core/engine/FixedPoint.h"
 #include "core/engine/InstructionSet.h"
 
 #include <doctest/doctest.h>
@@ -96,6 +97,80 @@ TEST_CASE("the batch law gives the same bits in every SIMD variant: fixed point 
         }
         CHECK_MESSAGE(same, v << " with one parameter set and reduced-mass damping");
         CHECK_MESSAGE(massUsed, v << ": the reduced-mass damping changed no force");
+    }
+    setPairLaw("auto");
+}
+
+TEST_CASE("beyond the fixed-point range a contribution counts 0 and flags the batch, with the same bits in every variant") {
+    // fixedOf: the plain rounding below 2^56 quanta, 0 and the flag from there on and for NaN; the checked sums flag
+    // an overflow
+    std::int64_t beyond = 0;
+    CHECK(fixedOf(0x1p56 - 8, beyond) == (std::int64_t(1) << 56) - 8); // the largest double below 2^56
+    CHECK(fixedOf(-2.5, beyond) == -3);
+    CHECK(beyond == 0);
+    CHECK(fixedOf(0x1p56, beyond) == 0);
+    CHECK(beyond != 0);
+    beyond = 0;
+    CHECK(fixedOf(std::nan(""), beyond) == 0);
+    CHECK(beyond != 0);
+    beyond = 0;
+    std::int64_t sum = std::int64_t(1) << 62;
+    addChecked(sum, std::int64_t(1) << 61, beyond);
+    CHECK(beyond == 0);
+    addChecked(sum, std::int64_t(1) << 61, beyond);
+    CHECK(beyond != 0);
+    // pairs: lane 5's force (0.9 N, with 2^57 quanta a newton) beyond 2^56, lane 8 not finite, the rest within
+    PairBatch in{};
+    const int n = 11;
+    for (int c = 0; c < n; ++c) {
+        const double overlap = c == 5 ? 0.9e-3 : 1e-9 * std::pow(10.0, c % 6), r = 1e-3, d = 2 * r - overlap;
+        in.dx[c] = d * 0.6, in.dy[c] = -d * 0.8, in.dz[c] = 0, in.d2[c] = d * d;
+        in.ri[c] = r, in.rj[c] = r, in.invM[c] = 2e3;
+        in.vix[c] = c == 8 ? std::nan("") : 0.1 * c, in.viy[c] = -0.2, in.viz[c] = 0.05, in.wix[c] = 3, in.wiy[c] = -c;
+        in.vjx[c] = -0.1, in.vjy[c] = 0.3, in.wjy[c] = 2, in.wjz[c] = -c;
+        in.k[c] = 1e3, in.g0[c] = 0.01, in.kt[c] = 2e2, in.gt0[c] = 0.005, in.mu[c] = 0.5;
+    }
+    const PairLawConstants K{1e-6, 0x1p57, 0x1p57 / 1e-3};
+    const auto plain = [](double y) { return static_cast<std::int64_t>(y + std::copysign(0.5, y)); };
+    PairBatch base = in;
+    pairLawSse2(base, n, K);
+    CHECK(base.beyond != 0);
+    CHECK(std::abs(base.Fdx[5] * K.invqF) >= 0x1p56);
+    CHECK((base.Fx[5] == 0 && base.Fy[5] == 0 && base.Fx[8] == 0 && base.EN[8] == 0));
+    for (int c : {0, 3, 4, 10}) CHECK(base.Fx[c] == plain(base.Fdx[c] * K.invqF));
+    for (const char* v : {"sse2", "avx2", "avx512"}) {
+        if (!pairLawSupported(v)) continue;
+        CAPTURE(v);
+        setPairLaw(v);
+        PairBatch b = in;
+        pairLaw()(b, n, K);
+        CHECK(b.beyond != 0);
+        bool same = b.sumEN == base.sumEN && b.sumET == base.sumET && b.sumES == base.sumES;
+        for (int c = 0; c < n; ++c)
+            for (auto m : {&PairBatch::Fx, &PairBatch::Fy, &PairBatch::Fz, &PairBatch::tix, &PairBatch::tiy,
+                           &PairBatch::tiz, &PairBatch::tjx, &PairBatch::tjy, &PairBatch::tjz, &PairBatch::EN,
+                           &PairBatch::ET, &PairBatch::ES})
+                same &= (b.*m)[c] == (base.*m)[c];
+        CHECK(same);
+        // the lanes within the range alone: no flag
+        PairBatch within = in;
+        pairLaw()(within, 5, K);
+        CHECK(within.beyond == 0);
+        // walls: a grain 1 m into the plane (k = 1e3 N/m: 1e3 N) beyond the range, the others within
+        WallBatch w{};
+        w.nz = 1;
+        for (int c = 0; c < 6; ++c) {
+            w.overlap[c] = c == 2 ? 1.0 : 1e-6 * (1 + c), w.r[c] = 1e-3, w.invM[c] = 1e3, w.vz[c] = 0.01;
+            w.k[c] = 1e3, w.g0[c] = 0.01, w.kt[c] = 2e2, w.gt0[c] = 0.005, w.mu[c] = 0.5;
+        }
+        const WallLawConstants KW{1e-6, 0x1p52, 0x1p52 / 1e-3, 0x1p52 / 1e-1, false};
+        WallBatch wb = w;
+        wallLaw()(wb, 6, KW);
+        CHECK(wb.beyond != 0);
+        CHECK((wb.Fz[2] == 0 && wb.FN[2] == 0 && wb.FC[2] == 0 && wb.Fz[1] == plain(wb.Fdz[1] * KW.invqF)));
+        wb = w;
+        wallLaw()(wb, 2, KW);
+        CHECK(wb.beyond == 0);
     }
     setPairLaw("auto");
 }

@@ -126,17 +126,18 @@ void wallLoop(WallBatch& b, int n, double dt, const Parameters p) {
     }
 }
 
-/// out[c] = fixedOf(in[c] * q) for c in [0, n) (in and out aligned to 64 bytes); AVX2 four lanes at a time, a
-/// group with a lane out of fixedOf4's range redone one by one.
-inline void fixedArray(const double* in, double q, std::int64_t* out, int n) {
+/// out[c] = fixedOf(in[c] * q) for c in [0, n) (in and out aligned to 64 bytes), `beyond` set if one lies beyond the
+/// range; AVX2 four lanes at a time, a group with a lane out of fixedOf4's range redone one by one.
+inline void fixedArray(const double* in, double q, std::int64_t* out, int n, std::int64_t& beyond) {
     int c = 0;
 #if defined(__AVX2__) && !defined(__AVX512DQ__)
     for (; c + 4 <= n; c += 4)
         if (_mm256_movemask_pd(fixedOf4(in + c, q, out + c)) != 0xf)
-            for (int l = c; l < c + 4; ++l) out[l] = fixedOf(in[l] * q);
+            for (int l = c; l < c + 4; ++l) out[l] = fixedOf(in[l] * q, beyond);
 #endif
-    for (; c < n; ++c) out[c] = fixedOf(in[c] * q);
+    for (; c < n; ++c) out[c] = fixedOf(in[c] * q, beyond);
 }
+/// A batch's sum: at most B contributions below 2^56 (FixedPoint.h), so below 2^62, without overflow.
 inline std::int64_t sumOf(const std::int64_t* a, int n) {
     std::int64_t s = 0;
     for (int c = 0; c < n; ++c) s += a[c];
@@ -156,11 +157,13 @@ void DPM_WALL_LAW(WallBatch& b, int n, const WallLawConstants& K) {
     }
     // fixed point, and the batch's sums (integers: exact in any order)
     const double qF = K.invqF, qT = K.invqT, qW = K.invqTW;
-    fixedArray(b.Fdx, qF, b.Fx, n), fixedArray(b.Fdy, qF, b.Fy, n), fixedArray(b.Fdz, qF, b.Fz, n);
-    fixedArray(b.tdx, qT, b.tx, n), fixedArray(b.tdy, qT, b.ty, n), fixedArray(b.tdz, qT, b.tz, n);
-    fixedArray(b.Tdx, qW, b.Tx, n), fixedArray(b.Tdy, qW, b.Ty, n), fixedArray(b.Tdz, qW, b.Tz, n);
-    fixedArray(b.fn, qF, b.FN, n), fixedArray(b.fc, qF, b.FC, n);
-    fixedArray(b.eN, qT, b.EN, n), fixedArray(b.eTS, qT, b.ES, n);
+    std::int64_t beyond = 0;
+    fixedArray(b.Fdx, qF, b.Fx, n, beyond), fixedArray(b.Fdy, qF, b.Fy, n, beyond), fixedArray(b.Fdz, qF, b.Fz, n, beyond);
+    fixedArray(b.tdx, qT, b.tx, n, beyond), fixedArray(b.tdy, qT, b.ty, n, beyond), fixedArray(b.tdz, qT, b.tz, n, beyond);
+    fixedArray(b.Tdx, qW, b.Tx, n, beyond), fixedArray(b.Tdy, qW, b.Ty, n, beyond), fixedArray(b.Tdz, qW, b.Tz, n, beyond);
+    fixedArray(b.fn, qF, b.FN, n, beyond), fixedArray(b.fc, qF, b.FC, n, beyond);
+    fixedArray(b.eN, qT, b.EN, n, beyond), fixedArray(b.eTS, qT, b.ES, n, beyond);
+    b.beyond = beyond;
     for (int c = 0; c < n; ++c) { // the tangential dissipation to the sliding or the tangential tally
         const std::int64_t e = b.ES[c];
         b.ET[c] = b.slides[c] != 0 ? 0 : e, b.ES[c] = b.slides[c] != 0 ? e : 0;
@@ -198,7 +201,7 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
     // loop adds three numbers per batch instead of three per pair.
     const double qF = K.invqF, qT = K.invqT;
     int c = 0;
-    std::int64_t sumN = 0, sumT = 0, sumS = 0;
+    std::int64_t sumN = 0, sumT = 0, sumS = 0, beyond = 0; // the sums: at most B terms below 2^56 (FixedPoint.h)
 #if defined(__AVX2__) && !defined(__AVX512DQ__)
     __m256i accN = _mm256_setzero_si256(), accT = accN, accS = accN;
     for (; c + 4 <= n; c += 4) {
@@ -233,14 +236,18 @@ void DPM_PAIR_LAW(PairBatch& b, int n, const PairLawConstants& K) {
     for (int l = 0; l < 4; ++l) sumN += lanes[0][l], sumT += lanes[1][l], sumS += lanes[2][l];
 #endif
     for (; c < n; ++c) {
-        b.Fx[c] = fixedOf(b.Fdx[c] * qF), b.Fy[c] = fixedOf(b.Fdy[c] * qF), b.Fz[c] = fixedOf(b.Fdz[c] * qF);
-        b.tix[c] = fixedOf(b.tidx[c] * qT), b.tiy[c] = fixedOf(b.tidy[c] * qT), b.tiz[c] = fixedOf(b.tidz[c] * qT);
-        b.tjx[c] = fixedOf(b.tjdx[c] * qT), b.tjy[c] = fixedOf(b.tjdy[c] * qT), b.tjz[c] = fixedOf(b.tjdz[c] * qT);
-        const std::int64_t e = fixedOf(b.eTS[c] * qT);
-        b.EN[c] = fixedOf(b.eN[c] * qT), b.ET[c] = b.slides[c] != 0 ? 0 : e, b.ES[c] = b.slides[c] != 0 ? e : 0;
+        b.Fx[c] = fixedOf(b.Fdx[c] * qF, beyond), b.Fy[c] = fixedOf(b.Fdy[c] * qF, beyond);
+        b.Fz[c] = fixedOf(b.Fdz[c] * qF, beyond);
+        b.tix[c] = fixedOf(b.tidx[c] * qT, beyond), b.tiy[c] = fixedOf(b.tidy[c] * qT, beyond);
+        b.tiz[c] = fixedOf(b.tidz[c] * qT, beyond);
+        b.tjx[c] = fixedOf(b.tjdx[c] * qT, beyond), b.tjy[c] = fixedOf(b.tjdy[c] * qT, beyond);
+        b.tjz[c] = fixedOf(b.tjdz[c] * qT, beyond);
+        const std::int64_t e = fixedOf(b.eTS[c] * qT, beyond);
+        b.EN[c] = fixedOf(b.eN[c] * qT, beyond), b.ET[c] = b.slides[c] != 0 ? 0 : e, b.ES[c] = b.slides[c] != 0 ? e : 0;
         sumN += b.EN[c], sumT += b.ET[c], sumS += b.ES[c];
     }
     b.sumEN = sumN, b.sumET = sumT, b.sumES = sumS;
+    b.beyond = beyond;
 }
 
 } // namespace dpm

@@ -39,6 +39,8 @@ struct PairBatch {
     alignas(64) double deeper[B]; ///< 1 where overlap > deeperThan x the smaller radius, else 0
     alignas(64) std::int64_t EN[B], ET[B], ES[B]; ///< the dissipated energies in fixed point (torque quantum)
     std::int64_t sumEN = 0, sumET = 0, sumES = 0;  ///< their sums over the batch
+    /// Nonzero if a contribution lay beyond the fixed-point range (FixedPoint.h: it counts 0 then)
+    std::int64_t beyond = 0;
     alignas(64) double meff[B]; ///< the reduced mass, where the damping uses it (else 0)
 };
 
@@ -76,6 +78,7 @@ struct WallBatch {
     /// sums over the batch: the force and torque on the grains, the torque on the wall, the normal and compressive
     /// forces, the dissipated energies (fixed point)
     std::int64_t sumF[3] = {}, sumT[3] = {}, sumN = 0, sumC = 0, sumEN = 0, sumET = 0, sumES = 0;
+    std::int64_t beyond = 0; ///< as PairBatch::beyond
 };
 
 struct WallLawConstants {

@@ -7,7 +7,10 @@
 #include "core/engine/InstructionSet.h"
 #include "core/engine/ThreadIndex.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <thread>
 #include <type_traits>
@@ -58,17 +61,21 @@ struct WallLoad {
     FixedVec force{0, 0, 0}, torque{0, 0, 0};
     std::int64_t normal = 0, compressive = 0;
     unsigned contacts = 0;
-    WallLoad& operator+=(const WallLoad& o) {
-        for (int c = 0; c < 3; ++c) {
-            force[c] += o.force[c];
-            torque[c] += o.torque[c];
-        }
-        normal += o.normal;
-        compressive += o.compressive;
+    /// Adds another thread's load (an overflow flagged in beyond).
+    void add(const WallLoad& o, std::int64_t& beyond) {
+        addChecked(force, o.force, beyond);
+        addChecked(torque, o.torque, beyond);
+        addChecked(normal, o.normal, beyond);
+        addChecked(compressive, o.compressive, beyond);
         contacts += o.contacts;
-        return *this;
     }
 };
+
+std::string RangeRecord::what() const {
+    if (!*quantity) return "a fixed-point sum of its particles' forces or torques beyond the 64-bit range";
+    return fmt::format("a {} of {:.3g} {}, beyond the fixed-point range of one contact's ({:.3g} {}, 2^56 quanta)",
+                       quantity, value, unit, range, unit);
+}
 
 namespace {
 /// What the pair kernel reads: raw pointers into the particle arrays and the species-pair table.
@@ -99,11 +106,13 @@ struct Kernel {
     }
 };
 
-/// The largest overlap of a force pass relative to the smaller radius of the pair, and who has it.
+/// The largest overlap of a force pass relative to the smaller radius of the pair, and who has it; and the first
+/// contact found beyond the fixed-point range.
 struct OverlapTally {
     double ratio = 0;
     std::uint32_t idP = 0, idI = 0;
     int wall = -1;
+    RangeRecord range;
     void see(double r, std::uint32_t p, std::uint32_t i, int w) {
         if (r > ratio) ratio = r, idP = p, idI = i, wall = w;
     }
@@ -111,6 +120,38 @@ struct OverlapTally {
     /// contacts, and only those past it are divided (the screen is looser than any rounding of overlap / r)
     double screen() const { return ratio * 0.999; }
 };
+
+/// A quantity of a batch in fixed point: its name and unit, 1 / its quantum, its components' arrays (unused ones null).
+struct Quantity {
+    const char* name;
+    const char* unit;
+    double inv;
+    std::array<const double*, 6> lanes;
+};
+
+/// The contact of a batch [0, nt) that set its `beyond` flag or made a sum overflow (the slow path, once a batch has
+/// done so): the first, in list order, with a contribution beyond the range (fixedOf's own test), its quantity and
+/// magnitude into r; else, a sum having overflowed, the one with the largest force (qs[0]), r's quantity left empty.
+template <std::size_t N>
+int blamedLane(const std::array<Quantity, N>& qs, int nt, RangeRecord& r) {
+    for (int c = 0; c < nt; ++c)
+        for (const Quantity& q : qs)
+            for (const double* x : q.lanes) {
+                std::int64_t beyond = 0;
+                if (x) fixedOf(x[c] * q.inv, beyond);
+                if (beyond) {
+                    r.quantity = q.name, r.unit = q.unit, r.value = std::abs(x[c]), r.range = fixedRange / q.inv;
+                    return c;
+                }
+            }
+    int worst = 0;
+    double largest = -1;
+    for (int c = 0; c < nt; ++c)
+        for (const double* x : qs[0].lanes)
+            if (x && std::abs(x[c]) > largest) largest = std::abs(x[c]), worst = c;
+    r.unit = qs[0].unit, r.value = largest, r.range = fixedRange / qs[0].inv;
+    return worst;
+}
 
 /// A batch's contact parameters (PairBatch or WallBatch): one set if uniform (all its contacts have the species pair
 /// t0), else contact c's from the species pair ts[c].
@@ -160,8 +201,11 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
     setParameters(b, k.table, uniform, t0, ts, nt);
     // (2) the contact law
     k.law(b, nt, PairLawConstants{k.dt, k.invqF, k.invqT, Record, oOut.screen()});
-    // (3) write back in list order; the largest overlap in a local (the compiler cannot tell it from the sums)
-    dOut.normal += b.sumEN, dOut.tangential += b.sumET, dOut.sliding += b.sumES;
+    // (3) write back in list order; the largest overlap in a local (the compiler cannot tell it from the sums); the
+    // sums checked for overflow (FixedPoint.h: a particle's number of contacts is not bounded)
+    std::int64_t beyond = b.beyond;
+    addChecked(dOut.normal, b.sumEN, beyond), addChecked(dOut.tangential, b.sumET, beyond);
+    addChecked(dOut.sliding, b.sumES, beyond);
     OverlapTally o = oOut;
     for (int c = 0; c < nt; ++c) {
         const std::uint32_t a = is[c], j = js[c];
@@ -169,14 +213,28 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
         FixedVec *fa, *ta, *fj, *tj;
         k.target<CheckI>(a, fa, ta);
         k.target<CheckJ>(j, fj, tj);
-        (*fa)[0] += b.Fx[c], (*fa)[1] += b.Fy[c], (*fa)[2] += b.Fz[c];
-        (*fj)[0] -= b.Fx[c], (*fj)[1] -= b.Fy[c], (*fj)[2] -= b.Fz[c];
-        (*ta)[0] += b.tix[c], (*ta)[1] += b.tiy[c], (*ta)[2] += b.tiz[c];
-        (*tj)[0] += b.tjx[c], (*tj)[1] += b.tjy[c], (*tj)[2] += b.tjz[c];
+        addChecked((*fa)[0], b.Fx[c], beyond), addChecked((*fa)[1], b.Fy[c], beyond), addChecked((*fa)[2], b.Fz[c], beyond);
+        subChecked((*fj)[0], b.Fx[c], beyond), subChecked((*fj)[1], b.Fy[c], beyond), subChecked((*fj)[2], b.Fz[c], beyond);
+        addChecked((*ta)[0], b.tix[c], beyond), addChecked((*ta)[1], b.tiy[c], beyond), addChecked((*ta)[2], b.tiz[c], beyond);
+        addChecked((*tj)[0], b.tjx[c], beyond), addChecked((*tj)[1], b.tjy[c], beyond), addChecked((*tj)[2], b.tjz[c], beyond);
         // the overlap relative to the smaller radius, for the pairs the law flagged as possibly the largest
         if (b.deeper[c] != 0) o.see(b.overlap[c] / std::min(b.ri[c], b.rj[c]), k.id[a], k.id[j], -1);
         if constexpr (Record)
             rec->push_back({k.id[a], k.id[j], b.fn[c], Vec3D(b.ftx[c], b.fty[c], b.ftz[c]), *sp[c]});
+    }
+    if (beyond != 0) [[unlikely]] {
+        dOut.beyond = 1;
+        if (!o.range.found) {
+            RangeRecord& r = o.range;
+            const int c = blamedLane(std::array<Quantity, 3>{{
+                                         {"force", "N", k.invqF, {b.Fdx, b.Fdy, b.Fdz}},
+                                         {"torque", "N m", k.invqT, {b.tidx, b.tidy, b.tidz, b.tjdx, b.tjdy, b.tjdz}},
+                                         {"dissipated energy", "J", k.invqT, {b.eN, b.eTS}},
+                                     }},
+                                     nt, r);
+            r.found = true, r.overlap = b.overlap[c];
+            r.contact = {b.overlap[c] / std::min(b.ri[c], b.rj[c]), k.id[is[c]], k.id[js[c]], -1};
+        }
     }
     oOut = o;
 }
@@ -318,21 +376,38 @@ void wallContacts(const Kernel& k, WallLawFunction law, const BaseWall& w, Neigh
         for (int c = 1; c < nt; ++c) uniform &= ts[c] == t0;
         setParameters(b, k.table, uniform, t0, ts, nt);
         law(b, nt, K);
-        // write back, in list order
+        // write back, in list order, the sums checked for overflow (as the pairs')
+        std::int64_t beyond = b.beyond;
         a.contacts += static_cast<unsigned>(nt);
-        for (int e = 0; e < 3; ++e) a.force[e] -= b.sumF[e], a.torque[e] -= b.sumT[e];
-        a.normal += b.sumN, a.compressive += b.sumC;
-        d.normal += b.sumEN, d.tangential += b.sumET, d.sliding += b.sumES;
+        for (int e = 0; e < 3; ++e) subChecked(a.force[e], b.sumF[e], beyond), subChecked(a.torque[e], b.sumT[e], beyond);
+        addChecked(a.normal, b.sumN, beyond), addChecked(a.compressive, b.sumC, beyond);
+        addChecked(d.normal, b.sumEN, beyond), addChecked(d.tangential, b.sumET, beyond);
+        addChecked(d.sliding, b.sumES, beyond);
         for (int c = 0; c < nt; ++c) {
             const std::uint32_t qc = qs[c], j = l.slot[qc];
             l.spring[qc] = Vec3D(b.sx[c], b.sy[c], b.sz[c]);
             l.fn[qc] = b.fn[c];
             l.ft[qc] = Vec3D(b.ftx[c], b.fty[c], b.ftz[c]);
             FixedVec &f = k.fAcc[j], &t = k.tAcc[j];
-            f[0] += b.Fx[c], f[1] += b.Fy[c], f[2] += b.Fz[c];
-            t[0] += b.tx[c], t[1] += b.ty[c], t[2] += b.tz[c];
+            addChecked(f[0], b.Fx[c], beyond), addChecked(f[1], b.Fy[c], beyond), addChecked(f[2], b.Fz[c], beyond);
+            addChecked(t[0], b.tx[c], beyond), addChecked(t[1], b.ty[c], beyond), addChecked(t[2], b.tz[c], beyond);
             if (b.overlap[c] > o.screen() * b.r[c])
                 o.see(b.overlap[c] / b.r[c], k.id[j], static_cast<std::uint32_t>(wi), wi);
+        }
+        if (beyond != 0) [[unlikely]] {
+            d.beyond = 1;
+            if (!o.range.found) {
+                RangeRecord& r = o.range;
+                const int c = blamedLane(std::array<Quantity, 4>{{
+                                             {"force", "N", k.invqF, {b.Fdx, b.Fdy, b.Fdz, b.fn, b.fc}},
+                                             {"torque", "N m", k.invqT, {b.tdx, b.tdy, b.tdz}},
+                                             {"wall torque", "N m", invqTW, {b.Tdx, b.Tdy, b.Tdz}},
+                                             {"dissipated energy", "J", k.invqT, {b.eN, b.eTS}},
+                                         }},
+                                         nt, r);
+                r.found = true, r.overlap = b.overlap[c];
+                r.contact = {b.overlap[c] / b.r[c], k.id[l.slot[qs[c]]], static_cast<std::uint32_t>(wi), wi};
+            }
         }
     }
 }
@@ -381,6 +456,7 @@ void ForcePass::prepare(const ForcePassInput& in, int T, bool record) {
     threadDiss_.assign(T, FixedTally{});
     pairShares_.update(T, false);
     threadOverlap_.assign(T, OverlapRecord{});
+    threadRange_.assign(T, RangeRecord{});
     wallAcc_.assign(static_cast<std::size_t>(T) * in.walls.size(), WallLoad{});
 }
 
@@ -462,9 +538,10 @@ void ForcePass::threadPass(const ForcePassInput& in, int t, int T, bool record, 
         wallAcc_[static_cast<std::size_t>(t) * nw + wi] = a;
     }
     // the rolling torques of all contacts, by thread 0 (into their own buffer when threads share the pass)
-    if (in.rolling && t == 0) addRollingResistance(in, T > 1 ? rollingT_.data() : P.tAcc.data(), d);
+    if (in.rolling && t == 0) addRollingResistance(in, T > 1 ? rollingT_.data() : P.tAcc.data(), d, o.range);
     threadDiss_[t] = d;
     threadOverlap_[t] = {o.ratio, o.idP, o.idI, o.wall};
+    threadRange_[t] = o.range;
     if (t == 0) out.wallsDone = clock::now();
     if (spill) spill->publish();
     if (T > 1) passDone_[t].pass.store(pass_, std::memory_order_release);
@@ -480,8 +557,9 @@ double ForcePass::ownTotals(const ForcePassInput& in, int t, int T) {
     const std::uint32_t qBegin = rowCut_[t], grainsEnd = t == T - 1 ? L.nSmall : rowCut_[t + 1];
     const std::size_t qEnd = t == T - 1 ? in.particles.getNumberOfObjects() : grainsEnd;
     const bool rolling = T > 1 && in.rolling;
+    std::int64_t& beyond = threadDiss_[t].beyond;
     if (t == 0) {
-        totals(in, qBegin, qEnd, rolling); // no other thread's pairs reach the first thread's particles
+        totals(in, qBegin, qEnd, rolling, beyond); // no other thread's pairs reach the first thread's particles
         return 0;
     }
     // The threads below spill onto the grains their rows reach and onto the large particles (thread 0 also puts its
@@ -490,7 +568,7 @@ double ForcePass::ownTotals(const ForcePassInput& in, int t, int T) {
     const std::size_t reached = rolling || L.reachBefore.size() != L.nSmall + 1u
                                     ? grainsEnd
                                     : std::clamp<std::size_t>(L.reachBefore[qBegin], qBegin, grainsEnd);
-    totals(in, reached, grainsEnd, rolling);
+    totals(in, reached, grainsEnd, rolling, beyond);
     const auto waitFrom = std::chrono::steady_clock::now();
     for (int u = 0; u < t; ++u)
         for (unsigned spins = 0; passDone_[u].pass.load(std::memory_order_acquire) != pass_; ++spins) {
@@ -504,21 +582,20 @@ double ForcePass::ownTotals(const ForcePassInput& in, int t, int T) {
     for (int u = 0; u < t; ++u)
         for (const ForceSpill::Entry& e : spill_[u].published) {
             if (e.j < qBegin || e.j >= qEnd) continue;
-            for (int c = 0; c < 3; ++c) {
-                P.fAcc[e.j][c] += e.f[c];
-                P.tAcc[e.j][c] += e.t[c];
-            }
+            addChecked(P.fAcc[e.j], e.f, beyond);
+            addChecked(P.tAcc[e.j], e.t, beyond);
         }
-    totals(in, qBegin, reached, rolling);
-    totals(in, grainsEnd, qEnd, rolling);
+    totals(in, qBegin, reached, rolling, beyond);
+    totals(in, grainsEnd, qEnd, rolling, beyond);
     return waited;
 }
 
-void ForcePass::totals(const ForcePassInput& in, std::size_t from, std::size_t to, bool addRolling) {
+void ForcePass::totals(const ForcePassInput& in, std::size_t from, std::size_t to, bool addRolling,
+                       std::int64_t& beyond) {
     auto& P = in.particles;
     for (std::size_t q = from; q < to; ++q) {
         if (addRolling) {
-            for (int c = 0; c < 3; ++c) P.tAcc[q][c] += rollingT_[q][c];
+            addChecked(P.tAcc[q], rollingT_[q], beyond);
             rollingT_[q] = FixedVec{0, 0, 0};
         }
         P.f[q] = fromFixed<Vec3D>(P.fAcc[q], in.q.force);
@@ -534,17 +611,36 @@ void ForcePass::finish(const ForcePassInput& in, int T, bool record, std::vector
     const std::size_t nw = in.walls.size();
     for (std::size_t wi = 0; wi < nw; ++wi) {
         WallLoad sum;
-        for (int t = 0; t < T; ++t) sum += wallAcc_[static_cast<std::size_t>(t) * nw + wi];
+        for (int t = 0; t < T; ++t) sum.add(wallAcc_[static_cast<std::size_t>(t) * nw + wi], out.dissipation.beyond);
         in.walls[wi]->setResults(fromFixed<Vec3D>(sum.force, in.q.force), fromFixed<Vec3D>(sum.torque, in.q.wallTorque),
                                  static_cast<double>(sum.normal) * in.q.force,
                                  static_cast<double>(sum.compressive) * in.q.force, sum.contacts);
     }
     for (const auto& x : threadOverlap_)
         if (x.ratio > out.worst.ratio) out.worst = x;
+    FixedTally& d = out.dissipation;
     for (const auto& x : threadDiss_) {
-        out.dissipation.normal += x.normal;
-        out.dissipation.tangential += x.tangential;
-        out.dissipation.sliding += x.sliding;
+        addChecked(d.normal, x.normal, d.beyond);
+        addChecked(d.tangential, x.tangential, d.beyond);
+        addChecked(d.sliding, x.sliding, d.beyond);
+        d.beyond |= x.beyond;
+    }
+    if (d.beyond != 0) [[unlikely]] {
+        // the first thread's contact beyond the range; if none saw one (only the sums of whole threads overflowed),
+        // the pass's deepest contact
+        for (const auto& r : threadRange_)
+            if (r.found) {
+                out.beyondRange = r;
+                break;
+            }
+        if (!out.beyondRange.found) {
+            const auto& P = in.particles;
+            const double rp = P.r[P.slotOfId[out.worst.idP]];
+            out.beyondRange.found = true;
+            out.beyondRange.contact = out.worst;
+            out.beyondRange.overlap =
+                out.worst.ratio * (out.worst.wall >= 0 ? rp : std::min(rp, P.r[P.slotOfId[out.worst.idI]]));
+        }
     }
     if (!record) return;
     // the grain pairs in row order (the threads' blocks of rows in order), then the large-particle pairs in the
@@ -562,9 +658,30 @@ void ForcePass::finish(const ForcePassInput& in, int T, bool record, std::vector
     }
 }
 
-void ForcePass::addRollingResistance(const ForcePassInput& in, FixedVec* tAcc, FixedTally& d) {
+void ForcePass::addRollingResistance(const ForcePassInput& in, FixedVec* tAcc, FixedTally& d, RangeRecord& range) {
     const auto& P = in.particles;
     auto& L = in.neighbours;
+    // a contact's rolling torque and energy into the sums, and, beyond the range (a scalar loop: a branch), the first
+    // such contact into range
+    auto add = [&](const RollingOutcome& o, std::uint32_t i, std::uint32_t j, int wall, double overlap, double r) {
+        std::int64_t beyond = 0;
+        const std::int64_t e = fixedOf(o.energy * in.q.invTorque, beyond);
+        const bool energyBeyond = beyond != 0;
+        addChecked(o.slips ? d.sliding : d.tangential, e, beyond);
+        addFixed(tAcc[i], o.torque, in.q.invTorque, beyond);
+        if (wall < 0) subFixed(tAcc[j], o.torque, in.q.invTorque, beyond);
+        if (beyond == 0) [[likely]]
+            return;
+        d.beyond = 1;
+        if (range.found) return;
+        range.found = true, range.overlap = overlap;
+        range.contact = {overlap / r, P.id[i], wall < 0 ? P.id[j] : static_cast<std::uint32_t>(wall), wall};
+        range.quantity = energyBeyond ? "dissipated energy" : "rolling torque";
+        range.unit = energyBeyond ? "J" : "N m";
+        range.value = energyBeyond ? std::abs(o.energy)
+                                   : std::max({std::abs(o.torque.X), std::abs(o.torque.Y), std::abs(o.torque.Z)});
+        range.range = fixedRange * in.q.torque;
+    };
     auto pair = [&](std::uint32_t i, std::uint32_t j, Vec3D& xi) {
         const Vec3D dx = P.x[i] - P.x[j];
         const double rs = P.r[i] + P.r[j];
@@ -580,10 +697,7 @@ void ForcePass::addRollingResistance(const ForcePassInput& in, FixedVec* tAcc, F
         const double meff = reducedMass(P.invM[i], P.invM[j]);
         const double fn = p.k * (rs - dist) - (p.gammaConstant + p.gammaPerMass * meff) * Vec3D::dot(P.v[i] - P.v[j], n);
         const RollingOutcome o = rollingResistance(p, P.r[i] * P.r[j] / rs, n, P.w[i] - P.w[j], fn, meff, in.dt, xi);
-        (o.slips ? d.sliding : d.tangential) += fixedOf(o.energy * in.q.invTorque);
-        const Vec3D T = o.torque;
-        addFixed(tAcc[i], T, in.q.invTorque);
-        subFixed(tAcc[j], T, in.q.invTorque);
+        add(o, i, j, -1, rs - dist, std::min(P.r[i], P.r[j]));
     };
     for (std::uint32_t i = 0; i < L.nSmall; ++i)
         for (std::uint32_t q = L.rowStart[i]; q < L.rowStart[i + 1]; ++q) pair(i, L.partner[q], L.rollSpring[q]);
@@ -607,8 +721,7 @@ void ForcePass::addRollingResistance(const ForcePassInput& in, FixedVec* tAcc, F
             const double meff = 1.0 / P.invM[j];
             const double fn = p.k * overlap - (p.gammaConstant + p.gammaPerMass * meff) * Vec3D::dot(P.v[j] - pl.velocity, n);
             const RollingOutcome o = rollingResistance(p, P.r[j], n, P.w[j], fn, meff, in.dt, l.rollSpring[q]);
-            (o.slips ? d.sliding : d.tangential) += fixedOf(o.energy * in.q.invTorque);
-            addFixed(tAcc[j], o.torque, in.q.invTorque);
+            add(o, j, j, static_cast<int>(wi), overlap, P.r[j]);
         }
     }
 }

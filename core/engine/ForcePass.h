@@ -20,6 +20,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace dpm {
@@ -49,10 +50,24 @@ struct ForcePassInput {
     Vec3D gravity;
 };
 
+/// The contact of a force pass whose force, torque or dissipated energy lay beyond the fixed-point range
+/// (FixedPoint.h), or at which a fixed-point sum overflowed: the pass's sums are void then, and the run stops.
+struct RangeRecord {
+    bool found = false;
+    OverlapRecord contact;     ///< its partners (idI the wall's index for a wall contact); ratio: its overlap / radius
+    double overlap = 0;        ///< [m]
+    const char* quantity = ""; ///< "force", "torque", "wall torque", "dissipated energy"; "" if a sum overflowed
+    const char* unit = "";
+    double value = 0, range = 0; ///< the contribution's magnitude and the range, in `unit`
+    /// What lay beyond the range, for the blow-up error (DPMBase).
+    std::string what() const;
+};
+
 /// What a force pass gives beside the particles' forces and the walls' loads.
 struct ForcePassOutput {
     FixedTally dissipation; ///< this pass's dissipated energies, in torque quanta
     OverlapRecord worst;    ///< this pass's largest overlap
+    RangeRecord beyondRange; ///< found if a contribution or a sum of the pass left the fixed-point range
     std::chrono::steady_clock::time_point pairsDone, wallsDone; ///< when thread 0 finished its pairs, its walls
 };
 
@@ -76,11 +91,12 @@ private:
     /// The totals of the particles thread t owns, once the threads below it (whose spills reach them) are done;
     /// returns the time it waited for them [s].
     double ownTotals(const ForcePassInput& in, int t, int T);
-    /// The integer sums of particles [from, to) back to double, plus gravity (and the rolling torques' buffer).
-    void totals(const ForcePassInput& in, std::size_t from, std::size_t to, bool addRolling);
+    /// The integer sums of particles [from, to) back to double, plus gravity (and the rolling torques' buffer, its
+    /// overflow flagged in `beyond`).
+    void totals(const ForcePassInput& in, std::size_t from, std::size_t to, bool addRolling, std::int64_t& beyond);
     /// Rolling resistance of every grain pair and wall contact (only when a pair type has rolling friction): torques
-    /// into tAcc, energies into d.
-    void addRollingResistance(const ForcePassInput& in, FixedVec* tAcc, FixedTally& d);
+    /// into tAcc, energies into d, the first contact beyond the fixed-point range into `range`.
+    void addRollingResistance(const ForcePassInput& in, FixedVec* tAcc, FixedTally& d, RangeRecord& range);
     /// After the pass: the walls' loads, the threads' tallies and records merged.
     void finish(const ForcePassInput& in, int T, bool record, std::vector<PairRecord>& records, ForcePassOutput& out);
 
@@ -97,6 +113,7 @@ private:
     std::vector<std::vector<std::uint32_t>> bigRecordPlaces_;
     std::vector<FixedTally> threadDiss_;
     std::vector<OverlapRecord> threadOverlap_;
+    std::vector<RangeRecord> threadRange_; ///< each thread's first contact beyond the fixed-point range
     std::vector<WallLoad> wallAcc_; ///< by thread and wall
     std::unique_ptr<PassSignal[]> passDone_;
     int passDoneThreads_ = 0;
