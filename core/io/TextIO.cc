@@ -49,6 +49,45 @@ std::ifstream openInputFile(const std::string& path, std::string_view what) {
     return in;
 }
 
+std::string readFileText(const std::string& path, std::string_view what, std::uintmax_t limit) {
+    std::ifstream in = openInputFile(path, what);
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (ec) fail("cannot read {} '{}': {}", what, path, ec.message());
+    if (size > limit) fail("{} '{}' has {} bytes; the limit is {} bytes", what, path, size, limit);
+    std::string text(static_cast<std::size_t>(size), '\0');
+    if (!in.read(text.data(), static_cast<std::streamsize>(size)))
+        fail("cannot read {} '{}': {}", what, path, std::strerror(errno));
+    return text;
+}
+
+bool LineReader::next(std::string& line) {
+    // one character at a time from the stream's buffer, so that the bound holds before the memory is taken
+    line.clear();
+    std::streambuf* b = in_.rdbuf();
+    int c = b->sbumpc();
+    if (c == std::char_traits<char>::eof()) return false;
+    ++line_;
+    for (; c != std::char_traits<char>::eof() && c != '\n'; c = b->sbumpc()) {
+        if (line.size() == limit_) fail("{}: the line is longer than the limit of {} bytes", where(), limit_);
+        line.push_back(static_cast<char>(c));
+    }
+    return true;
+}
+
+std::string LineReader::where() const { return fmt::format("{} line {}", what_, line_); }
+
+std::string printable(std::string_view s, std::size_t shown) {
+    std::string out;
+    for (std::size_t i = 0; i < s.size() && i < shown; ++i) {
+        const auto c = static_cast<unsigned char>(s[i]);
+        if (c < 0x20 || c == 0x7f) out += fmt::format("\\x{:02x}", c);
+        else out += static_cast<char>(c);
+    }
+    if (s.size() > shown) out += "...";
+    return out;
+}
+
 double parseDouble(std::string_view s, std::string_view what) {
     // strictly a decimal number, the whole text (correctly rounded by from_chars): an optional sign, digits, a
     // fraction and an exponent, or inf / nan. No hexadecimal (strtod would read "0x10" as 16), no blanks, no trailing
@@ -58,14 +97,14 @@ double parseDouble(std::string_view s, std::string_view what) {
     const auto r = std::from_chars(digits.data(), digits.data() + digits.size(), v);
     const bool twoSigns = !digits.empty() && digits.front() == '-' && s.front() == '+';
     if (digits.empty() || twoSigns || r.ec != std::errc() || r.ptr != digits.data() + digits.size())
-        fail("cannot read '{}' as a number for {}", s, what);
+        fail("cannot read '{}' as a number for {}", printable(s), what);
     return v;
 }
 
 long long parseInt(std::string_view s, std::string_view what) {
     long long v = 0;
     auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (r.ec != std::errc() || r.ptr != s.data() + s.size()) fail("cannot read '{}' as an integer for {}", s, what);
+    if (r.ec != std::errc() || r.ptr != s.data() + s.size()) fail("cannot read '{}' as an integer for {}", printable(s), what);
     return v;
 }
 
@@ -73,12 +112,32 @@ std::uint64_t parseUnsigned(std::string_view s, std::string_view what) {
     std::uint64_t v = 0;
     auto r = std::from_chars(s.data(), s.data() + s.size(), v);
     if (r.ec != std::errc() || r.ptr != s.data() + s.size())
-        fail("cannot read '{}' as an unsigned integer for {}", s, what);
+        fail("cannot read '{}' as an unsigned integer for {}", printable(s), what);
+    return v;
+}
+
+void requireFiniteValue(double v, std::string_view where, std::string_view field) {
+    if (!std::isfinite(v)) fail("{}: {} {} is not a finite number", where, field, v);
+}
+
+double parseFinite(std::string_view s, std::string_view where, std::string_view field) {
+    const double v = parseDouble(s, fmt::format("{} of {}", field, where));
+    requireFiniteValue(v, where, field);
+    return v;
+}
+
+long long parseIntInRange(std::string_view s, std::string_view where, std::string_view field, long long lo,
+                          long long hi) {
+    long long v = 0;
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (r.ec != std::errc() || r.ptr != s.data() + s.size())
+        fail("{}: {} '{}' is not a whole number; allowed: [{}, {}]", where, field, printable(s), lo, hi);
+    if (v < lo || v > hi) fail("{}: {} {} is out of range; allowed: [{}, {}]", where, field, v, lo, hi);
     return v;
 }
 
 double KeyValueLine::checked(double v, std::string_view key) const {
-    if (finiteOnly_ && !std::isfinite(v)) fail("{}: {} {} is not a finite number", context_, key, v);
+    if (finiteOnly_) requireFiniteValue(v, context_, key);
     return v;
 }
 
@@ -90,7 +149,7 @@ int KeyValueLine::find(std::string_view key) const {
 
 const std::string& KeyValueLine::after(std::string_view key, int n) const {
     const int i = find(key);
-    if (i < 0) fail("{}: keyword '{}' missing", context_, key);
+    if (i < 0) fail("{}: keyword '{}' missing", context_, printable(key));
     if (i + 1 + n >= static_cast<int>(t_.size())) fail("{}: keyword '{}' lacks its value", context_, key);
     return t_[i + 1 + n];
 }
