@@ -3,6 +3,8 @@
 // truncated and corrupt files are refused, and so are impossible values under a valid checksum.
 #include "TestHelpers.h"
 #include "core/Error.h"
+#include "dpm/Paths.h"
+#include "walls/MovableWall.h"
 
 #include <cstdint>
 #include <fmt/format.h>
@@ -122,6 +124,7 @@ TEST_CASE("unreadable, truncated and corrupt restart files are refused") {
         return b;
     };
     REQUIRE(body.find("\nInfiniteWall") != std::string::npos);
+    const std::string longValue(70000, '0');
     const struct {
         const char* line;
         const char* key;
@@ -133,10 +136,77 @@ TEST_CASE("unreadable, truncated and corrupt restart files are refused") {
         {"timeStep", "timeStep", "1e-300", "timeStep 1e-300 s is out of range; allowed: [1e-12, 1] s"},
         {"BaseParticle id 3 ", "radius", "0", "particle 3 has radius 0 m"},
         {"LinearViscoelasticSlidingFrictionInteraction", "slidingSpring", "1e10", "m the contact allows"},
+        // a grain outside the box (pour's walls: x in [0, 0.025] m); the limit is the wall plus the grain's radius
+        {"BaseParticle id 5 ", "position", "0.5", "particle 5 has x = 0.5 m, outside the box: the limit is x <= 0.02"},
+        {"BaseParticle id 5 ", "position", "-0.01", "particle 5 has x = -0.01 m, outside the box: the limit is x >= -0.00"},
+        // contacts of particles and walls that exist, by whole-number indices
+        {"LinearViscoelasticSlidingFrictionInteraction particleIds", "particleIds", "200",
+         "interaction 0: particleIds 200 is out of range; allowed: [0, 199]"},
+        {"LinearViscoelasticSlidingFrictionInteraction particleIds", "particleIds", "-1",
+         "interaction 0: particleIds -1 is out of range; allowed: [0, 199]"},
+        {"LinearViscoelasticSlidingFrictionInteraction particleIds", "particleIds", "1.5",
+         "interaction 0: particleIds '1.5' is not a whole number; allowed: [0, 199]"},
+        {"LinearViscoelasticSlidingFrictionInteraction particleWallIds", "particleWallIds", "0 5",
+         "particleWallIds 5 is out of range; allowed: [0, 4]"},
+        // counts and indices the reader would otherwise wrap to unsigned
+        {"Interactions", "Interactions", "-1", "Interactions -1 is out of range; allowed: [0, 2147483647]"},
+        {"InfiniteWall", "indSpecies", "4294967296", "indSpecies 4294967296 is out of range; allowed: [0, 0]"},
+        {"dataFile", "saveCount", "-1", "saveCount -1 is out of range; allowed: [0, 4294967295]"},
+        {"timeStep", "ntimeSteps", "-5", "ntimeSteps -5 is out of range"},
+        {"InfiniteWall", "normal", "3", "wall 0 has normal (3, 0, -1) of length 3.16"},
+        {"LinearViscoelasticSlidingFrictionSpecies", "slidingStiffness", "-1",
+         "species 0 has slidingStiffness -1; it must be finite and >= 0"},
+        // a line longer than any the writer makes
+        {"BaseParticle id 2 ", "fixed", longValue.c_str(), "the particle line has 70"},
     };
     for (const auto& c : cases) {
         Sim s;
         CHECK_THROWS_WITH_AS(s.readRestartFile(resigned("edited.restart", replaceValue(body, c.line, c.key, c.value))),
                              doctest::Contains(c.error), Error);
+    }
+    {
+        std::string b = body;
+        b.replace(b.find("\nInfiniteWall id 0 ") + 1, 12, "Wall\x0b");
+        Sim s;
+        CHECK_THROWS_WITH_AS(s.readRestartFile(resigned("edited.restart", b)),
+                             doctest::Contains("wall 0 is of an unknown type 'Wall\\x0b'"), Error);
+    }
+}
+
+TEST_CASE("grains beyond the released wall's initial x load: the box is the walls where the restart has them") {
+    // a light wall pushed out by the grains (as a released light wall's bed goes up to 0.27 m beyond x0): the grains
+    // behind its initial position are inside the box the restart stores
+    const TempDir tmp("restart-moved-wall");
+    Sim s;
+    const double x0 = 0.012, r = 2e-3;
+    MovableWall* wall = nullptr;
+    s.setup = [&](Sim& q) {
+        auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(1e-4, 0.7, sphereMass(r), 0.4));
+        q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, 0), sp));
+        q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(-1, 0, 0), Vec3D(0, 0, 0), sp));
+        wall = q.wallHandler.copyAndAddObject(MovableWall(x0, sp));
+        wall->release(0.001, 0.21);
+        for (int i = 0; i < 6; ++i) addParticle(q, sp, r, Vec3D(0.002 + 0.004 * (i % 3), 0.002, 0.002 + 0.004 * (i / 3)),
+                                                Vec3D(0.5, 0, 0));
+    };
+    s.setName(tmp / "moved");
+    s.restartFile.setFileType(FileType::ONE_FILE);
+    s.restartFile.setSaveCount(1000000);
+    configure(s, 0.03);
+    s.solve();
+    double xMax = 0;
+    for (auto* p : s.particleHandler) xMax = std::max(xMax, p->getPosition().X);
+    REQUIRE(wall->getX() > x0 + 2 * r);
+    REQUIRE(xMax > x0 + r); // beyond the initial wall by more than the tolerance
+    Sim back;
+    CHECK_NOTHROW(back.readRestartFile(tmp / "moved.restart"));
+    CHECK(back.particleHandler.getNumberOfObjects() == 6);
+}
+
+TEST_CASE("the shipped restarts in data/ load") {
+    for (const char* name : {"fill.restart", "released-3.4914.restart"}) {
+        Sim s;
+        CHECK_NOTHROW(s.readRestartFile(std::string(sourceDir) + "/data/" + name));
+        CHECK(s.particleHandler.getNumberOfObjects() == 12568);
     }
 }

@@ -8,17 +8,25 @@
 #include "core/Error.h"
 #include "core/io/TextIO.h"
 
+#include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
 #include <filesystem>
-#include <fstream>
+#include <limits>
 #include <sstream>
+#include <tuple>
 
 namespace dpm {
 
 namespace {
+/// The largest restart file read [bytes]: some 800 000 grains with their contacts (the scene's 12 568 take 15 MB).
+constexpr std::uintmax_t maxRestartBytes = std::uintmax_t(1) << 30;
+/// The largest count of walls, particles or contacts (ids are 32-bit); more lines than the file holds are refused
+/// anyway, as a missing line.
+constexpr long long maxRestartCount = std::numeric_limits<std::int32_t>::max();
+constexpr long long maxCounter = std::numeric_limits<std::int64_t>::max();
+
 std::uint64_t fnv1a(std::string_view s) {
     std::uint64_t h = 1469598103934665603ULL;
     for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
@@ -29,12 +37,59 @@ std::string fileLine(const char* name, const File& f) {
                        toString(f.getFileType()), f.getSaveCount(), f.getCounter(), f.getLastSavedTimeStep(),
                        f.getCheckpointBytes());
 }
+/// The pair contacts with the smaller id first, in the order of the ids: the file is then the same bytes whatever the
+/// history of the lists that found them (a resumed run's lists are built at other steps). The reversed pair's
+/// spring and tangential force change sign; the rolling spring is the same for either order.
+std::vector<PairRecord> canonicalPairOrder(std::vector<PairRecord> recs) {
+    for (PairRecord& r : recs)
+        if (r.idP > r.idI) {
+            std::swap(r.idP, r.idI);
+            r.spring = -r.spring;
+            r.ft = -r.ft;
+        }
+    std::sort(recs.begin(), recs.end(),
+              [](const PairRecord& a, const PairRecord& b) { return std::tie(a.idP, a.idI) < std::tie(b.idP, b.idI); });
+    return recs;
+}
+/// A wall's contacts in the order of the particles' ids, for the same reason.
+std::vector<Interaction> byParticleId(std::vector<Interaction> cs) {
+    std::sort(cs.begin(), cs.end(),
+              [](const Interaction& a, const Interaction& b) { return a.getP()->getId() < b.getP()->getId(); });
+    return cs;
+}
 void readFileLine(const KeyValueLine& l, File& f) {
+    constexpr long long maxUnsigned = std::numeric_limits<unsigned>::max();
     f.setFileType(fileTypeFromString(l.after("fileType")));
-    f.setSaveCount(static_cast<unsigned>(l.getInt("saveCount")));
-    f.setCounter(static_cast<unsigned>(l.getInt("counter")));
-    f.setLastSavedTimeStep(static_cast<std::uint64_t>(l.getInt("lastSavedTimeStep")));
-    f.setCheckpointBytes(static_cast<std::uint64_t>(l.getInt("bytes")));
+    f.setSaveCount(static_cast<unsigned>(l.getIntInRange("saveCount", 0, maxUnsigned)));
+    f.setCounter(static_cast<unsigned>(l.getIntInRange("counter", 0, maxUnsigned)));
+    f.setLastSavedTimeStep(static_cast<std::uint64_t>(l.getIntInRange("lastSavedTimeStep", 0, maxCounter)));
+    f.setCheckpointBytes(static_cast<std::uint64_t>(l.getIntInRange("bytes", 0, maxCounter)));
+}
+
+/// The box is the walls as the restart stores them (the movable wall where it has got to, which a released light
+/// wall's bed follows up to 0.27 m beyond its initial x); the domain (xMin ... zMax) only frames the outputs. A centre
+/// up to one radius beyond a wall's plane (an overlap of twice the radius) is a state a run can pass through; farther
+/// out, the grain is outside the box: damage, not state.
+void checkParticlesInBox(const std::string& path, const WallHandler& walls, const ParticleHandler& P) {
+    for (const BaseWall* w : walls) {
+        const Plane pl = w->getPlane();
+        for (unsigned id = 0; id < P.getNumberOfObjects(); ++id) {
+            const std::size_t k = P.slotOfId[id];
+            const double beyond = Vec3D::dot(P.x[k] - pl.point, pl.normal), r = P.r[k];
+            if (beyond <= r) continue;
+            // the coordinate the wall bounds, for the box's axis-aligned walls; else the distance along its normal
+            const int axis = std::abs(pl.normal.X) == 1 ? 0 : std::abs(pl.normal.Y) == 1 ? 1 : std::abs(pl.normal.Z) == 1 ? 2 : -1;
+            if (axis >= 0) {
+                const double sign = axis == 0 ? pl.normal.X : axis == 1 ? pl.normal.Y : pl.normal.Z;
+                const auto c = [axis](const Vec3D& v) { return axis == 0 ? v.X : axis == 1 ? v.Y : v.Z; };
+                fail("restart file '{}': particle {} has {} = {} m, outside the box: the limit is {} {} {} m ({} {} "
+                     "at {} m, plus one radius {} m)", path, id, "xyz"[axis], c(P.x[k]), "xyz"[axis],
+                     sign > 0 ? "<=" : ">=", c(pl.point) + sign * r, w->getName(), w->getIndex(), c(pl.point), r);
+            }
+            fail("restart file '{}': particle {} at ({}, {}, {}) m lies {} m beyond {} {}; the limit is one radius, {} m",
+                 path, id, P.x[k].X, P.x[k].Y, P.x[k].Z, beyond, w->getName(), w->getIndex(), r);
+        }
+    }
 }
 } // namespace
 
@@ -70,14 +125,14 @@ std::string DPMBase::makeRestartText() const {
     std::size_t nWall = 0;
     for (const BaseWall* w : wallHandler) nWall += w->getInteractions().size();
     s += fmt::format("Interactions {}\n", recs.size() + nWall);
-    for (const PairRecord& r : recs)
+    for (const PairRecord& r : canonicalPairOrder(recs))
         s += fmt::format("LinearViscoelasticSlidingFrictionInteraction particleIds {} {} slidingSpring {} normalForce {} "
                          "tangentialForce {}{}\n",
                          r.idP, r.idI, exact(r.spring), exact(r.fn), exact(r.ft),
                          rollingEnabled_ ? " rollingSpring " + exact(pairRollingSpring(P, neighbours_, true, r))
                                          : std::string());
     for (const BaseWall* w : wallHandler)
-        for (const Interaction& c : w->getInteractions())
+        for (const Interaction& c : byParticleId(w->getInteractions()))
             s += fmt::format("LinearViscoelasticSlidingFrictionInteraction particleWallIds {} {} slidingSpring {} "
                              "normalForce {} tangentialForce {}{}\n",
                              c.getP()->getId(), w->getIndex(), exact(c.getTangentialOverlap()), exact(c.getNormalForce()),
@@ -99,19 +154,7 @@ void DPMBase::writeRestartFile() {
 
 void DPMBase::readRestartFile(const std::string& path) {
     // one read into one buffer, checked and parsed in place (a 15 MB restart was copied four times before)
-    std::string text;
-    {
-        std::ifstream in(path, std::ios::binary | std::ios::ate);
-        if (!in) fail("cannot open restart file '{}': {}", path, std::strerror(errno));
-        // (a directory opens too, and reports a size of up to 2^63 bytes)
-        std::error_code ec;
-        if (!std::filesystem::is_regular_file(path, ec)) fail("cannot read restart file '{}': not a regular file", path);
-        const std::streamoff size = in.tellg();
-        if (size < 0) fail("cannot read restart file '{}': its size is unknown", path);
-        text.resize(static_cast<std::size_t>(size));
-        in.seekg(0);
-        if (!in.read(text.data(), size)) fail("cannot read restart file '{}': {}", path, std::strerror(errno));
-    }
+    std::string text = readFileText(path, "restart file", maxRestartBytes);
     // the last line must be "end <checksum of everything before it>"
     const std::size_t endPos = text.rfind("\nend ");
     if (text.empty() || endPos == std::string::npos || text.back() != '\n')
@@ -133,6 +176,10 @@ struct RestartLines {
     KeyValueLine next(const char* what) {
         std::string line;
         if (!std::getline(is, line)) fail("restart file '{}': missing {}", path, what);
+        // (the whole file is bounded; a line too, before it is split)
+        if (line.size() > maxLineLength)
+            fail("restart file '{}': the {} has {} bytes; the limit is {} bytes", path, what, line.size(),
+                 maxLineLength);
         KeyValueLine l(tokenize(line), "restart file '" + path + "'");
         l.requireFinite();
         return l;
@@ -148,6 +195,11 @@ void DPMBase::parseRestart(std::istream& is, const std::string& path) {
     checkRestartSpecies(path);
     const long long nw = parseRestartWalls(in);
     const long long np = parseRestartParticles(in);
+    checkParticlesInBox(path, wallHandler, particleHandler);
+    for (const BaseWall* w : wallHandler)
+        if (w->getNumberOfContacts() > particleHandler.getNumberOfObjects())
+            fail("restart file '{}': wall {} has contacts {}; the limit is the {} particles", path, w->getIndex(),
+                 w->getNumberOfContacts(), particleHandler.getNumberOfObjects());
     parseRestartInteractions(in, np, nw);
     if (!std::getline(is, line) || line.rfind("UserData", 0) != 0) fail("restart file '{}': missing UserData", path);
     readUserRestartData(line.size() > 9 ? line.substr(9) : std::string());
@@ -163,6 +215,9 @@ void DPMBase::parseRestartRun(RestartLines& in) {
         fail("restart file '{}' is not a restart file of this code (first word '{}')", path,
              head.tokens().empty() ? "" : head.tokens()[0]);
     const std::string name = head.after("name");
+    // the writer stores the name without its folder
+    if (name == "." || name == ".." || name.find('/') != std::string::npos)
+        fail("restart file '{}': name '{}' must be a file name without a folder", path, printable(name));
     readFileLine(in.next("dataFile line"), dataFile);
     readFileLine(in.next("fStatFile line"), fStatFile);
     readFileLine(in.next("eneFile line"), eneFile);
@@ -178,7 +233,7 @@ void DPMBase::parseRestartRun(RestartLines& in) {
     auto tl = in.next("time line");
     dt_ = tl.getDouble("timeStep");
     time_ = tl.getDouble("time");
-    step_ = static_cast<std::uint64_t>(tl.getInt("ntimeSteps"));
+    step_ = static_cast<std::uint64_t>(tl.getIntInRange("ntimeSteps", 0, maxCounter));
     timeMax_ = tl.getDouble("timeMax");
     if (!(dt_ >= 1e-12 && dt_ <= 1))
         fail("restart file '{}': timeStep {} s is out of range; allowed: [1e-12, 1] s", path, dt_);
@@ -203,26 +258,66 @@ void DPMBase::parseRestartRun(RestartLines& in) {
 }
 
 void DPMBase::checkRestartSpecies(const std::string& path) const {
-    for (unsigned i = 0; i < speciesHandler.getNumberOfObjects(); ++i) {
+    // every contact parameter of a species or a pair's mixed species: finite, the stiffness > 0, the others >= 0
+    auto check = [&](const LinearViscoelasticSlidingFrictionParameters& s, const std::string& which) {
+        const std::pair<const char*, double> values[] = {
+            {"dissipation", s.getDissipation()},
+            {"dissipationRate", s.getDissipationRate()},
+            {"slidingStiffness", s.getSlidingStiffness()},
+            {"slidingDissipation", s.getSlidingDissipation()},
+            {"slidingDissipationRate", s.getSlidingDissipationRate()},
+            {"slidingFrictionCoefficient", s.getSlidingFrictionCoefficient()},
+            {"rollingStiffness", s.getRollingStiffness()},
+            {"rollingDissipation", s.getRollingDissipation()},
+            {"rollingDissipationRate", s.getRollingDissipationRate()},
+            {"rollingFrictionCoefficient", s.getRollingFrictionCoefficient()}};
+        if (!(s.getStiffness() > 0 && std::isfinite(s.getStiffness())))
+            fail("restart file '{}': {} has stiffness {} N/m; it must be finite and > 0", path, which, s.getStiffness());
+        for (const auto& [name, v] : values)
+            if (!(v >= 0 && std::isfinite(v)))
+                fail("restart file '{}': {} has {} {}; it must be finite and >= 0", path, which, name, v);
+    };
+    const unsigned n = speciesHandler.getNumberOfObjects();
+    for (unsigned i = 0; i < n; ++i) {
         const auto* s = speciesHandler.getObject(i);
-        const double k = s->getStiffness(), rho = s->getDensity(), g = s->getDissipation();
-        const double mu = s->getSlidingFrictionCoefficient();
-        if (!(k > 0 && std::isfinite(k) && rho > 0 && std::isfinite(rho) && g >= 0 && std::isfinite(g) && mu >= 0 &&
-              std::isfinite(mu)))
-            fail("restart file '{}': species {} has stiffness {} N/m, density {} kg/m^3, dissipation {} kg/s, friction "
-                 "{}; each must be finite, the first two > 0, the others >= 0", path, i, k, rho, g, mu);
+        if (!(s->getDensity() > 0 && std::isfinite(s->getDensity())))
+            fail("restart file '{}': species {} has density {} kg/m^3; it must be finite and > 0", path, i,
+                 s->getDensity());
+        check(*s, fmt::format("species {}", i));
+        for (unsigned j = i + 1; j < n; ++j)
+            check(*speciesHandler.getMixedObject(i, j), fmt::format("the mixed species of {} and {}", i, j));
     }
 }
 
 long long DPMBase::parseRestartWalls(RestartLines& in) {
+    const std::string& path = in.path;
     auto wl = in.next("Walls line");
     wallHandler.clear();
-    const auto nw = parseInt(wl.after("Walls"), "Walls");
+    const auto nw = wl.getIntInRange("Walls", 0, maxRestartCount);
     for (long long i = 0; i < nw; ++i) {
         auto l = in.next("wall line");
-        auto w = WallHandler::create(l.tokens().at(0));
+        if (l.tokens().empty()) fail("restart file '{}': wall {} is an empty line", path, i);
+        std::unique_ptr<BaseWall> w;
+        try {
+            w = WallHandler::create(l.tokens()[0]);
+        } catch (const Error&) {
+            fail("restart file '{}': wall {} is of an unknown type '{}'", path, i, printable(l.tokens()[0]));
+        }
+        // (the wall reads these as unsigned: checked here first, so that -1 or 2^32 does not wrap)
+        l.getIntInRange("indSpecies", 0, static_cast<long long>(speciesHandler.getNumberOfObjects()) - 1);
+        l.getIntInRange("contacts", 0, maxRestartCount);
         w->read(l);
+        // the writer stores the unit normal to the last bit; a zero or long one is damage
+        const Vec3D n = w->getPlane().normal;
+        if (!(std::abs(n.getLength() - 1) <= 1e-12))
+            fail("restart file '{}': wall {} has normal ({}, {}, {}) of length {}; it must be a unit vector", path, i,
+                 n.X, n.Y, n.Z, n.getLength());
         wallHandler.add(std::move(w));
+        try {
+            wallHandler.getLastObject()->checkSettings(); // the wall's own refusal of a state it cannot run in
+        } catch (const Error& e) {
+            fail("restart file '{}': {}", path, e.what());
+        }
     }
     return nw;
 }
@@ -231,7 +326,7 @@ long long DPMBase::parseRestartParticles(RestartLines& in) {
     const std::string& path = in.path;
     auto pl = in.next("Particles line");
     particleHandler.clear();
-    const auto np = parseInt(pl.after("Particles"), "Particles");
+    const auto np = pl.getIntInRange("Particles", 0, maxRestartCount);
     for (long long i = 0; i < np; ++i) {
         auto l = in.next("particle line");
         if (l.getInt("id") != i) fail("restart file '{}': particle {} is listed as id {}", path, i, l.getInt("id"));
@@ -249,7 +344,7 @@ long long DPMBase::parseRestartParticles(RestartLines& in) {
         p.setPosition(l.getVec3D("position"));
         p.setVelocity(l.getVec3D("velocity"));
         p.setAngularVelocity(l.getVec3D("angularVelocity"));
-        const bool fixed = l.getInt("fixed") != 0;
+        const bool fixed = l.getIntInRange("fixed", 0, 1) != 0;
         if (fixed) p.fixParticle();
         else if (l.getDouble("invInertia") == 0) p.setInfiniteInertia();
         SphericalParticle* q = particleHandler.copyAndAddObject(p);
@@ -276,25 +371,27 @@ void DPMBase::parseRestartInteractions(RestartLines& in, long long np, long long
                  limit);
     };
     auto il = in.next("Interactions line");
-    const auto ni = parseInt(il.after("Interactions"), "Interactions");
+    const auto ni = il.getIntInRange("Interactions", 0, maxRestartCount);
     records_.clear();
     for (long long i = 0; i < ni; ++i) {
         auto l = in.next("interaction line");
+        const std::string where = fmt::format("restart file '{}' interaction {}", path, i);
+        // the indices of particles and walls that exist
+        auto index = [&](const char* key, int n, long long count) {
+            return parseIntInRange(l.after(key, n), where, key, 0, count - 1);
+        };
         const Vec3D spring = l.getVec3D("slidingSpring");
         const double fn = l.getDouble("normalForce");
         const Vec3D ft = l.getVec3D("tangentialForce");
         const Vec3D rolling = l.has("rollingSpring") ? l.getVec3D("rollingSpring") : Vec3D{};
         if (l.has("particleIds")) {
-            const auto a = parseInt(l.after("particleIds", 0), "particleIds");
-            const auto b = parseInt(l.after("particleIds", 1), "particleIds");
-            if (a < 0 || b < 0 || a >= np || b >= np) fail("restart file '{}': interaction with unknown particle", path);
+            const auto a = index("particleIds", 0, np), b = index("particleIds", 1, np);
+            if (a == b) fail("{}: particleIds {} {}: a particle in contact with itself", where, a, b);
             checkSpring(path, spring, radiusOf(a) + radiusOf(b), a, b);
             neighbours_.addPendingPair(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), spring, rolling);
             records_.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), fn, ft, spring, rolling});
         } else {
-            const auto a = parseInt(l.after("particleWallIds", 0), "particleWallIds");
-            const auto w = parseInt(l.after("particleWallIds", 1), "particleWallIds");
-            if (a < 0 || w < 0 || a >= np || w >= nw) fail("restart file '{}': wall interaction out of range", path);
+            const auto a = index("particleWallIds", 0, np), w = index("particleWallIds", 1, nw);
             checkSpring(path, spring, radiusOf(a), a, -1 - w);
             neighbours_.addPendingWall(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(w), spring, fn, ft,
                                        rolling);
