@@ -5,10 +5,10 @@
 #include "core/io/TextIO.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
-#include <iterator>
-#include <cerrno>
-#include <cstring>
+#include <climits>
+#include <cmath>
 #include <fstream>
 
 namespace dpm::analysis {
@@ -17,11 +17,34 @@ namespace {
 std::ifstream open(const std::string& path, const char* what) {
     return openInputFile(path, fmt::format("{} file", what));
 }
-std::vector<double> numbers(const std::vector<std::string>& t, const std::string& where, std::size_t from = 0) {
+/// The largest particle count of a .data frame (ids are 32-bit).
+constexpr long long maxParticles = INT_MAX;
+/// The largest JSON file read [bytes] (a summary is a few kilobytes).
+constexpr std::uintmax_t maxJsonBytes = std::uintmax_t(1) << 24;
+
+/// Tokens from..end of a line as finite numbers, each named in an error by its column's name (names[i - from]), or
+/// "value <i+1>" past the names.
+template <std::size_t N>
+std::vector<double> finiteNumbers(const std::vector<std::string>& t, const std::string& where,
+                                  const std::array<const char*, N>& names, std::size_t from = 0) {
     std::vector<double> v;
-    for (std::size_t i = from; i < t.size(); ++i) v.push_back(parseDouble(t[i], where));
+    for (std::size_t i = from; i < t.size(); ++i) {
+        const std::size_t k = i - from;
+        v.push_back(parseFinite(t[i], where, k < N ? std::string(names[k]) : fmt::format("value {}", i + 1)));
+    }
     return v;
 }
+constexpr std::array<const char*, 7> dataHeader{"time", "xmin", "ymin", "zmin", "xmax", "ymax", "zmax"};
+constexpr std::array<const char*, 14> dataColumns{"x",        "y",        "z",  "vx", "vy", "vz", "r",
+                                                  "column 8", "column 9", "column 10", "wx", "wy", "wz", "info"};
+constexpr std::array<const char*, 1> fstatTime{"time"};
+constexpr std::array<const char*, 6> fstatBox{"xmin", "ymin", "zmin", "xmax", "ymax", "zmax"};
+constexpr std::array<const char*, 2> fstatRadii{"rmin", "rmax"};
+constexpr std::array<const char*, 13> fstatColumns{"cx", "cy", "cz", "delta", "deltat", "fn", "ft",
+                                                   "nx", "ny", "nz", "tx",    "ty",     "tz"};
+/// Columns in which NaN is a value: "not yet" (the impact log's projectile columns before the projectile is placed).
+/// Everywhere else a table holds physical quantities, which are finite.
+bool mayBeNaN(const std::string& column) { return column == "z_p" || column == "vz_p"; }
 std::string trimmed(std::string s, bool unquote) {
     const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
     while (!s.empty() && blank(s.back())) s.pop_back();
@@ -53,28 +76,28 @@ std::vector<std::string> fields(const std::string& line) {
 
 std::vector<DataFrame> readDataFile(const std::string& path) {
     auto in = open(path, ".data");
+    LineReader lines(in, path);
     std::vector<DataFrame> frames;
     std::string line;
-    std::size_t lineNo = 0;
-    while (std::getline(in, line)) {
-        ++lineNo;
+    while (lines.next(line)) {
         auto t = tokenize(line);
         if (t.empty()) continue;
-        const std::string where = fmt::format("{} line {}", path, lineNo);
+        const std::string where = lines.where();
         if (t.size() != 8) fail("{}: expected a frame header 'N time xmin ymin zmin xmax ymax zmax' (3-D), found {} values",
                                 where, t.size());
-        auto h = numbers(t, where);
+        const auto n = parseIntInRange(t[0], where, "N", 0, maxParticles);
+        const auto h = finiteNumbers(t, where, dataHeader, 1);
         DataFrame f;
-        const auto n = static_cast<std::size_t>(h[0]);
-        f.time = h[1];
-        f.min = {h[2], h[3], h[4]};
-        f.max = {h[5], h[6], h[7]};
-        for (std::size_t k = 0; k < n; ++k) {
-            if (!std::getline(in, line)) fail("{}: truncated frame at time {} ({} of {} particles)", path, f.time, k, n);
-            ++lineNo;
+        f.time = h[0];
+        f.min = {h[1], h[2], h[3]};
+        f.max = {h[4], h[5], h[6]};
+        for (long long k = 0; k < n; ++k) {
+            if (!lines.next(line))
+                fail("{}: truncated frame at time {} ({} of {} particles)", lines.where(), f.time, k, n);
             auto p = tokenize(line);
-            if (p.size() != 14) fail("{} line {}: expected 14 columns, found {}", path, lineNo, p.size());
-            auto v = numbers(p, fmt::format("{} line {}", path, lineNo));
+            if (p.size() != 14) fail("{}: expected 14 columns, found {}", lines.where(), p.size());
+            const auto v = finiteNumbers(p, lines.where(), dataColumns);
+            if (!(v[6] > 0)) fail("{}: r {} m must be > 0", lines.where(), v[6]);
             f.particles.push_back({{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[10], v[11], v[12]}, v[6], v[13]});
         }
         frames.push_back(std::move(f));
@@ -84,30 +107,33 @@ std::vector<DataFrame> readDataFile(const std::string& path) {
 
 std::vector<FstatFrame> readFstatFile(const std::string& path) {
     auto in = open(path, ".fstat");
+    LineReader lines(in, path);
     std::vector<FstatFrame> frames;
     std::string line;
-    std::size_t lineNo = 0;
     int headerLine = 0;
-    while (std::getline(in, line)) {
-        ++lineNo;
+    while (lines.next(line)) {
         auto t = tokenize(line);
         if (t.empty()) continue;
-        const std::string where = fmt::format("{} line {}", path, lineNo);
+        const std::string where = lines.where();
         if (t[0] == "#") {
-            auto v = numbers(t, where, 1);
             if (headerLine == 0 || headerLine == 3) {
+                const auto v = finiteNumbers(t, where, fstatTime, 1);
                 frames.emplace_back();
                 if (v.empty()) fail("{}: frame header without time", where);
                 frames.back().time = v[0];
                 headerLine = 1;
             } else if (headerLine == 1) {
+                const auto v = finiteNumbers(t, where, fstatBox, 1);
                 if (v.size() >= 6) {
                     frames.back().min = {v[0], v[1], v[2]};
                     frames.back().max = {v[3], v[4], v[5]};
                 }
                 headerLine = 2;
             } else {
+                const auto v = finiteNumbers(t, where, fstatRadii, 1);
                 if (v.size() >= 2) {
+                    if (!(v[0] >= 0 && v[1] >= v[0]))
+                        fail("{}: rmin {} m and rmax {} m must satisfy 0 <= rmin <= rmax", where, v[0], v[1]);
                     frames.back().rMin = v[0];
                     frames.back().rMax = v[1];
                 }
@@ -118,18 +144,20 @@ std::vector<FstatFrame> readFstatFile(const std::string& path) {
         if (frames.empty()) fail("{}: contact line before the first frame header", where);
         headerLine = 3;
         if (t.size() != 16) fail("{}: expected 16 columns, found {}", where, t.size());
-        auto v = numbers(t, where);
         FstatContact c;
-        c.time = v[0];
-        c.i = static_cast<int>(v[1]);
-        c.j = static_cast<int>(v[2]);
-        c.contactPoint = {v[3], v[4], v[5]};
-        c.overlap = v[6];
-        c.tangentialOverlap = std::abs(v[7]); // MercuryDPM writes it with either sign
-        c.normalForce = v[8];
-        c.tangentialForce = v[9];
-        c.normal = {v[10], v[11], v[12]};
-        c.tangent = {v[13], v[14], v[15]};
+        c.time = parseFinite(t[0], where, "time");
+        // i a particle, j a particle or (negative) the wall -1-j
+        c.i = static_cast<int>(parseIntInRange(t[1], where, "i", 0, INT_MAX));
+        c.j = static_cast<int>(parseIntInRange(t[2], where, "j", INT_MIN, INT_MAX));
+        if (c.i == c.j) fail("{}: i {} and j {}: a particle in contact with itself", where, c.i, c.j);
+        const auto v = finiteNumbers(t, where, fstatColumns, 3);
+        c.contactPoint = {v[0], v[1], v[2]};
+        c.overlap = v[3];
+        c.tangentialOverlap = std::abs(v[4]); // MercuryDPM writes it with either sign
+        c.normalForce = v[5];
+        c.tangentialForce = v[6];
+        c.normal = {v[7], v[8], v[9]};
+        c.tangent = {v[10], v[11], v[12]};
         frames.back().contacts.push_back(c);
     }
     return frames;
@@ -158,24 +186,30 @@ std::vector<double> Table::get(const std::string& name) const {
 
 Table readTable(const std::string& path, TableSyntax syntax) {
     auto in = open(path, "table");
+    LineReader lines(in, path);
     Table t;
     t.source = path;
     std::string line;
-    std::size_t lineNo = 0;
-    while (std::getline(in, line)) {
-        ++lineNo;
+    while (lines.next(line)) {
         const auto f = syntax == TableSyntax::Blanks ? tokenize(line) : fields(trimmed(line, false));
         if (f.empty() || f[0].empty() || f[0][0] == '#') continue;
+        const std::string where = lines.where();
         if (t.columns.empty()) {
+            for (std::size_t c = 0; c < f.size(); ++c)
+                if (std::find(f.begin(), f.begin() + c, f[c]) != f.begin() + c)
+                    fail("{}: column '{}' is named twice", where, printable(f[c]));
             t.columns = f;
             continue;
         }
-        if (f.size() != t.columns.size())
-            fail("{} line {}: {} values for {} columns", path, lineNo, f.size(), t.columns.size());
+        if (f.size() != t.columns.size()) fail("{}: {} values for {} columns", where, f.size(), t.columns.size());
         std::vector<double> row;
         row.reserve(f.size());
-        for (std::size_t c = 0; c < f.size(); ++c)
-            row.push_back(parseDouble(f[c], fmt::format("column '{}' of {} line {}", t.columns[c], path, lineNo)));
+        for (std::size_t c = 0; c < f.size(); ++c) {
+            const std::string field = fmt::format("column '{}'", printable(t.columns[c]));
+            const double v = parseDouble(f[c], fmt::format("{} of {}", field, where));
+            if (!(mayBeNaN(t.columns[c]) && std::isnan(v))) requireFiniteValue(v, where, field);
+            row.push_back(v);
+        }
         t.rows.push_back(std::move(row));
     }
     if (t.columns.empty()) fail("{}: no header line", path);
@@ -197,31 +231,37 @@ Table readEneFile(const std::string& path) {
 
 RestartSummary readRestartSummary(const std::string& path) {
     auto in = open(path, ".restart");
+    LineReader lines(in, path);
     RestartSummary s;
     std::string line;
     bool first = true;
-    while (std::getline(in, line)) {
+    while (lines.next(line)) {
         auto t = tokenize(line);
         if (t.empty()) continue;
-        KeyValueLine l(t, path);
+        const std::string where = lines.where();
+        KeyValueLine l(t, where);
+        l.requireFinite();
         if (first) {
             first = false;
             if (t[0] == "dpm-impact-restart") s.format = "dpm-impact";
             else if (t[0] == "MercuryDPM") s.format = "MercuryDPM";
-            else fail("{}: not a restart file (first word '{}')", path, t[0]);
+            else fail("{}: not a restart file (first word '{}')", where, printable(t[0]));
             if (l.has("name")) s.name = l.after("name");
             continue;
         }
         if (l.has("timeStep") && l.has("time")) {
             s.timeStep = l.getDouble("timeStep");
             s.time = l.getDouble("time");
+            if (!(s.timeStep > 0) || !(s.time >= 0))
+                fail("{}: timeStep {} s must be > 0 and time {} s >= 0", where, s.timeStep, s.time);
         } else if (t[0] == "BaseParticle" || t[0] == "SphericalParticle") {
             DataParticle p;
             p.position = l.getVec3D("position");
             p.velocity = l.getVec3D("velocity");
             if (l.has("angularVelocity")) p.angularVelocity = l.getVec3D("angularVelocity");
             p.radius = l.getDouble("radius");
-            p.info = static_cast<double>(l.getInt("indSpecies"));
+            if (!(p.radius > 0)) fail("{}: radius {} m must be > 0", where, p.radius);
+            p.info = static_cast<double>(l.getIntInRange("indSpecies", 0, INT_MAX));
             s.particles.push_back(p);
         } else if (t[0].find("Wall") != std::string::npos && l.has("id") && l.has("indSpecies")) {
             s.wallTypes.push_back(t[0]);
@@ -233,17 +273,18 @@ RestartSummary readRestartSummary(const std::string& path) {
     return s;
 }
 
-double JsonObject::number(const std::string& key) const { return parseDouble(text(key), key); }
+double JsonObject::number(const std::string& key) const {
+    return parseFinite(text(key), source, fmt::format("key '{}'", printable(key)));
+}
 
 const std::string& JsonObject::text(const std::string& key) const {
     auto it = values.find(key);
-    if (it == values.end()) fail("{}: no key '{}'", source, key);
+    if (it == values.end()) fail("{}: no key '{}'", source, printable(key));
     return it->second;
 }
 
 JsonObject readJson(const std::string& path) {
-    auto in = open(path, "JSON");
-    std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string s = readFileText(path, "JSON file", maxJsonBytes);
     JsonObject j;
     j.source = path;
     std::size_t i = s.find('{');
@@ -273,7 +314,7 @@ JsonObject readJson(const std::string& path) {
         if (s[i] != '"') fail("{}: expected a key at offset {}", path, i);
         const std::string key = str();
         skip();
-        if (i >= s.size() || s[i] != ':') fail("{}: expected ':' after '{}'", path, key);
+        if (i >= s.size() || s[i] != ':') fail("{}: expected ':' after '{}'", path, printable(key));
         ++i;
         skip();
         if (i < s.size() && s[i] == '"') {

@@ -3,6 +3,7 @@
 // MercuryDPM's documented formats, which docs/file-formats.md lists).
 #include "TestHelpers.h"
 #include "analysis/Readers.h"
+#include "core/io/BedFile.h"
 #include "core/io/TextIO.h"
 
 #include <doctest/doctest.h>
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <functional>
 
 using namespace dpm;
 using namespace dpm::test;
@@ -125,4 +127,82 @@ TEST_CASE("readers return what the engine wrote; F_base from the .fstat equals t
     CHECK(rs.format == "dpm-impact");
     CHECK(rs.particles.size() == 40);
     CHECK(rs.interactions > 0);
+}
+
+TEST_CASE("the readers refuse non-finite quantities, bad indices and overlong lines, in one line naming the field") {
+    const TempDir dir("readers-refuse");
+    const std::string frame = "# 0.02 1\n# 0 0 0 1 1 1\n# 0.005 0.005 0 0 0 0\n";
+    const std::string contact = "0.02 4 59 4.345 52.33 26.65 2.264e-4 -1e-5 87049 1923.6 -0.538 -0.795 -0.281 0.833 "
+                                "-0.451 -0.321\n";
+    auto withField = [&](int k, const std::string& v) { // contact with its k-th field replaced
+        auto t = tokenize(contact);
+        t[static_cast<std::size_t>(k)] = v;
+        std::string s;
+        for (const auto& x : t) s += x + ' ';
+        return s + '\n';
+    };
+    const std::string log = "time F_base F_base_clipped x_wall v_wall z_p vz_p\n";
+    const struct {
+        const char* name;
+        std::string text;
+        std::function<void(const std::string&)> read;
+        std::string error;
+    } cases[] = {
+        {"fn.fstat", frame + withField(8, "nan"), analysis::readFstatFile, "fn.fstat line 4: fn nan is not a finite number"},
+        {"i.fstat", frame + withField(1, "2.5"), analysis::readFstatFile,
+         "i.fstat line 4: i '2.5' is not a whole number; allowed: [0, 2147483647]"},
+        {"j.fstat", frame + withField(2, "99999999999"), analysis::readFstatFile,
+         "j.fstat line 4: j 99999999999 is out of range; allowed: [-2147483648, 2147483647]"},
+        {"self.fstat", frame + withField(2, "4"), analysis::readFstatFile, "i 4 and j 4: a particle in contact with itself"},
+        {"time.fstat", "# inf 1\n", analysis::readFstatFile, "time.fstat line 1: time inf is not a finite number"},
+        {"n.data", "2.5 0 0 0 0 1 1 1\n", analysis::readDataFile,
+         "n.data line 1: N '2.5' is not a whole number; allowed: [0, 2147483647]"},
+        {"negative.data", "-1 0 0 0 0 1 1 1\n", analysis::readDataFile, "N -1 is out of range; allowed: [0, 2147483647]"},
+        {"r.data", "1 0 0 0 0 1 1 1\n0 0 0 0 0 0 -inf 0 0 0 0 0 0 0\n", analysis::readDataFile,
+         "r.data line 2: r -inf is not a finite number"},
+        {"force.log", log + "0 nan 0 0.1 0 nan nan\n", [](const std::string& p) { analysis::readTable(p); },
+         "force.log line 2: column 'F_base' nan is not a finite number"},
+        {"projectile.log", log + "0 1 1 0.1 0 inf nan\n", [](const std::string& p) { analysis::readTable(p); },
+         "projectile.log line 2: column 'z_p' inf is not a finite number"},
+        {"twice.csv", "v,F,v\n1,2,3\n", [](const std::string& p) { analysis::readTable(p, analysis::TableSyntax::CsvOrBlanks); },
+         "twice.csv line 1: column 'v' is named twice"},
+        {"long.ene", "time\n" + std::string(70000, '1') + "\n", analysis::readEneFile,
+         "long.ene line 2: the line is longer than the limit of 65536 bytes"},
+        {"radius.restart", "MercuryDPM 0.14\nBaseParticle id 0 indSpecies 0 position 0 0 0 velocity 0 0 0 radius nan\n",
+         analysis::readRestartSummary, "radius.restart line 2: radius nan is not a finite number"},
+        {"species.restart", "MercuryDPM 0.14\nBaseParticle id 0 indSpecies -2 position 0 0 0 velocity 0 0 0 radius 1\n",
+         analysis::readRestartSummary, "species.restart line 2: indSpecies -2 is out of range"},
+        {"bed.txt", "0 0 0 0.001\n0 nan 0 0.001\n", readBedFile, "bed.txt' line 2: y nan is not a finite number"},
+        {"bed-line.txt", std::string(70000, ' ') + "\n", readBedFile,
+         "bed-line.txt' line 1: the line is longer than the limit of 65536 bytes"},
+    };
+    for (const auto& c : cases) {
+        CAPTURE(c.name);
+        const std::string path = writeText(dir, c.name, c.text);
+        try {
+            c.read(path);
+            FAIL("accepted");
+        } catch (const Error& e) {
+            const std::string what = e.what();
+            CHECK_MESSAGE(what.find(c.error) != std::string::npos, what);
+            CHECK(what.find('\n') == std::string::npos);
+        }
+    }
+    // NaN in the impact log's projectile columns is "not placed yet", not damage
+    CHECK(std::isnan(analysis::readTable(writeText(dir, "placed.log", log + "0 1 1 0.1 0 nan nan\n")).rows[0][5]));
+}
+
+TEST_CASE("errors quote file content in one line; a JSON number must be finite; a file larger than its limit is refused") {
+    const TempDir dir("readers-oneline");
+    const auto j = analysis::readJson(writeText(dir, "s.json", "{\"W_star_N\": nan, \"a\nb\": 1, \"t\": \"x\"}"));
+    CHECK_THROWS_WITH_AS(j.number("W_star_N"), doctest::Contains("s.json: key 'W_star_N' nan is not a finite number"),
+                         Error);
+    CHECK_THROWS_WITH_AS(j.number("t"), doctest::Contains("cannot read 'x' as a number for key 't' of"), Error);
+    CHECK_THROWS_WITH_AS(j.text("a\tb"), (dir / "s.json" + ": no key 'a\\x09b'").c_str(), Error);
+    CHECK_THROWS_WITH_AS(parseDouble("1\n2", "x"), "cannot read '1\\x0a2' as a number for x", Error);
+    CHECK(printable(std::string(50, 'a')) == std::string(40, 'a') + "...");
+    const std::string big = writeText(dir, "big.txt", std::string(20, 'x'));
+    CHECK_THROWS_WITH_AS(readFileText(big, "test file", 10),
+                         ("test file '" + big + "' has 20 bytes; the limit is 10 bytes").c_str(), Error);
+    CHECK(readFileText(big, "test file", 20) == std::string(20, 'x'));
 }
