@@ -3,6 +3,7 @@
 
 #include "core/io/File.h"
 #include "core/io/RunOutputs.h"
+#include "core/io/TextIO.h"
 
 #include <boost/make_shared.hpp>
 #include <cerrno>
@@ -86,12 +87,15 @@ void printHelp(std::ostream& os, const po::options_description& opts) {
 
 namespace {
 
-/// Boost reads "-1" into an unsigned option as 4294967295: a count or a cadence refuses a sign instead.
-void refuseNegativeCounts(const po::parsed_options& parsed, const po::variables_map& given) {
+/// Boost reads "-1" into an unsigned option as 4294967295: a count or a cadence refuses a sign instead. And it reads
+/// "nan" and "inf" into a double: every double option is a quantity, which is finite.
+void refuseImpossibleNumbers(const po::parsed_options& parsed, const po::variables_map& given) {
     for (const auto& opt : parsed.options) {
         const auto it = given.find(opt.string_key);
         if (it == given.end() || opt.value.empty()) continue;
         const auto& a = it->second.value();
+        if (const double* d = boost::any_cast<double>(&a); d && !std::isfinite(*d))
+            fail("--{} {} is not a finite number", opt.string_key, *d);
         if (!boost::any_cast<unsigned>(&a) && !boost::any_cast<std::uint64_t>(&a)) continue;
         const std::string& v = opt.value.front();
         const std::size_t first = v.find_first_not_of(" \t");
@@ -110,9 +114,14 @@ void readConfigFile(const std::string& path, po::options_description& opts, po::
     if (ec || size > limit) fail("config file '{}' has {} bytes; the limit is {}", path, size, limit);
     std::ifstream in(path);
     if (!in) fail("cannot open config file '{}'", path);
-    const po::parsed_options parsed = po::parse_config_file(in, opts);
-    po::store(parsed, given);
-    refuseNegativeCounts(parsed, given);
+    try {
+        const po::parsed_options parsed = po::parse_config_file(in, opts);
+        po::store(parsed, given);
+        refuseImpossibleNumbers(parsed, given);
+    } catch (const po::error& e) {
+        // Boost's message names neither the file nor the line
+        fail("config file '{}': {}", path, printable(e.what(), 200));
+    }
 }
 
 } // namespace
@@ -122,7 +131,7 @@ bool parseOptions(int argc, char** argv, po::options_description& opts, po::vari
                                                            "read options from an ini file (key = value per line)");
     const po::parsed_options parsed = po::parse_command_line(argc, argv, opts);
     po::store(parsed, given);
-    refuseNegativeCounts(parsed, given);
+    refuseImpossibleNumbers(parsed, given);
     if (given.count("config")) readConfigFile(given["config"].as<std::string>(), opts, given);
     if (given.count("help")) {
         printHelp(std::cout, opts);
