@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 # Labels: (none) the default suite; long: opt-in checks that take minutes to hours (ctest -L long);
 # root: mounts a tmpfs, so it needs root (ctest -L root; skipped otherwise);
-# paraview: opens the VTK output in Debian's ParaView (ctest -L paraview).
+# paraview: opens the VTK output in Debian's ParaView (ctest -L paraview); fuzz: 10 000 mutated inputs per parser
+# (ctest -L fuzz).
 find_package(doctest REQUIRED)
 # One file per subject; shared set-up in TestHelpers.h.
 add_executable(unit_tests main.cpp
@@ -35,6 +36,8 @@ add_test(NAME law_vectorised COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/law_vectorised.
 
 # Bad input to the programs (cli_*): test_cli.cmake.
 include(${CMAKE_CURRENT_SOURCE_DIR}/test_cli.cmake)
+# Mutated input to every parser (fuzz_parsers*): fuzz/CMakeLists.txt.
+add_subdirectory(fuzz)
 
 # OpenMP's idle threads spin about 50 us (GOMP_SPINCOUNT=3000, set by the engine before libgomp reads its environment)
 # rather than libgomp's 300 000 spins, unless the user sets OMP_WAIT_POLICY or GOMP_SPINCOUNT; libgomp prints what it
