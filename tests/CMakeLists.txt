@@ -131,6 +131,10 @@ foreach(program impact release)
            $<TARGET_FILE:${program}> ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
   set_tests_properties(disk_full_${program} PROPERTIES LABELS root SKIP_RETURN_CODE 77 TIMEOUT 1200)
 endforeach()
+# A folder that takes no new files (immutable, which binds root too) is refused at once, in one line naming it.
+add_test(NAME read_only COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/read_only.sh $<TARGET_FILE:impact> $<TARGET_FILE:analyse>
+         ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
+set_tests_properties(read_only PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME sweep_eta COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_eta.py ${PROJECT_SOURCE_DIR})
 add_test(NAME sweep_threads_per_job COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=4 python3
          ${PROJECT_SOURCE_DIR}/drivers/sweep.py reduced --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-dry-run --jobs 2 --dry-run)

@@ -37,15 +37,17 @@ std::string File::finalName() const {
     }
 }
 
-void File::openIfNeeded() {
-    if (fp_) return;
-    const bool stream = type_ == FileType::ONE_FILE;
-    tmp_ = finalName() + (stream ? ".part" : ".tmp");
-    fp_ = std::fopen(tmp_.c_str(), "wb");
-    if (!fp_) fail("cannot write output file {}: {}", tmp_, std::strerror(errno));
-}
-
 namespace {
+
+// The messages name the final file, not its temporary.
+
+/// The temporary beside `path` cannot be created: the trouble is its folder's (missing, not a folder, read-only), so
+/// the message names the folder.
+[[noreturn]] void createFailed(const std::string& path, int err) {
+    const std::string dir = std::filesystem::path(path).parent_path().string();
+    fail("cannot write output file {}: cannot create files in folder '{}': {}", path, dir.empty() ? "." : dir,
+         std::strerror(err));
+}
 
 /// Gives `tmp` its final name `path` and records it as this run's (RunOutputs.h); the temporary is removed if the
 /// rename fails.
@@ -69,10 +71,23 @@ int writeError(const std::string& path) { return runOutputs::injectedFault(path)
 
 } // namespace
 
+void File::openIfNeeded() {
+    if (fp_) return;
+    const bool stream = type_ == FileType::ONE_FILE;
+    tmp_ = finalName() + (stream ? ".part" : ".tmp");
+    fp_ = std::fopen(tmp_.c_str(), "wb");
+    if (!fp_) {
+        const int err = errno;
+        tmp_.clear(); // nothing to remove
+        createFailed(finalName(), err);
+    }
+}
+
 void File::closeAndRename() {
     std::FILE* fp = fp_;
     fp_ = nullptr; // closed below whatever happens: abort() must not close it again
-    if (std::fclose(fp) != 0 || runOutputs::injectedFault(finalName())) writeFailed(tmp_, writeError(finalName()));
+    if (std::fclose(fp) != 0 || runOutputs::injectedFault(finalName()))
+        writeFailed(finalName(), writeError(finalName()));
     makeFinal(tmp_, finalName());
     tmp_.clear();
 }
@@ -81,7 +96,7 @@ void File::flushBuffer() {
     if (buf_.empty()) return;
     openIfNeeded();
     if (std::fwrite(buf_.data(), 1, buf_.size(), fp_) != buf_.size() || runOutputs::injectedFault(finalName()))
-        writeFailed(tmp_, writeError(finalName()));
+        writeFailed(finalName(), writeError(finalName()));
     buf_.clear();
 }
 
@@ -111,7 +126,7 @@ std::uint64_t File::flushForCheckpoint() {
     flushBuffer();
     if (!fp_) return 0;
     const long size = std::fflush(fp_) == 0 ? std::ftell(fp_) : -1;
-    if (size < 0) writeFailed(tmp_, errno);
+    if (size < 0) writeFailed(finalName(), errno);
     return checkpointBytes_ = static_cast<std::uint64_t>(size);
 }
 
@@ -156,14 +171,14 @@ void File::abort() {
 void writeFileAtomically(const std::string& path, const std::string& content) {
     const std::string tmp = path + ".tmp";
     std::FILE* fp = std::fopen(tmp.c_str(), "wb");
-    if (!fp) writeFailed(tmp, errno);
+    if (!fp) createFailed(path, errno);
     bool ok = std::fwrite(content.data(), 1, content.size(), fp) == content.size();
     ok = std::fclose(fp) == 0 && ok && !runOutputs::injectedFault(path);
     if (!ok) {
         const int err = writeError(path);
         std::error_code ec;
         std::filesystem::remove(tmp, ec);
-        writeFailed(tmp, err);
+        writeFailed(path, err);
     }
     makeFinal(tmp, path);
 }

@@ -237,6 +237,13 @@ void makeOutputDirectory(const std::string& dir) {
         fail("cannot lock output directory '{}': {}", dir, std::strerror(err));
     }
     if (!existed) createdDirectory() = dir; // only once the folder is this run's
+    // a folder that takes no new files (read-only, or immutable, which binds root too) is refused now, not when the
+    // run's first output is written at its end
+    std::string probe = dir + "/.write-probe-XXXXXX";
+    const int probeFd = ::mkstemp(probe.data());
+    if (probeFd < 0) fail("cannot write into output directory '{}': {}", dir, std::strerror(errno));
+    ::close(probeFd);
+    ::unlink(probe.c_str());
 }
 
 ScratchDirectory::ScratchDirectory(const std::string& prefix) {

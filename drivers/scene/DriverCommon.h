@@ -61,7 +61,8 @@ private:
     std::vector<std::pair<std::string, std::string>> items_;
 };
 
-/// Creates the output directory (with parents); a failed run removes it again if it created it and left it empty.
+/// Creates the output directory (with parents) and locks it for this run; refuses one that another run holds or that
+/// takes no new files. A failed run removes it again if it created it and left it empty.
 void makeOutputDirectory(const std::string& dir);
 
 /// A directory of this process's own under the system's temporary directory (mkdtemp "<prefix>-XXXXXX"), removed with
