@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Disk-full sweep (opt-in, label root: it mounts a tmpfs). A run whose disk fills up at any point of its writing must
 # either end complete (exit 0, every output present and the same as an unconstrained run's) or fail cleanly (exit 2,
-# one line on stderr naming the full disk, and its output folder gone: the run made it, so it removes it again). A
-# 3 MB tmpfs is filled with a filler file so that its free space steps down 2 KB at a time from where the whole
-# output set fits to nearly zero, and the run is repeated at each level; a table of the outcomes is printed.
+# one line on stderr naming the full disk, and no output left: a folder the run made is removed again, one that was
+# there is left empty). A 3 MB tmpfs is filled with a filler file so that its free space steps down 2 KB at a time
+# from where the whole output set fits to nearly zero, and the run is repeated at each level, into a folder made
+# beforehand at every other level (the tmpfs counts whole 4 KB pages: each free space is run both ways); a table of the
+# outcomes is printed.
 # Usage: disk_full.sh impact IMPACT_PROGRAM BED | disk_full.sh release RELEASE_PROGRAM BED   (BED: tests/data's
 # tiny bed). Exits 77 (ctest's skip) when not root or when the tmpfs cannot be mounted. Works in a temporary folder
 # of its own, unmounted and removed when the test passes (kept, with the failing levels' folders, when it fails).
@@ -90,7 +92,12 @@ outcome() {
     [ "$lines" = 1 ] || { echo "FAIL: exit 2 with $lines lines on stderr: $(head -c 300 "$work/stderr" | tr '\n' '|')"; return; }
     grep -q '^error: .*No space left on device' "$work/stderr" ||
       { echo "FAIL: exit 2 with an error that does not name the full disk: $(cat "$work/stderr")"; return; }
-    [ ! -e "$out" ] || { echo "FAIL: exit 2 and the output folder left, with: $(names_in "$out")"; return; }
+    if [ "$premade" = 1 ]; then
+      [ -d "$out" ] || { echo "FAIL: exit 2 and the folder made beforehand removed"; return; }
+      [ -z "$(names_in "$out")" ] || { echo "FAIL: exit 2 and files left in the folder: $(names_in "$out")"; return; }
+    else
+      [ ! -e "$out" ] || { echo "FAIL: exit 2 and the output folder left, with: $(names_in "$out")"; return; }
+    fi
     echo b ;;
   124) echo "FAIL: timed out" ;;
   *) echo "FAIL: exit $rc$([ $rc -gt 128 ] && echo " (signal $((rc - 128)))"): $(tail -1 "$work/stderr")" ;;
@@ -102,6 +109,8 @@ echo "$kind: free space from $((top / 1024)) KB down to $((step / 1024)) KB in $
 for ((level = top; level >= step; level -= step)); do
   fallocate -l $(($(free_bytes) - level)) "$mnt/filler" || { echo "FAIL: cannot make the filler for $level bytes"; exit 1; }
   free=$(free_bytes)
+  premade=$((level / step % 2))
+  [ "$premade" = 1 ] && mkdir "$out"
   run
   result=$(outcome $?)
   stray=$(cd "$mnt" && ls -A | grep -vx -e filler -e out)
@@ -112,7 +121,7 @@ for ((level = top; level >= step; level -= step)); do
   b) b=$((b + 1)) ;;
   *)
     failures=$((failures + 1))
-    echo "level $((level / 1024)) KB (free $free bytes): $result"
+    echo "level $((level / 1024)) KB (free $free bytes$([ "$premade" = 1 ] && echo ", folder made beforehand")): $result"
     [ -e "$out" ] && cp -r "$out" "$work/failed-$level"
     cp "$work/stderr" "$work/failed-$level.stderr" ;;
   esac
