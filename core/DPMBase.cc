@@ -62,7 +62,8 @@ void DPMBase::prepareContactTable() {
     neighbours_.rolling = rollingEnabled_;
     if (!quantaFromRestart_) {
         // Fixed-point quanta: 2^-52 of the force scale k r_max (the force at an overlap of one radius), i.e. a range
-        // of 2^11 k r_max; particle torques likewise with one more factor r_max, wall torques with the domain size.
+        // of 16 k r_max per contact (core/engine/FixedPoint.h); particle torques likewise with one more factor r_max,
+        // wall torques with the domain size.
         double kMax = 0;
         for (const auto& p : table_) kMax = std::max({kMax, p.k, p.kt});
         const double rMax = std::max(particleHandler.getLargestRadius(), 1e-300);
@@ -260,6 +261,10 @@ void DPMBase::computeAllForces(bool record) {
     const ForcePassOutput out = forcePass_->run({P, neighbours_, wallPtrs_, table_, nSpecies_, perMassDamping_,
                                                  rollingEnabled_, dt_, quanta_, gravity_},
                                                 threads_, record, records_);
+    if (const RangeRecord& r = out.beyondRange; r.found)
+        fail("blow-up at step {} (t = {:.6g} s): {} overlap by {:.3g} m ({:.3g} % of the radius) with {}; the time "
+             "step {:.3g} s is too large for these contacts or the impact too violent for this stiffness",
+             step_, time_, describe(r.contact), r.overlap, 100 * r.contact.ratio, r.what(), dt_);
     checkOverlap(out.worst);
     dissipation_.normal += static_cast<double>(out.dissipation.normal) * quanta_.torque;
     dissipation_.tangential += static_cast<double>(out.dissipation.tangential) * quanta_.torque;

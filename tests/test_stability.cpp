@@ -157,3 +157,83 @@ TEST_CASE("NaN in the state stops the run with the step and the particle, and re
     CHECK_THROWS_WITH_AS(s.solve(), doctest::Contains("not finite at step 101"), Error);
     CHECK(fs::is_empty(dir));
 }
+
+namespace {
+/// The message of the Error that `run` throws ("" if none).
+template <class Run>
+std::string errorOf(Run&& run) {
+    try {
+        run();
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+/// Two 2 mm grains of the study's law at rest, overlapping by 10 um, without gravity, at dt = 1 ns; the forces' range
+/// is 16 x 256 N (k r_max = 240 N rounded up to a power of two): a dashpot force beyond it takes 3e4 m/s.
+void restingPair(Sim& s) {
+    s.setup = [](Sim& q) {
+        LinearViscoelasticSlidingFrictionSpecies sp;
+        sp.setDensity(1130);
+        sp.setStiffness(1.2e5);
+        sp.setDissipation(0.1417);
+        sp.setSlidingFrictionCoefficient(0.5);
+        sp.setSlidingStiffness(2.0 / 7.0 * 1.2e5);
+        auto* p = q.speciesHandler.copyAndAddObject(sp);
+        addParticle(q, p, 2e-3, Vec3D(3.99e-3, 0, 0));
+        addParticle(q, p, 2e-3, Vec3D(0, 0, 0));
+    };
+    s.setTimeStep(1e-9);
+    s.setTimeMax(1e-7);
+}
+} // namespace
+
+TEST_CASE("a force beyond the fixed-point range stops the run with the pair and its overlap, and removes partial output") {
+    const TempDir tmp("beyond-range");
+    const std::string dir = tmp.path();
+    Sim s;
+    restingPair(s);
+    s.setName(dir + "/run");
+    for (File* f : {&s.dataFile, &s.fStatFile, &s.eneFile}) f->setFileType(FileType::ONE_FILE);
+    s.setSaveCount(1);
+    // at step 20, particle 0 thrown at particle 1 at 1e5 m/s: a dashpot force of 1.4e4 N, with a 1 ns step before
+    // the grains have moved (1e-4 m a step)
+    s.beforeStep = [](Sim& q) {
+        if (q.getNumberOfTimeSteps() == 20) q.particleHandler.v[q.particleHandler.slotOfId[0]] = Vec3D(-1e5, 0, 0);
+    };
+    const std::string e = errorOf([&] { s.solve(); });
+    CAPTURE(e);
+    CHECK(e.find("blow-up at step 20") == 0);
+    CHECK((e.find("particles 0 and 1 overlap by 1e-05 m") != std::string::npos ||
+           e.find("particles 1 and 0 overlap by 1e-05 m") != std::string::npos));
+    CHECK(e.find("with a force of 1.42e+04 N, beyond the fixed-point range") != std::string::npos);
+    CHECK(fs::is_empty(dir));
+}
+
+TEST_CASE("a grain driven into a wall beyond the fixed-point range stops the run naming the grain, the wall, the overlap") {
+    // a grain 10 um into the base at `speed`: the dashpot force 0.1417 kg/s x speed against the range, 4.1e3 N
+    const auto into = [](Sim& s, double speed) {
+        s.setup = [speed](Sim& q) {
+            LinearViscoelasticSlidingFrictionSpecies sp;
+            sp.setDensity(1130);
+            sp.setStiffness(1.2e5);
+            sp.setDissipation(0.1417);
+            auto* p = q.speciesHandler.copyAndAddObject(sp);
+            q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, 0), p));
+            addParticle(q, p, 2e-3, Vec3D(0, 0, 2e-3 - 1e-5), Vec3D(0, 0, -speed));
+        };
+        s.setTimeStep(1e-9);
+        s.setTimeMax(1e-8);
+    };
+    Sim s;
+    into(s, 1e5);
+    const std::string e = errorOf([&] { s.solve(); });
+    CAPTURE(e);
+    CHECK(e.find("blow-up at step 0") == 0);
+    CHECK(e.find("particle 0 and wall 0 overlap by 1e-05 m (0.5 % of the radius) with a force of 1.42e+04 N") !=
+          std::string::npos);
+    // inside the range (1e4 m/s: 1.4e3 N) the same contact runs
+    Sim inside;
+    into(inside, 1e4);
+    CHECK_NOTHROW(inside.solve());
+}
