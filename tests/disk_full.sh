@@ -36,7 +36,7 @@ if ! mount -t tmpfs -o size=3m tmpfs "$mnt" 2> "$work/mount.err"; then
   rm -rf "$work_folder"
   skip "$reason"
 fi
-trap 'rc=$?; umount "$mnt" 2> /dev/null || umount -l "$mnt"; (exit $rc); end_work_folder' EXIT
+trap 'rc=$?; mountpoint -q "$mnt" && { umount "$mnt" || umount -l "$mnt"; }; (exit $rc); end_work_folder' EXIT
 trap 'exit 130' INT HUP
 trap 'exit 143' TERM
 # the names in a folder, or in a list, sorted alike on one line
