@@ -148,23 +148,27 @@ TEST_CASE("the readers refuse non-finite quantities, bad indices and overlong li
         std::function<void(const std::string&)> read;
         std::string error;
     } cases[] = {
-        {"fn.fstat", frame + withField(8, "nan"), analysis::readFstatFile, "fn.fstat line 4: fn nan is not a finite number"},
+        {"fn.fstat", frame + withField(8, "nan"), analysis::readFstatFile,
+         "fn.fstat line 4: fn nan is not a finite number"},
         {"i.fstat", frame + withField(1, "2.5"), analysis::readFstatFile,
          "i.fstat line 4: i '2.5' is not a whole number; allowed: [0, 2147483647]"},
         {"j.fstat", frame + withField(2, "99999999999"), analysis::readFstatFile,
          "j.fstat line 4: j 99999999999 is out of range; allowed: [-2147483648, 2147483647]"},
-        {"self.fstat", frame + withField(2, "4"), analysis::readFstatFile, "i 4 and j 4: a particle in contact with itself"},
+        {"self.fstat", frame + withField(2, "4"), analysis::readFstatFile,
+         "i 4 and j 4: a particle in contact with itself"},
         {"time.fstat", "# inf 1\n", analysis::readFstatFile, "time.fstat line 1: time inf is not a finite number"},
         {"n.data", "2.5 0 0 0 0 1 1 1\n", analysis::readDataFile,
          "n.data line 1: N '2.5' is not a whole number; allowed: [0, 2147483647]"},
-        {"negative.data", "-1 0 0 0 0 1 1 1\n", analysis::readDataFile, "N -1 is out of range; allowed: [0, 2147483647]"},
+        {"negative.data", "-1 0 0 0 0 1 1 1\n", analysis::readDataFile,
+         "N -1 is out of range; allowed: [0, 2147483647]"},
         {"r.data", "1 0 0 0 0 1 1 1\n0 0 0 0 0 0 -inf 0 0 0 0 0 0 0\n", analysis::readDataFile,
          "r.data line 2: r -inf is not a finite number"},
         {"force.log", log + "0 nan 0 0.1 0 nan nan\n", [](const std::string& p) { analysis::readTable(p); },
          "force.log line 2: column 'F_base' nan is not a finite number"},
         {"projectile.log", log + "0 1 1 0.1 0 inf nan\n", [](const std::string& p) { analysis::readTable(p); },
          "projectile.log line 2: column 'z_p' inf is not a finite number"},
-        {"twice.csv", "v,F,v\n1,2,3\n", [](const std::string& p) { analysis::readTable(p, analysis::TableSyntax::CsvOrBlanks); },
+        {"twice.csv", "v,F,v\n1,2,3\n",
+         [](const std::string& p) { analysis::readTable(p, analysis::TableSyntax::CsvOrBlanks); },
          "twice.csv line 1: column 'v' is named twice"},
         {"long.ene", "time\n" + std::string(70000, '1') + "\n", analysis::readEneFile,
          "long.ene line 2: the line is longer than the limit of 65536 bytes"},
@@ -192,7 +196,7 @@ TEST_CASE("the readers refuse non-finite quantities, bad indices and overlong li
     CHECK(std::isnan(analysis::readTable(writeText(dir, "placed.log", log + "0 1 1 0.1 0 nan nan\n")).rows[0][5]));
 }
 
-TEST_CASE("errors quote file content in one line; a JSON number must be finite; a file larger than its limit is refused") {
+TEST_CASE("errors quote file content in one line; JSON numbers are finite; a file over its size limit is refused") {
     const TempDir dir("readers-oneline");
     const auto j = analysis::readJson(writeText(dir, "s.json", "{\"W_star_N\": nan, \"a\nb\": 1, \"t\": \"x\"}"));
     CHECK_THROWS_WITH_AS(j.number("W_star_N"), doctest::Contains("s.json: key 'W_star_N' nan is not a finite number"),

@@ -138,7 +138,8 @@ TEST_CASE("unreadable, truncated and corrupt restart files are refused") {
         {"LinearViscoelasticSlidingFrictionInteraction", "slidingSpring", "1e10", "m the contact allows"},
         // a grain outside the box (pour's walls: x in [0, 0.025] m); the limit is the wall plus the grain's radius
         {"BaseParticle id 5 ", "position", "0.5", "particle 5 has x = 0.5 m, outside the box: the limit is x <= 0.02"},
-        {"BaseParticle id 5 ", "position", "-0.01", "particle 5 has x = -0.01 m, outside the box: the limit is x >= -0.00"},
+        {"BaseParticle id 5 ", "position", "-0.01",
+         "particle 5 has x = -0.01 m, outside the box: the limit is x >= -0.00"},
         // contacts of particles and walls that exist, by whole-number indices
         {"LinearViscoelasticSlidingFrictionInteraction particleIds", "particleIds", "200",
          "interaction 0: particleIds 200 is out of range; allowed: [0, 199]"},
@@ -186,8 +187,8 @@ TEST_CASE("grains beyond the released wall's initial x load: the box is the wall
         q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(-1, 0, 0), Vec3D(0, 0, 0), sp));
         wall = q.wallHandler.copyAndAddObject(MovableWall(x0, sp));
         wall->release(0.001, 0.21);
-        for (int i = 0; i < 6; ++i) addParticle(q, sp, r, Vec3D(0.002 + 0.004 * (i % 3), 0.002, 0.002 + 0.004 * (i / 3)),
-                                                Vec3D(0.5, 0, 0));
+        for (int i = 0; i < 6; ++i)
+            addParticle(q, sp, r, Vec3D(0.002 + 0.004 * (i % 3), 0.002, 0.002 + 0.004 * (i / 3)), Vec3D(0.5, 0, 0));
     };
     s.setName(tmp / "moved");
     s.restartFile.setFileType(FileType::ONE_FILE);

@@ -77,16 +77,16 @@ void checkParticlesInBox(const std::string& path, const WallHandler& walls, cons
             const std::size_t k = P.slotOfId[id];
             const double beyond = Vec3D::dot(P.x[k] - pl.point, pl.normal), r = P.r[k];
             if (beyond <= r) continue;
-            // the coordinate the wall bounds, for the box's axis-aligned walls; else the distance along its normal
-            const int axis = std::abs(pl.normal.X) == 1 ? 0 : std::abs(pl.normal.Y) == 1 ? 1 : std::abs(pl.normal.Z) == 1 ? 2 : -1;
-            if (axis >= 0) {
-                const double sign = axis == 0 ? pl.normal.X : axis == 1 ? pl.normal.Y : pl.normal.Z;
-                const auto c = [axis](const Vec3D& v) { return axis == 0 ? v.X : axis == 1 ? v.Y : v.Z; };
-                fail("restart file '{}': particle {} has {} = {} m, outside the box: the limit is {} {} {} m ({} {} "
-                     "at {} m, plus one radius {} m)", path, id, "xyz"[axis], c(P.x[k]), "xyz"[axis],
-                     sign > 0 ? "<=" : ">=", c(pl.point) + sign * r, w->getName(), w->getIndex(), c(pl.point), r);
-            }
-            fail("restart file '{}': particle {} at ({}, {}, {}) m lies {} m beyond {} {}; the limit is one radius, {} m",
+            // the coordinate an axis-aligned wall bounds (the box's walls); else the distance along the normal
+            const double n[3] = {pl.normal.X, pl.normal.Y, pl.normal.Z}, x[3] = {P.x[k].X, P.x[k].Y, P.x[k].Z},
+                         at[3] = {pl.point.X, pl.point.Y, pl.point.Z};
+            for (int a = 0; a < 3; ++a)
+                if (std::abs(n[a]) == 1)
+                    fail("restart file '{}': particle {} has {} = {} m, outside the box: the limit is {} {} {} m ({} "
+                         "{} at {} m, plus one radius {} m)", path, id, "xyz"[a], x[a], "xyz"[a], n[a] > 0 ? "<=" : ">=",
+                         at[a] + n[a] * r, w->getName(), w->getIndex(), at[a], r);
+            fail("restart file '{}': particle {} at ({}, {}, {}) m lies {} m beyond {} {}; the limit is one radius, "
+                 "{} m",
                  path, id, P.x[k].X, P.x[k].Y, P.x[k].Z, beyond, w->getName(), w->getIndex(), r);
         }
     }

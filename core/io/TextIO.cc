@@ -104,7 +104,8 @@ double parseDouble(std::string_view s, std::string_view what) {
 long long parseInt(std::string_view s, std::string_view what) {
     long long v = 0;
     auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (r.ec != std::errc() || r.ptr != s.data() + s.size()) fail("cannot read '{}' as an integer for {}", printable(s), what);
+    if (r.ec != std::errc() || r.ptr != s.data() + s.size())
+        fail("cannot read '{}' as an integer for {}", printable(s), what);
     return v;
 }
 

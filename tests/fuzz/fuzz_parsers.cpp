@@ -161,7 +161,8 @@ Check checkRestart(const std::string& path) {
     }
     for (const BaseWall* w : s.wallHandler) {
         const Plane pl = w->getPlane();
-        if (auto e = nonFinite("wall position", pl.point) + nonFinite("wall velocity", pl.velocity); !e.empty()) return e;
+        if (auto e = nonFinite("wall position", pl.point) + nonFinite("wall velocity", pl.velocity); !e.empty())
+            return e;
         if (!(std::abs(pl.normal.getLength() - 1) < 1e-9)) return fmt::format("wall {} normal length {}", w->getIndex(),
                                                                               pl.normal.getLength());
         if (w->getSpeciesIndex() >= nSpecies) return fmt::format("wall species {}", w->getSpeciesIndex());
@@ -226,7 +227,8 @@ Check checkConfig(const std::string& path) {
 
 Check checkData(const std::string& path) {
     for (const auto& f : analysis::readDataFile(path)) {
-        if (auto e = nonFinite("time", f.time) + nonFinite("min", f.min) + nonFinite("max", f.max); !e.empty()) return e;
+        if (auto e = nonFinite("time", f.time) + nonFinite("min", f.min) + nonFinite("max", f.max); !e.empty())
+            return e;
         for (const auto& p : f.particles) {
             if (auto e = nonFinite("position", p.position) + nonFinite("velocity", p.velocity) +
                          nonFinite("angular velocity", p.angularVelocity) + nonFinite("info", p.info);
@@ -258,10 +260,12 @@ Check checkFstat(const std::string& path) {
 
 Check checkTable(const std::string& path) {
     const bool ene = path.ends_with(".ene"), csv = path.ends_with(".csv");
+    using analysis::TableSyntax;
     const auto t = ene ? analysis::readEneFile(path)
-                       : analysis::readTable(path, csv ? analysis::TableSyntax::CsvOrBlanks : analysis::TableSyntax::Blanks);
+                       : analysis::readTable(path, csv ? TableSyntax::CsvOrBlanks : TableSyntax::Blanks);
     for (const auto& r : t.rows) {
-        if (r.size() != t.columns.size()) return fmt::format("a row of {} values for {} columns", r.size(), t.columns.size());
+        if (r.size() != t.columns.size())
+            return fmt::format("a row of {} values for {} columns", r.size(), t.columns.size());
         for (std::size_t c = 0; c < r.size(); ++c)
             if (!std::isfinite(r[c]) && !(std::isnan(r[c]) && (t.columns[c] == "z_p" || t.columns[c] == "vz_p")))
                 return fmt::format("column '{}' value {}", t.columns[c], r[c]);
@@ -320,7 +324,7 @@ void writeOwnSeeds(const std::string& dir) {
         q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 1, 0), Vec3D(0, 0.008, 0), sp));
         q.wallHandler.copyAndAddObject(MovableWall(0.012, sp))->release(0.01, 0.21);
         for (int i = 0; i < 12; ++i)
-            addParticle(q, sp, 2e-3, Vec3D(0.002 + 0.00398 * (i % 3), 0.002 + 0.00398 * ((i / 3) % 2), 0.002 + 0.00398 * (i / 6)),
+            addParticle(q, sp, 2e-3, Vec3D(0.002, 0.002, 0.002) + 0.00398 * Vec3D(i % 3, (i / 3) % 2, i / 6),
                         Vec3D(0.2, 0, 0));
     };
     s.setName(dir + "/seed");
@@ -349,7 +353,7 @@ int main(int argc, char** argv) {
     }
     const std::string src = argv[1];
     const std::size_t cases = std::stoul(argv[2]);
-    const std::uint64_t seed = argc > 3 ? std::stoull(argv[3]) : 20260101;
+    const std::uint64_t seed = argc > 3 ? std::stoull(argv[3]) : 7919;
     const std::vector<std::string> only(argv + std::min(argc, 4), argv + argc);
     for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGALRM}) std::signal(sig, onFatalSignal);
 
@@ -391,8 +395,8 @@ int main(int argc, char** argv) {
             }
             const std::string path = fmt::format("{}/case-{}{}", dir, p.name, ext);
             std::ofstream(path, std::ios::binary) << text;
-            std::snprintf(crashNote, sizeof crashNote, "parser %s case %zu (seed %s), the input kept in %s\n", p.name, k,
-                          seedPath.c_str(), path.c_str());
+            std::snprintf(crashNote, sizeof crashNote, "parser %s case %zu (seed %s), the input kept in %s\n", p.name,
+                          k, seedPath.c_str(), path.c_str());
             ++p.cases;
             std::string finding;
             ::alarm(20);
