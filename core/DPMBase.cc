@@ -101,7 +101,8 @@ void DPMBase::initialiseSolve() {
             }
             for (File* f : getUserStreams()) f->resume(f->getCheckpointBytes());
             eneHeaderWritten_ = eneFile.getCounter() > 0;
-            restartFile.markWritten(step_);
+            // the checkpoint this run resumes from was written at this step: count it, as the interrupted run did
+            restartFile.endFrame(step_);
         } else {
             for (File* f : {&dataFile, &fStatFile, &eneFile, &restartFile}) f->resetCounters();
         }

@@ -80,38 +80,39 @@ void ParticleHandler::clear() {
     needsRebuild = true;
 }
 
-double ParticleHandler::getMass() const {
+// The sums run over the ids, not the storage slots: storage follows the cells at the last list build, so a resumed
+// run (its lists built at other steps) would round them otherwise; in id order they are the same bits in any run.
+template <class Term>
+double ParticleHandler::sumInIdOrder(Term term) const {
     double s = 0;
-    for (std::size_t k = 0; k < x.size(); ++k)
-        if (!fixed[k]) s += m[k];
+    for (std::size_t id = 0; id < x.size(); ++id) s += term(slotOfId[id]);
     return s;
+}
+
+double ParticleHandler::getMass() const {
+    return sumInIdOrder([&](std::size_t k) { return fixed[k] ? 0.0 : m[k]; });
 }
 
 Vec3D ParticleHandler::getMassTimesPosition() const {
     Vec3D s;
-    for (std::size_t k = 0; k < x.size(); ++k)
+    for (std::size_t id = 0; id < x.size(); ++id) {
+        const std::size_t k = slotOfId[id];
         if (!fixed[k]) s += m[k] * x[k];
+    }
     return s;
 }
 
 double ParticleHandler::getKineticEnergy() const {
-    double s = 0;
-    for (std::size_t k = 0; k < x.size(); ++k)
-        if (!fixed[k]) s += 0.5 * m[k] * getVelocity(k).getLengthSquared();
-    return s;
+    return sumInIdOrder([&](std::size_t k) { return fixed[k] ? 0.0 : 0.5 * m[k] * getVelocity(k).getLengthSquared(); });
 }
 
 double ParticleHandler::getRotationalEnergy() const {
-    double s = 0;
-    for (std::size_t k = 0; k < x.size(); ++k)
-        if (invI[k] > 0) s += 0.5 / invI[k] * getAngularVelocity(k).getLengthSquared();
-    return s;
+    return sumInIdOrder(
+        [&](std::size_t k) { return invI[k] > 0 ? 0.5 / invI[k] * getAngularVelocity(k).getLengthSquared() : 0.0; });
 }
 
 double ParticleHandler::getVolume() const {
-    double s = 0;
-    for (std::size_t k = 0; k < x.size(); ++k) s += 4.0 / 3.0 * M_PI * r[k] * r[k] * r[k];
-    return s;
+    return sumInIdOrder([&](std::size_t k) { return 4.0 / 3.0 * M_PI * r[k] * r[k] * r[k]; });
 }
 
 double ParticleHandler::getSmallestRadius() const {

@@ -87,6 +87,8 @@ public:
     DPMBase* getOwner() const { return owner_; }
 
 private:
+    template <class Term>
+    double sumInIdOrder(Term term) const;
     friend class SphericalParticle;
     std::vector<std::unique_ptr<SphericalParticle>> views_; ///< by id
     std::vector<SphericalParticle*> ptrs_;                  ///< the same, for iteration

@@ -10,6 +10,7 @@ add_library(dpm_scene STATIC
   drivers/scene/ImpactScene.cc
   drivers/scene/Prepare.cc
   drivers/scene/Release.cc
+  drivers/scene/ResumedOptions.cc
   drivers/scene/Settling.cc
   drivers/scene/Stability.cc
 )

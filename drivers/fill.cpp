@@ -10,6 +10,7 @@
 ///   fill --out data-new --seed 1
 #include "scene/DriverCommon.h"
 #include "scene/Fill.h"
+#include "scene/ResumedOptions.h"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -27,7 +28,7 @@ struct Options {
     double tMax = 5, checkpointEvery = 0.02;
     unsigned vtkEvery = 0;
     int threads = 1;
-    bool resume = false, checkpointGiven = false, tMaxGiven = false;
+    bool resume = false, tMaxGiven = false;
 };
 
 po::options_description optionTable(Options& o) {
@@ -69,7 +70,6 @@ void checkOptions(Options& o, const po::variables_map& given) {
     driver::requirePositive("checkpoint-every", o.checkpointEvery, "s");
     o.settling.checkOptions();
     o.resume = given.count("resume") > 0;
-    o.checkpointGiven = driver::isGiven(given, "checkpoint-every");
     o.tMaxGiven = driver::isGiven(given, "t-max");
 }
 
@@ -89,11 +89,10 @@ void setUp(scene::Fill& fill, const Options& o) {
         fill.fStatFile.setFileType(FileType::NO_FILE);
         fill.eneFile.setSaveCount(fill.settling.checkEvery);
     }
-    // a resume keeps the checkpoint's limit and checkpoint cadence unless they are given again
+    // a resume keeps the checkpoint's limit unless --t-max is given again (the cadence is the interrupted run's)
     if (!o.resume || o.tMaxGiven) fill.setTimeMax(o.tMax);
     fill.restartFile.setFileType(FileType::ONE_FILE);
-    if (!o.resume || o.checkpointGiven)
-        fill.restartFile.setSaveCount(driver::checkpointSteps(o.checkpointEvery, fill.getTimeStep()));
+    fill.restartFile.setSaveCount(driver::checkpointSteps(o.checkpointEvery, fill.getTimeStep()));
     fill.setVtkEvery(o.vtkEvery);
     fill.setNumberOfOMPThreads(o.threads);
     fill.setProgressInterval(1.0);
@@ -121,8 +120,10 @@ int main(int argc, char** argv) {
         po::options_description opts = optionTable(o);
         po::variables_map given;
         if (!driver::parseOptions(argc, argv, opts, given)) return 0;
+        if (given.count("resume")) driver::resumeRunOptions(o.out, "fill", opts, given);
         checkOptions(o, given);
         driver::makeOutputDirectory(o.out);
+        if (!o.resume) driver::writeRunOptions(o.out, "fill", given);
         scene::Fill fill;
         fill.p = o.p;
         fill.settling = o.settling;

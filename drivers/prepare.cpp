@@ -6,11 +6,12 @@
 /// sine period of --tap-amplitude at --tap-frequency, then --tap-pause); the bed settles again and prepare.restart,
 /// prepare.json (packing, base force, the side walls' share) are written. A checkpoint is written every
 /// --checkpoint-every seconds; --resume continues an interrupted run with the protocol and settling options it was
-/// started with (they are in the checkpoint; those given with --resume are ignored).
+/// started with (ResumedOptions.h: another value given with --resume is refused).
 ///   prepare --from data/fill.restart --base-drop 2e-4 --out prepared-drop
 #include "scene/BedLoading.h"
 #include "scene/DriverCommon.h"
 #include "scene/Prepare.h"
+#include "scene/ResumedOptions.h"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -28,7 +29,7 @@ struct Options {
     double tMax = 2, checkpointEvery = 0.02;
     unsigned vtkEvery = 0;
     int threads = 1;
-    bool resume = false, checkpointGiven = false;
+    bool resume = false;
 };
 
 po::options_description optionTable(Options& o) {
@@ -66,7 +67,6 @@ void checkOptions(Options& o, const po::variables_map& given) {
     driver::requirePositive("checkpoint-every", o.checkpointEvery, "s");
     o.settling.checkOptions();
     o.resume = given.count("resume") > 0;
-    o.checkpointGiven = driver::isGiven(given, "checkpoint-every");
     if (!o.resume && !scene::isRestartFile(o.from)) fail("--from '{}' is not a restart file of fill", o.from);
 }
 
@@ -84,8 +84,7 @@ void setUp(scene::Prepare& prep, const Options& o) {
     prep.eneFile.setFileType(FileType::ONE_FILE);
     prep.eneFile.setSaveCount(prep.settling.checkEvery);
     prep.restartFile.setFileType(FileType::ONE_FILE);
-    if (!prep.resumed || o.checkpointGiven) // a resume keeps the checkpoint's cadence unless it is given again
-        prep.restartFile.setSaveCount(driver::checkpointSteps(o.checkpointEvery, o.p.timeStep()));
+    prep.restartFile.setSaveCount(driver::checkpointSteps(o.checkpointEvery, o.p.timeStep()));
     if (!prep.resumed) prep.setTimeMax(prep.getTime() + o.tMax);
     prep.setVtkEvery(o.vtkEvery);
     prep.setNumberOfOMPThreads(o.threads);
@@ -114,8 +113,10 @@ int main(int argc, char** argv) {
         po::options_description opts = optionTable(o);
         po::variables_map given;
         if (!driver::parseOptions(argc, argv, opts, given)) return 0;
+        if (given.count("resume")) driver::resumeRunOptions(o.out, "prepare", opts, given);
         checkOptions(o, given);
         driver::makeOutputDirectory(o.out);
+        if (!o.resume) driver::writeRunOptions(o.out, "prepare", given);
         scene::Prepare prep;
         setUp(prep, o);
         const double t0 = prep.getTime();

@@ -11,6 +11,7 @@
 #include "scene/BedLoading.h"
 #include "scene/DriverCommon.h"
 #include "scene/Release.h"
+#include "scene/ResumedOptions.h"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -64,48 +65,12 @@ void checkOptions(Options& o, const po::variables_map& given) {
 }
 
 /// --time-step-factor: dt = factor x t_c, with t_c = 55 us scaled to the bed's stiffness as in Sec. IV B (a bed file's
-/// stiffness is the scene's). A resumed release keeps its checkpoint's time step, so the factor must give the same.
+/// stiffness is the scene's). A resumed release has its interrupted run's factor (ResumedOptions.h), so its step.
 void setTimeStep(scene::Release& r, const Options& o) {
     scene::SceneParameters p = o.p;
     if (r.speciesHandler.getNumberOfObjects() > 0)
         p.setStiffnessKeepingRestitution(r.speciesHandler.getObject(0)->getStiffness());
-    if (r.resumed && r.getTimeStep() != p.timeStep())
-        fail("--time-step-factor {} gives dt = {:.6g} s; the checkpoint of this release runs at {:.6g} s",
-             o.p.timeStepFactor, p.timeStep(), r.getTimeStep());
     r.setTimeStep(p.timeStep());
-}
-
-/// A resumed release runs on with the interrupted run's cadences and rest criterion (read from its checkpoint), so
-/// that its records are the uninterrupted run's; an option given again must agree with them.
-void keepCheckpointCadences(scene::Release& r, const Options& o, const po::variables_map& given) {
-    auto agree = [&](const char* name, double asGiven, double inCheckpoint) {
-        if (driver::isGiven(given, name) && asGiven != inCheckpoint)
-            fail("--resume: --{} {} differs from the interrupted run's {} (a resumed run keeps its checkpoint's)",
-                 name, asGiven, inCheckpoint);
-    };
-    agree("check-every", o.checkEvery, r.checkEvery);
-    agree("log-every", o.logEvery, r.logEvery);
-    agree("settle-tolerance", o.settleTolerance, r.settleTolerance);
-    agree("min-time", o.minTime, r.minTime);
-    agree("checkpoint-every", o.checkpointEvery, r.checkpointEvery);
-}
-
-/// The options as the run used them: a resumed release records its checkpoint's values, not the defaults.
-po::variables_map whatRan(const scene::Release& r, po::variables_map given) {
-    if (!r.resumed) return given;
-    auto set = [&](const std::string& key, boost::any v) {
-        given.erase(key);
-        given.insert({key, po::variable_value(std::move(v), false)});
-    };
-    set("wall-mass", r.p.wallMass);
-    set("eta", r.p.eta);
-    set("check-every", r.checkEvery);
-    set("log-every", r.logEvery);
-    set("settle-tolerance", r.settleTolerance);
-    set("min-time", r.minTime);
-    set("checkpoint-every", r.checkpointEvery);
-    set("t-max", r.getTimeMax() - r.releaseTime());
-    return given;
 }
 
 /// The bed (the fill's restart, a bed file, or the checkpoint of an interrupted release) and the outputs.
@@ -123,7 +88,6 @@ void setUp(scene::Release& r, const Options& o, const po::variables_map& given) 
     if (r.resumed) {
         r.readRestartFile(o.out + "/release.restart");
         r.setResume(true);
-        keepCheckpointCadences(r, o, given);
     } else if (scene::isRestartFile(r.from)) {
         r.readRestartFile(r.from);
     }
@@ -159,7 +123,7 @@ void report(scene::Release& r, const Options& o, const driver::RunClock& clock, 
         .add("dx_max_m", r.maxDisplacement())
         .add("F_base_N", r.wallHandler.getObject(scene::BASE)->getNormalForce())
         .add("F_wall_N", r.wall()->getForce().X);
-    driver::writeRunRecord(j, clock, whatRan(r, given), o.out, "release");
+    driver::writeRunRecord(j, clock, given, o.out, "release");
 }
 
 } // namespace
@@ -170,8 +134,10 @@ int main(int argc, char** argv) {
         po::options_description opts = optionTable(o);
         po::variables_map given;
         if (!driver::parseOptions(argc, argv, opts, given)) return 0;
+        if (given.count("resume")) driver::resumeRunOptions(o.out, "release", opts, given);
         checkOptions(o, given);
         driver::makeOutputDirectory(o.out);
+        if (!o.resume) driver::writeRunOptions(o.out, "release", given);
         scene::Release r;
         setUp(r, o, given);
         // continueSolve() reads a flag only (DPMBase.h)

@@ -2,7 +2,7 @@
 # Labels: (none) the default suite; long: opt-in checks that take minutes to hours (ctest -L long);
 # root: mounts a tmpfs, so it needs root (ctest -L root; skipped otherwise);
 # paraview: opens the VTK output in Debian's ParaView (ctest -L paraview); fuzz: 10 000 mutated inputs per parser
-# (ctest -L fuzz).
+# (ctest -L fuzz); sanitize, tsan: sanitizer builds of their own (ctest -L sanitize, ctest -L tsan).
 find_package(doctest REQUIRED)
 # One file per subject; shared set-up in TestHelpers.h.
 add_executable(unit_tests main.cpp
@@ -52,8 +52,11 @@ if(DPM_STATIC_LIBGOMP)
   set_tests_properties(openmp_spin_user PROPERTIES PASS_REGULAR_EXPRESSION "GOMP_SPINCOUNT = '0'")
 endif()
 
-# A fill killed after a checkpoint and resumed ends bit-identical to an uninterrupted one.
-add_test(NAME fill_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fill_resume.sh $<TARGET_FILE:fill>)
+# A run killed twice at random steps and resumed writes the uninterrupted run's files byte for byte (resume_outputs.sh),
+# with cadences other than the defaults; the release and prepare on the small bed below.
+set(RESUME ${CMAKE_CURRENT_SOURCE_DIR}/resume_outputs.sh)
+add_test(NAME resume_outputs_fill COMMAND ${RESUME} fill $<TARGET_FILE:fill> 11 - --
+         --N 3000 --t-max 0.03 --checkpoint-every 0.004 --check-every 200 --settle-tolerance 1e-6 --seed 7)
 
 # The study's regression from the shipped bed (data/): pinned reference impact, log vs .fstat, the same bits on one
 # and two threads, analytic vs simulated flight, weight on the walls. One ctest per case so that they run in parallel
@@ -80,6 +83,14 @@ set_tests_properties(regenerate_data PROPERTIES LABELS long TIMEOUT 14400)
 add_test(NAME paraview_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview_test.sh $<TARGET_FILE:impact>)
 set_tests_properties(paraview_render PROPERTIES LABELS paraview)
 
+# Opt-in: the unit tests and a small impact built with AddressSanitizer and UndefinedBehaviorSanitizer, and the
+# threaded tests and a two-thread impact with ThreadSanitizer (clang, LLVM's libomp and its archer tool), each in a
+# build folder of its own; no finding allowed.
+add_test(NAME sanitize COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sanitize.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+set_tests_properties(sanitize PROPERTIES LABELS sanitize TIMEOUT 7200)
+add_test(NAME tsan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tsan.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(tsan PROPERTIES LABELS tsan TIMEOUT 7200)
+
 # A small settled bed (2000 grains, about 1.7 cm deep) shared by the prepare and release tests below: made in a
 # temporary folder whose path small_bed.folder holds while the tests run; small_bed_remove removes both after them.
 set(SMALL_BED ${CMAKE_CURRENT_BINARY_DIR}/small_bed.folder)
@@ -91,10 +102,17 @@ set_tests_properties(small_bed_remove PROPERTIES FIXTURES_CLEANUP small_bed)
 # prepare's base lowering moves weight onto the side walls and leaves the bed in static equilibrium.
 add_test(NAME prepare_protocol COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/prepare_protocol.sh ${SMALL_BED}
          $<TARGET_FILE:prepare>)
-# A release killed while the wall slides and resumed ends as the uninterrupted run, wall log included.
+# A release resumed with another cadence or time step than its checkpoint's is refused.
 add_test(NAME release_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/release_resume.sh ${SMALL_BED}
          $<TARGET_FILE:release>)
-set_tests_properties(prepare_protocol release_resume PROPERTIES FIXTURES_REQUIRED small_bed)
+add_test(NAME resume_outputs_release COMMAND ${RESUME} release $<TARGET_FILE:release> 21 ${SMALL_BED} --
+         --from @BED@/fill.restart --wall-mass 0.1 --t-max 0.03 --checkpoint-every 0.004 --check-every 100
+         --log-every 50 --min-time 0.01 --settle-tolerance 1e-6)
+add_test(NAME resume_outputs_prepare COMMAND ${RESUME} prepare $<TARGET_FILE:prepare> 31 ${SMALL_BED} --
+         --from @BED@/fill.restart --wall-friction 1 --base-drop 5e-4 --drop-speed 0.02 --t-max 0.04
+         --checkpoint-every 0.004 --check-every 200 --settle-tolerance 1e-6)
+set_tests_properties(prepare_protocol release_resume resume_outputs_release resume_outputs_prepare
+                     PROPERTIES FIXTURES_REQUIRED small_bed)
 
 # The sweep runner end to end on a reduced sweep (two wall masses, one velocity): results table, resume, analysis.
 add_test(NAME sweep_reduced COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_reduced.sh ${PROJECT_BINARY_DIR})

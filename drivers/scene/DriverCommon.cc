@@ -142,6 +142,11 @@ bool parseOptions(int argc, char** argv, po::options_description& opts, po::vari
     return true;
 }
 
+bool isRecorded(const std::string& key, const po::variable_value& v) {
+    // a resumed run records what the interrupted one did (ResumedOptions.h), not that it was resumed
+    return key != "config" && key != "help" && key != "resume" && !v.empty();
+}
+
 std::string optionText(const po::variable_value& v) {
     const auto& a = v.value();
     if (auto* d = boost::any_cast<double>(&a)) return fmt::format("{}", *d);
@@ -156,7 +161,7 @@ std::string optionText(const po::variable_value& v) {
 void writeEffectiveOptions(const std::string& path, const po::variables_map& given, const std::string& program) {
     std::string s = fmt::format("# effective options of {} (read back with --config)\n", program);
     for (const auto& [key, value] : given)
-        if (key != "config" && key != "help" && !value.empty()) s += fmt::format("{} = {}\n", key, optionText(value));
+        if (isRecorded(key, value)) s += fmt::format("{} = {}\n", key, optionText(value));
     writeFileAtomically(path, s);
 }
 
@@ -203,7 +208,7 @@ Json& Json::add(const std::string& k, bool v) {
 
 Json& Json::addOptions(const po::variables_map& given) {
     for (const auto& [key, value] : given) {
-        if (key == "config" || key == "help" || value.empty()) continue;
+        if (!isRecorded(key, value)) continue;
         const auto& a = value.value();
         if (boost::any_cast<std::string>(&a) || boost::any_cast<bool>(&a)) add("input_" + key, optionText(value));
         else items_.emplace_back("input_" + key, optionText(value));
@@ -275,6 +280,8 @@ void writeRunRecord(Json& j, const RunClock& clock, const po::variables_map& giv
     j.add("wall_s", clock.seconds).add("particle_steps_per_s", clock.rate()).addOptions(given);
     j.write(out + "/" + program + ".json");
     writeEffectiveOptions(out + "/" + program + ".ini", given, program);
+    std::error_code ec; // the options of a run in progress (ResumedOptions.h) are in the .ini now
+    std::filesystem::remove(out + "/" + program + ".ini.part", ec);
 }
 
 double timeShare(const DPMBase::Timers& T, double x) { return T.total > 0 ? 100.0 * x / T.total : 0.0; }

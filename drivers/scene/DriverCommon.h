@@ -27,6 +27,8 @@ bool parseOptions(int argc, char** argv, po::options_description& opts, po::vari
 /// (Boost prints a double with 17 significant digits).
 void printHelp(std::ostream& os, const po::options_description& opts);
 
+/// The option is in a run's records (.ini, .json): not --config, --help or --resume.
+bool isRecorded(const std::string& key, const po::variable_value& v);
 /// The value of one option as text.
 std::string optionText(const po::variable_value& v);
 

@@ -94,7 +94,15 @@ LinearViscoelasticSlidingFrictionSpecies* makeSpecies(DPMBase& sim, const SceneP
 
 void summariseBed(const DPMBase& sim, const SceneParameters& p, const char* program, driver::Json& j) {
     const auto& P = sim.particleHandler;
-    const auto stats = analysis::bedStatistics(P.x, P.r, p.X0, p.Y0, p.Z0);
+    // in the order of the ids, not of storage (which depends on when the lists were built): a resumed run's sums
+    // are then the uninterrupted run's to the last bit
+    std::vector<Vec3D> x;
+    std::vector<double> r;
+    for (const SphericalParticle* g : P) {
+        x.push_back(g->getPosition());
+        r.push_back(g->getRadius());
+    }
+    const auto stats = analysis::bedStatistics(x, r, p.X0, p.Y0, p.Z0);
     const double weight = P.getMass() * p.gravity;
     const auto* base = sim.wallHandler.getObject(BASE);
     double sideZ = 0; // vertical load the side walls carry (their friction holding the grains up)
