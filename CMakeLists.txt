@@ -12,6 +12,8 @@ endif()
 option(DPM_BUILD_TESTS "Build the doctest suite" ON)
 option(DPM_BUILD_DRIVERS "Build the driver programs in drivers/" ON)
 option(DPM_NATIVE "Optimise for this machine (-march=native); for benchmarks only, the default build runs on any x86-64" OFF)
+option(DPM_LIBGOMP_STATIC "Link GCC's libgomp statically where GCC ships it; OFF: the compiler's own OpenMP runtime, \
+shared (LLVM's libomp with clang, which the thread-sanitizer build needs for its race detection, tests/tsan.sh)" ON)
 
 find_package(fmt REQUIRED)
 find_package(Boost REQUIRED COMPONENTS program_options)
@@ -65,15 +67,16 @@ target_include_directories(dpm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # reads it before any constructor of the program runs
 execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgomp.a OUTPUT_VARIABLE DPM_LIBGOMP_A
                 OUTPUT_STRIP_TRAILING_WHITESPACE)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND IS_ABSOLUTE "${DPM_LIBGOMP_A}" AND EXISTS "${DPM_LIBGOMP_A}")
+if(DPM_LIBGOMP_STATIC AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND IS_ABSOLUTE "${DPM_LIBGOMP_A}"
+   AND EXISTS "${DPM_LIBGOMP_A}")
   set(DPM_STATIC_LIBGOMP ON)
   find_package(Threads REQUIRED)
   target_compile_options(dpm PUBLIC ${OpenMP_CXX_FLAGS})
   target_link_libraries(dpm PUBLIC fmt::fmt "${DPM_LIBGOMP_A}" Threads::Threads ${CMAKE_DL_LIBS})
 else()
   set(DPM_STATIC_LIBGOMP OFF)
-  message(STATUS "libgomp.a not found: OpenMP linked as a shared library; its threads spin as long as libgomp's "
-                 "default (set GOMP_SPINCOUNT=3000 when the cores are shared)")
+  message(STATUS "OpenMP linked as a shared library (no libgomp.a, not GCC, or DPM_LIBGOMP_STATIC off); libgomp's "
+                 "threads then spin as long as its default (set GOMP_SPINCOUNT=3000 when the cores are shared)")
   target_link_libraries(dpm PUBLIC fmt::fmt OpenMP::OpenMP_CXX)
 endif()
 # Lets the compiler vectorise the contact-law loop (sqrt without errno, selects computed on both sides); neither flag
