@@ -172,6 +172,21 @@ TEST_CASE("unreadable, truncated and corrupt restart files are refused") {
         CHECK_THROWS_WITH_AS(s.readRestartFile(resigned("edited.restart", b)),
                              doctest::Contains("wall 0 is of an unknown type 'Wall\\x0b'"), Error);
     }
+    {
+        // a part its own class reads (here the species section) quoting a long line: one bounded line naming the file
+        std::string b = body;
+        b.insert(b.find("\nSpecies ") + 10, ' ' + std::string(70000, '1'));
+        Sim s;
+        try {
+            s.readRestartFile(resigned("edited.restart", b));
+            FAIL("accepted");
+        } catch (const Error& e) {
+            const std::string what = e.what();
+            const std::string start = "restart file '" + dir + "/edited.restart': restart: expected 'Species n', found";
+            CHECK(what.find(start + " 'Species 1 111") == 0);
+            CHECK(what.size() <= 1003);
+        }
+    }
 }
 
 TEST_CASE("grains beyond the released wall's initial x load: the box is the walls where the restart has them") {

@@ -166,7 +166,16 @@ void DPMBase::readRestartFile(const std::string& path) {
              fnv1a(body));
     text.resize(endPos + 1); // the body, without a copy
     std::istringstream is(std::move(text));
-    parseRestart(is, path);
+    try {
+        parseRestart(is, path);
+    } catch (const Error& e) {
+        // the parts their own classes read (species, file types, the integrator, a driver's user data) quote the
+        // file's text as it stands and may not name the file: the error is one bounded line that names it
+        const std::string what = e.what();
+        throw Error(printable(what.find(path) == std::string::npos ? fmt::format("restart file '{}': {}", path, what)
+                                                                   : what,
+                              1000));
+    }
 }
 
 /// The restart file's lines, one at a time, as key-value lines; a missing line is an error naming what was expected.
