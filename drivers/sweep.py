@@ -3,7 +3,8 @@
 
   drivers/sweep.py SWEEP [SWEEP ...] --out DIR [--jobs 2] [--bin build] [--bed data/fill.restart | --fill-seed N]
   drivers/sweep.py table1 --out sweep --dry-run               # list the runs
-  drivers/sweep.py table1 fig9 --out sweep --slurm submit.sh  # a Slurm job-array script instead of running here
+  drivers/sweep.py table1 fig9 --out sweep --slurm submit.sh [--partition P --account A --mem 2G --time-limit T
+                   --cpus-per-task N --preamble modules.sh]  # Slurm job arrays instead of running here: bash submit.sh
 
 Sweeps (paper Sec. III-IV):
   table1   release once per Table I wall mass (data/table1-masses.csv, 27 masses) from the fill, then the impact for
@@ -29,6 +30,8 @@ import csv
 import json
 import math
 import os
+import re
+import shlex
 import subprocess
 import sys
 import time
@@ -165,7 +168,7 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_afte
                 for v0 in V0S:
                     impact(sweep, f"r{rp * 1e3:g}mm-v{v0:.4g}", rel, v0, rp=rp)
         else:
-            sys.exit(f"error: unknown sweep '{sweep}' (table1, fig9, fig11, fig12, reduced)")
+            raise UsageError(f"unknown sweep '{sweep}' (table1, fig9, fig11, fig12, reduced)")
     return tasks
 
 
@@ -340,31 +343,165 @@ def run(tasks, out, binary, jobs):
     return failed
 
 
-def write_slurm(path, tasks, argv):
-    """A submission script: one job array per stage (fills, releases, impacts), chained with afterok dependencies;
-    each array task runs one run of this sweep (--run-task INDEX)."""
-    stages = [(kind, [i for i, t in enumerate(tasks) if t.kind == kind]) for kind in ("fill", "release", "impact")]
-    me = os.path.abspath(__file__)
-    lines = ["#!/bin/bash", "# Slurm submission of: drivers/sweep.py " + " ".join(argv),
-             "# One job array per stage, each task one independent run; resubmitting skips finished runs.",
-             "set -e", f"cd {REPO}", "dep=''"]
-    for kind, idx in stages:
-        if not idx:
-            continue
-        lines += [f"# {kind}: {len(idx)} runs",
-                  f"jid=$(sbatch --parsable $dep --job-name=dpm-{kind} --array=0-{len(idx) - 1} --cpus-per-task=1 "
-                  f"--time={'06:00:00' if kind == 'fill' else '01:00:00'} --output=slurm-{kind}-%a.out "
-                  f"--wrap=\"python3 {me} {' '.join(argv)} --run-task {kind}:\\$SLURM_ARRAY_TASK_ID\")",
-                  'dep="--dependency=afterok:$jid"', f'echo "submitted {kind} array $jid"']
-    lines.append(f"# afterwards: python3 {me} {' '.join(argv)} --collect   (writes results.csv)")
+STAGES = ("fill", "release", "impact")
+STAGE_TIME = {"fill": "06:00:00", "release": "01:00:00", "impact": "01:00:00", "collect": "00:10:00"}
+SLURM_TIME = re.compile(r"^(\d+-)?\d+(:\d+){0,2}$")  # Slurm's forms: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S
+SLURM_MEM = re.compile(r"^\d+[KMGT]?$")
+SLURM_NAME = re.compile(r"^[A-Za-z0-9_.,+-]+$")  # partition (or a comma-separated list of them), account
+
+
+class UsageError(Exception):
+    """Bad input: main prints it as one line 'error: ...' and exits with status 2."""
+
+
+def time_limits(spec):
+    """--time-limit: 'T' for every stage, or 'STAGE=T,...' (fill, release, impact, collect); the others keep theirs."""
+    limits = dict(STAGE_TIME)
+    for item in (spec.split(",") if spec else []):
+        stage, _, value = item.rpartition("=")
+        for st in ([stage] if stage else STAGES):
+            if st not in limits:
+                raise UsageError(f"--time-limit: unknown stage '{st}' (fill, release, impact, collect)")
+            if not SLURM_TIME.match(value):
+                raise UsageError(f"--time-limit: '{value}' is not a Slurm time (MM, HH:MM:SS, D-HH:MM:SS)")
+            limits[st] = value
+    return limits
+
+
+def sbatch_value(what, value):
+    """A value for an #SBATCH line: Slurm reads single quotes there but no shell escapes, so a quote or a line break
+    in it cannot be written."""
+    if "'" in value or "\n" in value:
+        raise UsageError(f"{what} '{value}' has a quote or a line break, which an #SBATCH line cannot hold")
+    return shlex.quote(value)
+
+
+def write_file(path, text, mode=0o644):
     with open(path + ".tmp", "w") as f:
-        f.write("\n".join(lines) + "\n")
-    os.chmod(path + ".tmp", 0o755)
+        f.write(text)
+    os.chmod(path + ".tmp", mode)
     os.replace(path + ".tmp", path)
 
 
+def write_slurm(path, tasks, argv, out, opts):
+    """The Slurm scripts: OUT/slurm/STAGE.sbatch, one per stage (fill, release, impact; collect writes results.csv), each
+    task of its job array one run of this sweep (--run-task STAGE:INDEX), logs in OUT/logs/%x-%A_%a.out; and `path`,
+    a script that submits them in order with the dependencies."""
+    sdir, logs = os.path.join(out, "slurm"), os.path.join(out, "logs")
+    os.makedirs(sdir, exist_ok=True)
+    os.makedirs(logs, exist_ok=True)
+    me, q = os.path.abspath(__file__), shlex.quote
+    limits, preamble = time_limits(opts.time_limit), opts.preamble_lines
+    sweep_cmd = " ".join(q(x) for x in ["python3", me] + argv)
+    scripts = {}
+    for stage in STAGES + ("collect",):
+        idx = [i for i, t in enumerate(tasks) if t.kind == stage] if stage != "collect" else [0]
+        if not idx:
+            continue
+        log = f"%x-%A_%a.out" if stage != "collect" else "%x-%j.out"
+        head = ["#!/bin/bash",
+                f"# Slurm {stage} stage of: drivers/sweep.py {' '.join(q(x) for x in argv)}",
+                f"# submitted by {os.path.basename(path)}; " + ("writes results.csv from the runs on disk" if stage == "collect"
+                                                               else "each array task is one run, a finished one exits at once"),
+                f"#SBATCH --job-name=dpm-{stage}",
+                f"#SBATCH --output={sbatch_value('--out', os.path.join(logs, log))}",
+                f"#SBATCH --chdir={sbatch_value('--out', out)}",
+                f"#SBATCH --cpus-per-task={opts.cpus_per_task if stage != 'collect' else 1}",
+                f"#SBATCH --time={limits[stage]}"]
+        head += [f"#SBATCH --partition={opts.partition}"] if opts.partition else []
+        head += [f"#SBATCH --account={opts.account}"] if opts.account else []
+        head += [f"#SBATCH --mem={opts.mem}"] if opts.mem else []
+        head += ["# --preamble " + os.path.basename(opts.preamble) + ":"] + preamble if preamble else []
+        if stage == "collect":
+            body = [f"exec {sweep_cmd} --collect"]
+        else:
+            body = ['export OMP_NUM_THREADS="${SLURM_CPUS_PER_TASK:-1}"  # the run takes the cores Slurm gave it',
+                    f'exec {sweep_cmd} --run-task {stage}:"$SLURM_ARRAY_TASK_ID"']
+        scripts[stage] = os.path.join(sdir, stage + ".sbatch")
+        write_file(scripts[stage], "\n".join(head + body) + "\n", 0o755)
+
+    # Dependencies: Slurm's belong to a whole job array, not to one of its tasks, so one impact array would wait for
+    # every release (and one failed release would block every impact). So a stage's runs are submitted in one array per
+    # set of runs they need: the impacts of one release form an array that waits only for that release's array task
+    # (afterok:<jobid>_<task>), and starts as soon as it ends; the releases from the same fill (or from --bed) form one.
+    # --kill-on-invalid-dep cancels the runs of a failed one instead of leaving them pending for ever.
+    # (aftercorr would pair task i with task i, which needs one impact per release.)
+    by_name = {t.name: (t.kind, i) for kind in STAGES for i, t in enumerate(x for x in tasks if x.kind == kind)}
+    lines = ["#!/bin/bash", f"# Submits the Slurm stages of: drivers/sweep.py {' '.join(q(x) for x in argv)}",
+             "# (job arrays: one task per run; resubmitting skips the finished runs; logs in OUT/logs)",
+             "set -euo pipefail", f"mkdir -p {q(logs)}",
+             "submit() { local id; id=$(sbatch --parsable \"$@\") || exit 1; echo \"${id%%;*}\"; }"]
+    jobvar, ends, n = {}, [], 0
+    for stage in STAGES:
+        groups = {}
+        for t in tasks:
+            if t.kind == stage:
+                groups.setdefault(tuple(t.deps), []).append(by_name[t.name][1])
+        for deps, idx in groups.items():
+            var = f"{stage}{n}"
+            n += 1
+            dep = ",".join(f"afterok:${{{jobvar[by_name[d][0]][by_name[d][1]]}}}_{by_name[d][1]}" for d in deps)
+            dep = f" --dependency={dep} --kill-on-invalid-dep=yes" if deps else ""
+            lines.append(f"{var}=$(submit --array={array_spec(idx)}{dep} {q(scripts[stage])})")
+            lines.append(f'echo "{stage} runs {array_spec(idx)}: job array ${var}"')
+            for i in idx:
+                jobvar.setdefault(stage, {})[i] = var
+            if stage == "impact":
+                ends.append(var)
+    lines.append(f"collect=$(submit --dependency=afterany:{':'.join('$' + v for v in ends)} {q(scripts['collect'])})"
+                 if ends else f"collect=$(submit {q(scripts['collect'])})")
+    lines.append(f'echo "results.csv: job $collect writes {q(os.path.join(out, "results.csv"))} once every impact '
+                 'has ended"')
+    write_file(path, "\n".join(lines) + "\n", 0o755)
+
+
+def array_spec(idx):
+    """Slurm's --array list of indices: runs of consecutive ones as ranges (0-3,8,10-11)."""
+    parts, i = [], 0
+    while i < len(idx):
+        j = i
+        while j + 1 < len(idx) and idx[j + 1] == idx[j] + 1:
+            j += 1
+        parts.append(f"{idx[i]}-{idx[j]}" if j > i else f"{idx[i]}")
+        i = j + 1
+    return ",".join(parts)
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise UsageError(message)
+
+
+def run_task(spec, tasks, binary):
+    """--run-task KIND:INDEX: run that one run here (a Slurm array task), unless it is done; its status."""
+    kind, _, idx = spec.partition(":")
+    runs = [t for t in tasks if t.kind == kind]
+    if kind not in STAGES or not idx.isdigit():
+        raise UsageError(f"--run-task '{spec}' is not KIND:INDEX (KIND fill, release or impact; INDEX from 0)")
+    if int(idx) >= len(runs):
+        raise UsageError(f"--run-task '{spec}': this sweep has {len(runs)} {kind} run{'s' * (len(runs) != 1)}"
+                         + (f" (INDEX 0 to {len(runs) - 1})" if runs else ""))
+    t = runs[int(idx)]
+    if t.done():
+        print(f"{t.name}: done already")
+        return 0
+    by_name = {x.name: x for x in tasks}
+    missing = [d for d in t.deps if not by_name[d].done()]
+    if missing:
+        print(f"error: {t.name} needs {', '.join(missing)}, not done", file=sys.stderr)
+        return 1
+    os.makedirs(os.path.dirname(t.outdir) or ".", exist_ok=True)
+    cmd = t.command(binary, available_cores())  # the cores the scheduler gave this task
+    print(f"{t.name}: " + " ".join(shlex.quote(c) for c in cmd), flush=True)
+    try:
+        return subprocess.call(cmd)
+    except OSError as e:
+        print(f"error: cannot run {cmd[0]}: {e.strerror}", file=sys.stderr)
+        return 2
+
+
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = Parser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("sweeps", nargs="+")
     ap.add_argument("--out", required=True)
     ap.add_argument("--jobs", type=int, default=2)
@@ -387,19 +524,55 @@ def main():
                     "(seed 1 gives the shipped data/fill.restart, bit for bit)")
     ap.add_argument("--masses", help="comma-separated wall masses instead of the sweep's")
     ap.add_argument("--v0", help="comma-separated v0 instead of the sweep's")
-    ap.add_argument("--dry-run", action="store_true")
-    ap.add_argument("--slurm", metavar="FILE")
-    ap.add_argument("--run-task", metavar="KIND:INDEX", help="run one task (what a Slurm array task does)")
-    ap.add_argument("--collect", action="store_true", help="only write results.csv from the runs on disk")
+    mode = ap.add_mutually_exclusive_group()
+    mode.add_argument("--dry-run", action="store_true")
+    mode.add_argument("--slurm", metavar="FILE", help="write the Slurm scripts (OUT/slurm/STAGE.sbatch) and FILE, "
+                      "which submits them with their dependencies (docs/reproduction.md)")
+    mode.add_argument("--run-task", metavar="KIND:INDEX", help="run one task (what a Slurm array task does)")
+    mode.add_argument("--collect", action="store_true", help="only write results.csv from the runs on disk")
+    sl = ap.add_argument_group("Slurm (with --slurm)")
+    sl.add_argument("--partition", help="#SBATCH --partition")
+    sl.add_argument("--account", help="#SBATCH --account")
+    sl.add_argument("--mem", help="#SBATCH --mem, memory per run (e.g. 2G; an impact needs about 0.5 G)")
+    sl.add_argument("--time-limit", metavar="T|STAGE=T,...",
+                    help="#SBATCH --time, for every stage or per stage (defaults: "
+                    + ", ".join(f"{k}={v}" for k, v in STAGE_TIME.items()) + ")")
+    sl.add_argument("--cpus-per-task", type=int, default=1, help="#SBATCH --cpus-per-task: the threads of each run")
+    sl.add_argument("--preamble", metavar="FILE", help="lines copied into each script after its #SBATCH lines "
+                    "(e.g. module load ...)")
     a = ap.parse_args()
     if a.jobs < 1 or a.jobs > 256:
-        sys.exit(f"error: --jobs {a.jobs} is out of range; allowed: [1, 256]")
+        raise UsageError(f"--jobs {a.jobs} is out of range; allowed: [1, 256]")
     if not os.path.exists(a.bed):
-        sys.exit(f"error: --bed '{a.bed}' does not exist")
+        raise UsageError(f"--bed '{a.bed}' does not exist")
+    slurm_opts = [o for o in ("partition", "account", "mem", "time_limit", "preamble") if getattr(a, o)]
+    if not a.slurm and (slurm_opts or a.cpus_per_task != 1):
+        raise UsageError(f"--{(slurm_opts or ['cpus_per_task'])[0].replace('_', '-')} needs --slurm")
+    if a.slurm:
+        if not 1 <= a.cpus_per_task <= 1024:
+            raise UsageError(f"--cpus-per-task {a.cpus_per_task} is out of range; allowed: [1, 1024]")
+        if a.mem and not SLURM_MEM.match(a.mem):
+            raise UsageError(f"--mem '{a.mem}' is not a Slurm size (e.g. 2048M, 2G)")
+        for o in ("partition", "account"):
+            if getattr(a, o) and not SLURM_NAME.match(getattr(a, o)):
+                raise UsageError(f"--{o} '{getattr(a, o)}' is not a Slurm name (letters, digits, _ . , + -)")
+        time_limits(a.time_limit)
+        sbatch_value("--out", os.path.abspath(a.out))
+        a.preamble_lines = []
+        if a.preamble:
+            try:
+                a.preamble_lines = open(a.preamble).read().splitlines()
+            except (OSError, UnicodeDecodeError) as e:
+                raise UsageError(f"--preamble '{a.preamble}' cannot be read: {getattr(e, 'strerror', None) or e}")
     a.out, a.bed, a.bin = os.path.abspath(a.out), os.path.abspath(a.bed), os.path.abspath(a.bin)
-    floats = lambda s: [float(x) for x in s.split(",")] if s else None
-    tasks = build_tasks(a.sweeps, a.out, a.bed, a.after_peak, floats(a.masses), floats(a.v0), a.table1_after_peak,
-                        a.release_tolerance, a.release_time_step_factor, a.fill_seed)
+
+    def floats(opt, s):
+        try:
+            return [float(x) for x in s.split(",")] if s else None
+        except ValueError:
+            raise UsageError(f"{opt} '{s}' is not a comma-separated list of numbers") from None
+    tasks = build_tasks(a.sweeps, a.out, a.bed, a.after_peak, floats("--masses", a.masses), floats("--v0", a.v0),
+                        a.table1_after_peak, a.release_tolerance, a.release_time_step_factor, a.fill_seed)
     argv = a.sweeps + ["--out", a.out, "--bed", a.bed, "--bin", a.bin, "--after-peak", f"{a.after_peak:g}",
                        "--table1-after-peak", f"{a.table1_after_peak:g}", "--release-tolerance",
                        f"{a.release_tolerance:g}", "--release-time-step-factor", f"{a.release_time_step_factor:g}"]
@@ -409,23 +582,29 @@ def main():
         for t in tasks:
             print(("done  " if t.done() else "to do ") + " ".join(t.command(a.bin, threads_per_job(a.jobs))))
         return 0
-    os.makedirs(a.out, exist_ok=True)
     if a.slurm:
-        write_slurm(a.slurm, tasks, argv)
-        print(f"wrote {a.slurm}: submit with 'bash {a.slurm}' on the cluster's login node")
+        for kind in sorted({t.kind for t in tasks}):
+            if not os.access(os.path.join(a.bin, kind), os.X_OK):
+                raise UsageError(f"--bin '{a.bin}' has no program {kind} (build first: scripts/build.sh)")
+        try:
+            os.makedirs(a.out, exist_ok=True)
+            write_slurm(os.path.abspath(a.slurm), tasks, argv, a.out, a)
+        except OSError as e:
+            raise UsageError(f"cannot write '{str(e.filename).removesuffix('.tmp')}': {e.strerror}") from None
+        print(f"wrote {a.slurm} and {os.path.join(a.out, 'slurm')}/*.sbatch: submit with: bash {shlex.quote(a.slurm)}")
         return 0
+    os.makedirs(a.out, exist_ok=True)
     if a.collect:
         write_results(a.out, tasks)
         return 0
     if a.run_task:
-        kind, idx = a.run_task.split(":")
-        t = [t for t in tasks if t.kind == kind][int(idx)]
-        if t.done():
-            return 0
-        os.makedirs(os.path.dirname(t.outdir) or ".", exist_ok=True)
-        return subprocess.call(t.command(a.bin, available_cores()))  # the cores the scheduler gave this task
+        return run_task(a.run_task, tasks, a.bin)
     return 1 if run(tasks, a.out, a.bin, a.jobs) else 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except UsageError as e:
+        print(f"error: {e}", file=sys.stderr)
+        sys.exit(2)
