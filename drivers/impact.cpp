@@ -10,6 +10,7 @@
 #include "scene/BedLoading.h"
 #include "scene/DriverCommon.h"
 #include "scene/Impact.h"
+#include "scene/Settling.h"
 
 #include <algorithm>
 #include <fmt/format.h>
@@ -21,7 +22,7 @@ namespace {
 
 struct Options {
     scene::ImpactParameters p;
-    std::string out = "impact-out", integrator = "verlet";
+    std::string out = "impact-out", integrator = "verlet", damping = "constant";
     double stiffness = p.stiffness, overlapLimit = 0.5;
     bool unchecked = false;
     unsigned vtkEvery = 0, dataEvery = 0;
@@ -63,6 +64,7 @@ po::options_description optionTable(Options& o) {
         "vtk-every", po::value(&o.vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
         "data-every", po::value(&o.dataEvery)->default_value(0),
         "impact.data (MercuryDPM's xballs format: positions, velocities, radii) every n steps (0: none)");
+    scene::addDampingOption(opts, o.damping);
     driver::addThreadsOption(opts, o.threads);
     return opts;
 }
@@ -85,6 +87,7 @@ void checkOptions(Options& o, const po::variables_map& given) {
     driver::requireInRange("after-peak", p.afterPeak, 0, 10, "s");
     if (p.fstatEvery == 0) fail("--fstat-every must be >= 1");
     if (p.stiffnessGiven) p.setStiffnessKeepingRestitution(o.stiffness);
+    scene::applyDampingOption(p, o.damping);
 }
 
 /// The bed (a restart file, or else a bed file read by Impact::setupInitialConditions), the outputs and the
@@ -157,6 +160,8 @@ int main(int argc, char** argv) {
         checkOptions(o, given);
         const Integrator scheme = integratorFromString(o.integrator);
         const bool restart = scene::isRestartFile(o.p.from);
+        if (restart && driver::isGiven(given, "damping"))
+            fail("--damping applies to an 'x y z r' bed file; the restart file '{}' keeps its species' damping", o.p.from);
         driver::makeOutputDirectory(o.out);
         scene::Impact sim(o.p);
         setUp(sim, o, scheme, restart);

@@ -12,6 +12,7 @@
 #include "scene/DriverCommon.h"
 #include "scene/Release.h"
 #include "scene/ResumedOptions.h"
+#include "scene/Settling.h"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -24,7 +25,7 @@ namespace {
 
 struct Options {
     scene::SceneParameters p;
-    std::string from = std::string(DPM_DATA_DIR) + "/fill.restart", out = "release-out";
+    std::string from = std::string(DPM_DATA_DIR) + "/fill.restart", out = "release-out", damping = "constant";
     double settleTolerance = 1e-7, minTime = 0.02, tMax = 2, checkpointEvery = 0.02;
     unsigned checkEvery = 500, logEvery = 100, vtkEvery = 0;
     int threads = 1;
@@ -50,6 +51,7 @@ po::options_description optionTable(Options& o) {
         "resume", "continue an interrupted release from <out>/release.restart (--from is not read; a --t-max given "
                   "again replaces the checkpoint's)")(
         "vtk-every", po::value(&o.vtkEvery)->default_value(0), "ParaView output every n steps (0: none)");
+    scene::addDampingOption(opts, o.damping);
     driver::addThreadsOption(opts, o.threads);
     return opts;
 }
@@ -61,6 +63,7 @@ void checkOptions(Options& o, const po::variables_map& given) {
     driver::requireInRange("time-step-factor", o.p.timeStepFactor, 1e-4, 1, "");
     driver::requirePositive("checkpoint-every", o.checkpointEvery, "s");
     if (o.checkEvery == 0 || o.logEvery == 0) fail("--check-every and --log-every must be >= 1");
+    scene::applyDampingOption(o.p, o.damping);
     o.resume = given.count("resume") > 0;
 }
 
@@ -89,6 +92,8 @@ void setUp(scene::Release& r, const Options& o, const po::variables_map& given) 
         r.readRestartFile(o.out + "/release.restart");
         r.setResume(true);
     } else if (scene::isRestartFile(r.from)) {
+        if (driver::isGiven(given, "damping"))
+            fail("--damping applies to an 'x y z r' bed file; the restart file '{}' keeps its species' damping", r.from);
         r.readRestartFile(r.from);
     }
     if (driver::isGiven(given, "time-step-factor")) setTimeStep(r, o);

@@ -114,6 +114,10 @@ add_test(NAME resume_outputs_prepare COMMAND ${RESUME} prepare $<TARGET_FILE:pre
 set_tests_properties(prepare_protocol release_resume resume_outputs_release resume_outputs_prepare
                      PROPERTIES FIXTURES_REQUIRED small_bed)
 
+# --damping in impact and release for a bed built from a bed file: it reaches the species and changes the peak.
+add_test(NAME damping_bed_file COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/damping_bed_file.sh $<TARGET_FILE:impact>
+         $<TARGET_FILE:release> ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
+
 # The sweep runner end to end on a reduced sweep (two wall masses, one velocity): results table, resume, analysis.
 add_test(NAME sweep_reduced COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_reduced.sh ${PROJECT_BINARY_DIR})
 
@@ -143,11 +147,16 @@ set_tests_properties(threads_default_limit PROPERTIES PASS_REGULAR_EXPRESSION "-
 add_test(NAME output_lock COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_lock.sh $<TARGET_FILE:fill> $<TARGET_FILE:impact>
          ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
 # Opt-in (root: mounts a tmpfs; skipped otherwise): at every level of free space, in 2 KB steps from where the outputs
-# fit to nearly none, an impact and a release either end complete or fail with one line and leave no output.
-foreach(program impact release)
-  add_test(NAME disk_full_${program} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full.sh ${program}
+# fit to nearly none, an impact and a release either end complete or fail with one line and leave no output; a
+# release resumed from a checkpoint either ends complete or fails leaving the folder resumable, as the kill left it.
+foreach(kind impact release resume)
+  set(program release)
+  if(kind STREQUAL impact)
+    set(program impact)
+  endif()
+  add_test(NAME disk_full_${kind} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full.sh ${kind}
            $<TARGET_FILE:${program}> ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
-  set_tests_properties(disk_full_${program} PROPERTIES LABELS root SKIP_RETURN_CODE 77 TIMEOUT 1200)
+  set_tests_properties(disk_full_${kind} PROPERTIES LABELS root SKIP_RETURN_CODE 77 TIMEOUT 1200)
 endforeach()
 # A folder that takes no new files (immutable, which binds root too) is refused at once, in one line naming it.
 add_test(NAME read_only COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/read_only.sh $<TARGET_FILE:impact> $<TARGET_FILE:analyse>

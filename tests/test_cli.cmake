@@ -29,6 +29,9 @@ cli_error(fill_option "unrecognised option '--bogus'"
           $<TARGET_FILE:fill> --bogus 3 --out @TMP@/fill_option)
 cli_error(fill_radius "--r-min -0.001 m is out of range; it must be > 0"
           $<TARGET_FILE:fill> --r-min -0.001 --out @TMP@/fill_radius)
+# a restart keeps its species: --damping is for a bed file only
+cli_error(impact_damping_restart "--damping applies to an 'x y z r' bed file; the restart file '.*' keeps its species' damping"
+          $<TARGET_FILE:impact> --damping reduced-mass --out @TMP@/impact_damping_restart)
 cli_error(release_mass "--wall-mass 0 kg is out of range; allowed: \\[0.001, 1000\\] kg"
           $<TARGET_FILE:release> --wall-mass 0 --out @TMP@/release_mass)
 cli_error(release_resume_missing "cannot open restart file '.*release_resume_missing/release.restart'"

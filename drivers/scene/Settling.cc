@@ -65,15 +65,23 @@ void addContactOptions(po::options_description& opts, SceneParameters& p, std::s
         "k_t / k_n and gamma_t / gamma_n")(
         "rolling-friction", po::value(&p.rollingFriction)->default_value(0),
         "rolling friction mu_r (0: none, the paper's; MercuryDPM users often take mu/10), k_r = 2/5 k_n, gamma_r = 2/5 "
-        "gamma_n")(
-        "damping", po::value(&damping)->default_value("constant"),
-        "'constant' gamma = -m(2.5 mm) ln(e)/t_c (MercuryDPM), or 'reduced-mass' (Eq. 4 per pair)");
+        "gamma_n");
+    addDampingOption(opts, damping);
 }
 
-void applyContactOptions(SceneParameters& p, const std::string& damping) {
+void addDampingOption(po::options_description& opts, std::string& damping) {
+    opts.add_options()("damping", po::value(&damping)->default_value("constant"),
+                       "'constant' gamma = -m(2.5 mm) ln(e)/t_c (MercuryDPM), or 'reduced-mass' (Eq. 4 per pair)");
+}
+
+void applyDampingOption(SceneParameters& p, const std::string& damping) {
     if (damping != "constant" && damping != "reduced-mass")
         fail("--damping '{}' is not one of: constant, reduced-mass", damping);
     p.reducedMassDamping = damping == "reduced-mass";
+}
+
+void applyContactOptions(SceneParameters& p, const std::string& damping) {
+    applyDampingOption(p, damping);
     driver::requireInRange("restitution", p.restitution, 1e-3, 1, "");
     driver::requirePositive("collision-time", p.collisionTime, "s");
     driver::requirePositive("stiffness", p.stiffness, "N/m");

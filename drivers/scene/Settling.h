@@ -50,6 +50,11 @@ void addContactOptions(driver::po::options_description& opts, SceneParameters& p
 /// Range checks of the contact options; sets the damping mode.
 void applyContactOptions(SceneParameters& p, const std::string& damping);
 
+/// --damping alone (impact and release: the damping of a bed built from an 'x y z r' bed file; a restart file keeps
+/// its species'), and its check: sets p.reducedMassDamping.
+void addDampingOption(driver::po::options_description& opts, std::string& damping);
+void applyDampingOption(SceneParameters& p, const std::string& damping);
+
 /// The grains' species (index 0) and, when the walls' friction differs, a wall species (index 1, mixed with the
 /// grains at that friction); returns the species the walls use.
 LinearViscoelasticSlidingFrictionSpecies* makeSpecies(DPMBase& sim, const SceneParameters& p,
