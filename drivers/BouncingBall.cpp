@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
         po::options_description opts("BouncingBall: a grain bouncing on the base (MercuryDPM Tutorial 4 style)");
         opts.add_options()("restitution", po::value(&problem.restitution)->default_value(0.9),
                            "restitution coefficient e, in (0, 1]")(
-            "time-max", po::value(&timeMax)->default_value(timeMax), "simulated time [s]")(
+            "t-max", po::value(&timeMax)->default_value(timeMax), "simulated time [s]")(
             "out", po::value(&out)->default_value("."), "output directory");
         po::variables_map vm;
         if (!driver::parseOptions(argc, argv, opts, vm)) return 0;

@@ -295,7 +295,7 @@ def main():
                                  pts[0][2])):
                 al, a, ww, rms = fit_eq7(p, w)
                 print(f"| {label} | {al:.3f} | {a:.3g} | {ww:.2f} | {rms:.2f} |")
-            print(f"\npaper: alpha 1.36, a 2.49, W* 5.19 N; speeds {pts[0][0]:.2f}-{pts[-1][0]:.2f} m/s\n")
+            print(f"\npaper: alpha 1.36, a 2.49, W* 5.19 N. This sweep: speeds {pts[0][0]:.2f}-{pts[-1][0]:.2f} m/s\n")
 
 
 if __name__ == "__main__":

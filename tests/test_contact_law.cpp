@@ -84,14 +84,17 @@ TEST_CASE("binary normal collisions match the linear spring-dashpot formulas wit
     }
 }
 
-TEST_CASE("the study's species: constant gamma gives e = 0.9 and t_c = 55 us for two 2.5 mm grains") {
+// What MercuryDPM's setCollisionTimeAndRestitutionCoefficient gives for the paper's t_c and e with the mass of a 2.5 mm
+// grain (k = 1.208e5 N/m, gamma = 0.1417 kg/s; docs/scene.md). The scene itself sets the paper's k = 1.2e5 N/m and
+// this gamma (a constant damping): this case checks the MercuryDPM route to those numbers, not the scene's k.
+TEST_CASE("MercuryDPM's t_c and e setter for a 2.5 mm grain: k = 1.208e5 N/m, gamma = 0.1417 kg/s, e and t_c back") {
     LinearViscoelasticSlidingFrictionSpecies s;
     s.setDensity(1130);
     s.setCollisionTimeAndRestitutionCoefficient(0.55e-4, 0.9, sphereMass(2.5e-3));
-    // SCENE.md quotes k and gamma to four digits: 1e-3 covers that rounding (measured 1.1e-4 and 1.6e-4). The
+    // k and gamma are quoted to four digits: 1e-3 covers that rounding (measured 1.1e-4 and 1.6e-4). The
     // collision time and restitution come back through the inverse formulas: rounding only (1e-12; measured exact).
-    CHECK(s.getStiffness() == doctest::Approx(1.208e5).epsilon(1e-3)); // SCENE.md: 1.208e5 N/m
-    CHECK(s.getDissipation() == doctest::Approx(0.1417).epsilon(1e-3)); // SCENE.md: 0.1417 kg/s
+    CHECK(s.getStiffness() == doctest::Approx(1.208e5).epsilon(1e-3));
+    CHECK(s.getDissipation() == doctest::Approx(0.1417).epsilon(1e-3));
     CHECK(s.getCollisionTime(sphereMass(2.5e-3) / 2) == doctest::Approx(0.55e-4).epsilon(1e-12));
     CHECK(s.getRestitutionCoefficient(sphereMass(2.5e-3) / 2) == doctest::Approx(0.9).epsilon(1e-12));
 }

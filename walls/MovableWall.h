@@ -4,7 +4,7 @@
 /// The study's movable side wall (paper Sec. II A, IV A): a plane with outward normal +x and one degree of freedom,
 /// its position x. It is pushed by the x-force the grains exert on it and held by base friction with the effective
 /// coefficient mu* = eta M_w (the paper: a sliding wall decelerates at mu* g). The paper does not say how a wall at
-/// rest is held; here (SCENE.md's default) Coulomb stick-slip with equal static and kinetic coefficients:
+/// rest is held; here (the scene's default, docs/scene.md) Coulomb stick-slip with equal static and kinetic coefficients:
 ///   at rest:  it stays while F_x <= mu* M_w g;
 ///   moving:   M_w dv/dt = F_x - mu* M_w g (friction opposes the motion, which is outward);
 ///   it never moves inward (a wall at rest pulled inward stays; a sliding wall stops when v reaches 0).
