@@ -2,7 +2,8 @@
 # Labels: (none) the default suite; long: opt-in checks that take minutes to hours (ctest -L long);
 # root: mounts a tmpfs, so it needs root (ctest -L root; skipped otherwise);
 # paraview: opens the VTK output in Debian's ParaView (ctest -L paraview); fuzz: 10 000 mutated inputs per parser
-# (ctest -L fuzz); sanitize, tsan: sanitizer builds of their own (ctest -L sanitize, ctest -L tsan).
+# (ctest -L fuzz); sanitize, tsan: sanitizer builds of their own (ctest -L sanitize, ctest -L tsan);
+# slurm: the sweep through a one-node Slurm cluster it starts, so it needs root (ctest -L slurm; skipped otherwise).
 find_package(doctest REQUIRED)
 # One file per subject; shared set-up in TestHelpers.h.
 add_executable(unit_tests main.cpp
@@ -128,6 +129,8 @@ add_test(NAME bench_goals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_goals_test.s
 add_test(NAME report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh ${PROJECT_SOURCE_DIR}/scripts/report.py
          $<TARGET_FILE:analyse>)
 set_tests_properties(report PROPERTIES TIMEOUT 120)
+# ... and its comparison table reads "undetermined" for a degenerate fit, not a value beside the paper's.
+add_test(NAME report_degenerate_fit COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_degenerate_fit.py ${PROJECT_SOURCE_DIR})
 
 # The repository stands alone: no reference outside it, relative names in data/, bench's default bed shipped.
 add_test(NAME standalone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/standalone.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:bench>)
@@ -163,6 +166,13 @@ add_test(NAME read_only COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/read_only.sh $<TARGE
          ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
 set_tests_properties(read_only PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME sweep_eta COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_eta.py ${PROJECT_SOURCE_DIR})
+# The sweep's Slurm scripts without Slurm: #SBATCH options, quoted paths, logs, each impact on its own release.
+add_test(NAME sweep_slurm_scripts COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm_scripts.py
+         ${PROJECT_SOURCE_DIR})
+# Opt-in (root; ctest -L slurm): the reduced sweep through a one-node Slurm cluster of Debian's slurm-wlm equals the
+# same sweep run here.
+add_test(NAME slurm_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(slurm_sweep PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 3600)
 add_test(NAME sweep_threads_per_job COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=4 python3
          ${PROJECT_SOURCE_DIR}/drivers/sweep.py reduced --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-dry-run --jobs 2 --dry-run)
 set_tests_properties(sweep_threads_per_job PROPERTIES PASS_REGULAR_EXPRESSION "release .*--threads 2[^0-9]"

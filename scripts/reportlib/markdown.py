@@ -23,6 +23,10 @@ class MarkdownReport:
                 return
             v = fit.get(key)
             s = fit.get(sigma_key if sigma_key else key + "_sigma")
+            if isfin(v) and isfin(s) and abs(s) > abs(v):
+                # a degenerate fit (its standard error beyond the value): no value to set beside the paper's
+                rows.append((quantity, "undetermined (%s)" % pm(v, s), paper_note or fmt(paper), "n/a", None))
+                return
             rows.append((quantity, pm(v, s), paper_note or fmt(paper), rel(v, paper), v))
 
         e7, e7s = self.fits.get("eq7_soft"), self.fits.get("eq7_stiff")
