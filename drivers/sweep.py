@@ -384,9 +384,9 @@ def write_file(path, text, mode=0o644):
 
 
 def write_slurm(path, tasks, argv, out, opts):
-    """The Slurm scripts: OUT/slurm/STAGE.sbatch, one per stage (fill, release, impact; collect writes results.csv), each
-    task of its job array one run of this sweep (--run-task STAGE:INDEX), logs in OUT/logs/%x-%A_%a.out; and `path`,
-    a script that submits them in order with the dependencies."""
+    """The Slurm scripts: OUT/slurm/STAGE.sbatch, one per stage (fill, release, impact; collect writes results.csv),
+    each task of its job array one run of this sweep (--run-task STAGE:INDEX), logs in OUT/logs/%x-%A_%a.out; and
+    `path`, a script that submits them in order with the dependencies."""
     sdir, logs = os.path.join(out, "slurm"), os.path.join(out, "logs")
     os.makedirs(sdir, exist_ok=True)
     os.makedirs(logs, exist_ok=True)
@@ -398,11 +398,12 @@ def write_slurm(path, tasks, argv, out, opts):
         idx = [i for i, t in enumerate(tasks) if t.kind == stage] if stage != "collect" else [0]
         if not idx:
             continue
-        log = f"%x-%A_%a.out" if stage != "collect" else "%x-%j.out"
+        log = "%x-%A_%a.out" if stage != "collect" else "%x-%j.out"
+        what = "writes results.csv from the runs on disk"
         head = ["#!/bin/bash",
                 f"# Slurm {stage} stage of: drivers/sweep.py {' '.join(q(x) for x in argv)}",
-                f"# submitted by {os.path.basename(path)}; " + ("writes results.csv from the runs on disk" if stage == "collect"
-                                                               else "each array task is one run, a finished one exits at once"),
+                f"# submitted by {os.path.basename(path)}; " + (what if stage == "collect" else
+                                                               "each array task is one run, a finished one exits at once"),
                 f"#SBATCH --job-name=dpm-{stage}",
                 f"#SBATCH --output={sbatch_value('--out', os.path.join(logs, log))}",
                 f"#SBATCH --chdir={sbatch_value('--out', out)}",
@@ -593,12 +594,12 @@ def main():
             raise UsageError(f"cannot write '{str(e.filename).removesuffix('.tmp')}': {e.strerror}") from None
         print(f"wrote {a.slurm} and {os.path.join(a.out, 'slurm')}/*.sbatch: submit with: bash {shlex.quote(a.slurm)}")
         return 0
+    if a.run_task:
+        return run_task(a.run_task, tasks, a.bin)
     os.makedirs(a.out, exist_ok=True)
     if a.collect:
         write_results(a.out, tasks)
         return 0
-    if a.run_task:
-        return run_task(a.run_task, tasks, a.bin)
     return 1 if run(tasks, a.out, a.bin, a.jobs) else 0
 
 
