@@ -49,17 +49,19 @@ namespace {
          std::strerror(err));
 }
 
-/// Gives `tmp` its final name `path` and records it as this run's (RunOutputs.h); the temporary is removed if the
-/// rename fails.
-void makeFinal(const std::string& tmp, const std::string& path) {
+/// Gives `tmp` its final name `path` and records it as this run's (RunOutputs.h), `continued`: a stream continued
+/// from a checkpoint (a failed run renames it back). The temporary is removed if the rename fails, unless continued.
+void makeFinal(const std::string& tmp, const std::string& path, bool continued) {
     std::error_code ec;
+    const bool replaced = std::filesystem::exists(path, ec);
     std::filesystem::rename(tmp, path, ec);
     if (ec) {
         std::error_code ignored;
-        std::filesystem::remove(tmp, ignored);
+        if (!continued) std::filesystem::remove(tmp, ignored);
         fail("cannot write output file {}: {}", path, ec.message());
     }
-    runOutputs::add(path);
+    if (continued) runOutputs::addContinued(path, tmp);
+    else runOutputs::add(path, replaced);
 }
 
 [[noreturn]] void writeFailed(const std::string& path, int err) {
@@ -88,7 +90,7 @@ void File::closeAndRename() {
     fp_ = nullptr; // closed below whatever happens: abort() must not close it again
     if (std::fclose(fp) != 0 || runOutputs::injectedFault(finalName()))
         writeFailed(finalName(), writeError(finalName()));
-    makeFinal(tmp_, finalName());
+    makeFinal(tmp_, finalName(), continued_);
     tmp_.clear();
 }
 
@@ -131,7 +133,9 @@ std::uint64_t File::flushForCheckpoint() {
 }
 
 void File::resume(std::uint64_t bytes) {
+    runOutputs::markContinuing();
     if (type_ != FileType::ONE_FILE) return;
+    continued_ = true;
     tmp_ = finalName() + ".part";
     std::error_code ec;
     const auto size = std::filesystem::file_size(tmp_, ec);
@@ -141,7 +145,8 @@ void File::resume(std::uint64_t bytes) {
     }
     if (ec) fail("cannot resume output file {}: it is missing (the checkpoint expects {} bytes)", tmp_, bytes);
     if (size < bytes) fail("cannot resume output file {}: it has {} bytes, the checkpoint expects {}", tmp_, size, bytes);
-    std::filesystem::resize_file(tmp_, bytes);
+    std::filesystem::resize_file(tmp_, bytes, ec);
+    if (ec) fail("cannot resume output file {}: {}", tmp_, ec.message());
     fp_ = std::fopen(tmp_.c_str(), "ab");
     if (!fp_) fail("cannot resume output file {}: {}", tmp_, std::strerror(errno));
     written_ = counter_ > 0;
@@ -163,7 +168,7 @@ void File::abort() {
     }
     if (!tmp_.empty()) {
         std::error_code ec;
-        std::filesystem::remove(tmp_, ec);
+        if (!continued_) std::filesystem::remove(tmp_, ec); // a continued stream stays, as a kill leaves it
         tmp_.clear();
     }
 }
@@ -180,7 +185,7 @@ void writeFileAtomically(const std::string& path, const std::string& content) {
         std::filesystem::remove(tmp, ec);
         writeFailed(path, err);
     }
-    makeFinal(tmp, path);
+    makeFinal(tmp, path, false);
 }
 
 } // namespace dpm

@@ -49,7 +49,8 @@ public:
     void endFrame(std::uint64_t step);
     /// Closes and renames everything (end of a run).
     void commit();
-    /// Removes temporary files (a failed run).
+    /// Removes temporary files (a failed run); a stream continued from a checkpoint keeps its "<name>.part", so that
+    /// the checkpoint can be resumed again (RunOutputs.h).
     void abort();
     bool isOpen() const { return fp_ != nullptr; }
     /// Writes the buffer out and returns the size of the stream on disk (recorded in checkpoints) [bytes].
@@ -73,6 +74,7 @@ private:
     unsigned counter_ = 0;
     std::uint64_t lastSaved_ = 0;
     bool written_ = false;
+    bool continued_ = false; ///< resumed from a checkpoint (resume)
     std::string base_;   ///< e.g. "out/run.fstat"
     std::string tmp_;    ///< the temporary path currently open
     std::FILE* fp_ = nullptr;
