@@ -149,12 +149,13 @@ add_test(NAME threads_default_limit COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THRE
 set_tests_properties(threads_default_limit PROPERTIES PASS_REGULAR_EXPRESSION "--threads arg \\(=2\\)")
 add_test(NAME output_lock COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_lock.sh $<TARGET_FILE:fill> $<TARGET_FILE:impact>
          ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
-# Opt-in (root: mounts a tmpfs; skipped otherwise): at every level of free space, in 2 KB steps from where the outputs
-# fit to nearly none, an impact and a release either end complete or fail with one line and leave no output; a
-# release resumed from a checkpoint either ends complete or fails leaving the folder resumable, as the kill left it.
-foreach(kind impact release resume)
+# Opt-in (root: mounts a tmpfs; skipped otherwise): at every level of free space, in 2 KB steps (16 KB for the 2 MB
+# impact) from where the outputs fit to nearly none, a short impact, one of 2 MB and a release either end complete or
+# fail with one line and leave no output; a release resumed from a checkpoint either ends complete or fails leaving
+# the folder resumable, as the kill left it.
+foreach(kind impact impact_large release resume)
   set(program release)
-  if(kind STREQUAL impact)
+  if(kind MATCHES "^impact")
     set(program impact)
   endif()
   add_test(NAME disk_full_${kind} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full.sh ${kind}

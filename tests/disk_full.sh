@@ -5,12 +5,13 @@
 # there is left empty). A 3 MB tmpfs is filled with a filler file so that its free space steps down 2 KB at a time
 # from where the whole output set fits to nearly zero, and the run is repeated at each level, into a folder made
 # beforehand at every other level (the tmpfs counts whole 4 KB pages: each free space is run both ways); a table of the
-# outcomes is printed. Kind resume: a release killed after a checkpoint is resumed at each level; failing, it
-# must leave the folder as the kill did (the checkpoint and its .part streams), and a resume with room must then end
-# as one that had room from the start.
-# Usage: disk_full.sh KIND PROGRAM BED   (KIND impact, release or resume; PROGRAM impact or release; BED:
-# tests/data's tiny bed). Exits 77 (ctest's skip) when not root or when the tmpfs cannot be mounted. Works in a temporary folder
-# of its own, unmounted and removed when the test passes (kept, with the failing levels' folders, when it fails).
+# outcomes is printed. Kinds: impact (300 KB of outputs), impact_large (2 MB, so that the streams are written while
+# it runs, in 1 MB blocks; 16 KB steps), release, and resume: a release killed after a checkpoint is resumed at each
+# level; failing, it must leave the folder as the kill did (the checkpoint and its .part streams), and a resume with
+# room must then end as one that had room from the start.
+# Usage: disk_full.sh KIND PROGRAM BED   (PROGRAM: impact or release; BED: tests/data's tiny bed). Exits 77 (ctest's
+# skip) when not root or when the tmpfs cannot be mounted. Works in a temporary folder of its own, unmounted and
+# removed when the test passes (kept, with the failing levels' folders, when it fails).
 set -u
 . "$(dirname "$0")/work_folder.sh"
 . "$(dirname "$0")/kill_after_checkpoint.sh"
@@ -19,21 +20,28 @@ step=2048
 skip() { echo "skipped: needs root to mount a tmpfs${1:+ ($1)}"; exit 77; }
 [ "$(id -u)" = 0 ] || skip
 case $kind in
-impact) # about 300 KB in six files, --fstat-every 1: the projectile (1 mm, slow enough that no overlap warning joins
-        # the error line) falls onto the base where the tiny bed has no grain; the run ends just after the peak
+impact | impact_large)
+  # about 300 KB in six files, --fstat-every 1: the projectile (1 mm, slow enough that no overlap warning joins the
+  # error line) falls onto the base where the tiny bed has no grain; the run ends just after the peak (impact_large:
+  # after 0.4 ms at rest, 2 MB)
+  rest=1e-5
+  [ "$kind" = impact_large ] && rest=4e-4 step=16384
   args=(--from "$bed" --threads 1 --fstat-every 1 --data-every 10 --projectile-radius 0.001 --v0 2 --h0 0.002
-        --placement-gap 2e-5 --rest-window 1e-5 --after-peak 1e-5)
+        --placement-gap 2e-5 --rest-window "$rest" --after-peak 1e-5)
   outputs="impact.data impact.ene impact.fstat impact.ini impact.log summary.json" record=summary.json rewritten= ;;
-release) # about 150 KB; the checkpoint release.restart is rewritten (a second copy while it is replaced)
-  args=(--from "$bed" --threads 1 --log-every 10 --checkpoint-every 0.005) ;;
-resume) # killed after its first checkpoints, some 0.8 s before its end; resumed with what the checkpoint says
-  interrupted=(--from "$bed" --threads 1 --min-time 0.05 --checkpoint-every 0.002)
-  args=(--resume --threads 1) ;;
-*) echo "FAIL: unknown kind '$kind' (impact, release or resume)"; exit 1 ;;
-esac
-[ "$kind" = impact ] ||
-  outputs="release-wall.log release.ene release.ini release.json release.restart" record=release.json \
+release | resume)
+  # release: about 150 KB; the checkpoint release.restart is rewritten (a second copy while it is replaced). resume:
+  # killed after its first checkpoints, some 0.8 s before its end; resumed with what the checkpoint says
+  outputs="release-wall.log release.ene release.ini release.json release.restart" record=release.json
   rewritten=release.restart
+  if [ "$kind" = release ]; then
+    args=(--from "$bed" --threads 1 --log-every 10 --checkpoint-every 0.005)
+  else
+    interrupted=(--from "$bed" --threads 1 --min-time 0.05 --checkpoint-every 0.002)
+    args=(--resume --threads 1)
+  fi ;;
+*) echo "FAIL: unknown kind '$kind' (impact, impact_large, release or resume)"; exit 1 ;;
+esac
 make_work_folder "disk-full-$kind"
 mnt=$work/tmpfs out=$work/tmpfs/out
 mkdir "$mnt"
