@@ -131,6 +131,11 @@ add_test(NAME report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh ${PROJEC
 set_tests_properties(report PROPERTIES TIMEOUT 120)
 # ... and its comparison table reads "undetermined" for a degenerate fit, not a value beside the paper's.
 add_test(NAME report_degenerate_fit COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_degenerate_fit.py ${PROJECT_SOURCE_DIR})
+# The Python readers (analysis/python/dpmimpact, pytest) on a short impact against its summary.json, on MercuryDPM
+# samples and on broken files; the example plot script on a sweep's results.csv (about 40 s, mostly the impact).
+add_test(NAME python_readers COMMAND ${CMAKE_COMMAND} -E env DPM_BUILD=$<TARGET_FILE_DIR:impact>
+         ${PROJECT_SOURCE_DIR}/analysis/python/tests/run_tests.sh)
+set_tests_properties(python_readers PROPERTIES TIMEOUT 300)
 
 # The repository stands alone: no reference outside it, relative names in data/, bench's default bed shipped.
 add_test(NAME standalone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/standalone.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:bench>)
