@@ -1,11 +1,13 @@
 # Opens the ParaView series an impact run wrote (--vtk-every) in Debian's ParaView and renders the last frame:
-# grains as spheres scaled by Radius, coloured by speed, the walls, and the projectile. Usage:
-#   pvbatch tests/paraview_render.py OUTDIR PNG
-# Fails (non-zero exit) if a series does not load, has no frames, or the image is blank.
+# grains as spheres scaled by Radius, coloured by speed, the walls, and the projectile in a colour of its own (it is
+# the particle of the last species, speciesType). Usage:
+#   pvbatch tests/paraview_render.py OUTDIR PNG PROJECTILE_RADIUS
+# Fails (non-zero exit) if a series does not load, has no frames, the last frame does not hold exactly one particle
+# of the projectile's species with the projectile's radius, or the image is blank or lacks the projectile's colour.
 import sys
 from paraview.simple import *
 
-out, png = sys.argv[1], sys.argv[2]
+out, png, rp = sys.argv[1], sys.argv[2], float(sys.argv[3])
 particles = PVDReader(FileName=out + "/impactParticle.pvd")
 walls = PVDReader(FileName=out + "/impactWall.pvd")
 contacts = PVDReader(FileName=out + "/impactInteraction.pvd")
@@ -21,6 +23,26 @@ if n < 1000:
     sys.exit("only %d particles in the last frame" % n)
 if "Radius" not in particles.PointData.keys() or "Velocity" not in particles.PointData.keys():
     sys.exit("particle series lacks Radius or Velocity")
+if "speciesType" not in particles.PointData.keys():
+    sys.exit("particle series lacks speciesType")
+lo, hi = particles.PointData["speciesType"].GetRange()
+if hi <= lo:
+    sys.exit("one species only in the last frame: no projectile")
+projectile = Threshold(Input=particles, Scalars=["POINTS", "speciesType"])
+grains = Threshold(Input=particles, Scalars=["POINTS", "speciesType"])
+try:  # ParaView 5.10 and later
+    projectile.LowerThreshold, projectile.UpperThreshold = hi - 0.5, hi + 0.5
+    grains.LowerThreshold, grains.UpperThreshold = lo - 0.5, hi - 0.5
+except AttributeError:
+    projectile.ThresholdRange = [hi - 0.5, hi + 0.5]
+    grains.ThresholdRange = [lo - 0.5, hi - 0.5]
+projectile.UpdatePipeline(times[-1])
+np_ = projectile.GetDataInformation().GetNumberOfPoints()
+if np_ != 1:
+    sys.exit("expected one particle of the projectile's species %g, found %d" % (hi, np_))
+r0, r1 = projectile.PointData["Radius"].GetRange()
+if abs(r0 - rp) > 1e-9 * rp:
+    sys.exit("the particle of the projectile's species has radius %g m, not %g m" % (r0, rp))
 walls.UpdatePipeline(times[-1])
 if walls.GetDataInformation().GetNumberOfCells() != 5:
     sys.exit("expected 5 walls, found %d" % walls.GetDataInformation().GetNumberOfCells())
@@ -33,13 +55,20 @@ try:
 except AttributeError:
     pass
 view.Background = [1, 1, 1]
-glyph = Glyph(Input=particles, GlyphType="Sphere")
+glyph = Glyph(Input=grains, GlyphType="Sphere")
 glyph.ScaleArray = ["POINTS", "Radius"]
 glyph.ScaleFactor = 2.0
 glyph.GlyphMode = "All Points"
 gd = Show(glyph, view)
 ColorBy(gd, ("POINTS", "Velocity", "Magnitude"))
 gd.RescaleTransferFunctionToDataRange(True)
+steel = Glyph(Input=projectile, GlyphType="Sphere")
+steel.ScaleArray = ["POINTS", "Radius"]
+steel.ScaleFactor = 2.0
+steel.GlyphMode = "All Points"
+sd = Show(steel, view)
+ColorBy(sd, None)
+sd.AmbientColor = sd.DiffuseColor = [0.1, 0.75, 0.1]  # green: the grains' colour map runs blue-white-red
 wd = Show(walls, view)
 wd.Opacity = 0.25
 view.CameraPosition = [0.05, -0.22, 0.32]
@@ -59,5 +88,5 @@ for i in range(0, scalars.GetNumberOfTuples(), 97):
     colours.add(tuple(int(c) for c in scalars.GetTuple(i)))
 if len(colours) < 20:
     sys.exit("the rendered image looks blank (%d colours)" % len(colours))
-print("ok: %d particles, %d frames, %d contacts in the last frame, %d colours in %s"
-      % (n, len(times), contacts.GetDataInformation().GetNumberOfPoints(), len(colours), png))
+print("ok: %d particles, %d frames, %d contacts in the last frame, the projectile (species %g, r = %g m) apart, "
+      "%d colours in %s" % (n, len(times), contacts.GetDataInformation().GetNumberOfPoints(), hi, rp, len(colours), png))
