@@ -102,11 +102,12 @@ TEST_CASE("at the paper's t_c/50 both integrators give the restitution of the sp
     const double meff = sphereMass(2e-3) / 2;
     const Oscillator th{1.2e5, 0.1417, meff};
     const double tc = th.contactTime();
-    for (auto [integrator, tolerance] : {std::pair{Integrator::VELOCITY_VERLET, 0.01}, std::pair{Integrator::SYMPLECTIC_EULER, 0.03}}) {
+    for (const auto& [integrator, tolerance] : {std::pair{Integrator::VELOCITY_VERLET, 0.01}, std::pair{Integrator::SYMPLECTIC_EULER, 0.03}}) {
         Pair p(integrator, 1.0);
         p.s.setTimeStep(tc / 50);
         p.s.solve();
-        CAPTURE(int(integrator));
+        const int which = int(integrator); // a copy: clang 14 cannot capture a structured binding (CAPTURE's lambda)
+        CAPTURE(which);
         CHECK(p.restitution() == doctest::Approx(th.restitution()).epsilon(tolerance));
     }
 }
@@ -236,4 +237,30 @@ TEST_CASE("a grain driven into a wall beyond the fixed-point range stops the run
     Sim inside;
     into(inside, 1e4);
     CHECK_NOTHROW(inside.solve());
+}
+
+TEST_CASE("the grains' force sums checked for overflow give the bits of the bounded ones") {
+    // With more than 64 listed contacts on a grain (walls counted) the grain rows add with an overflow check
+    // (FixedPoint.h); 60 walls far above the pour, touching nothing, switch the pour's grains to that: the same bits
+    const auto run = [](int extraWalls) {
+        Sim s;
+        s.setup = [extraWalls](Sim& q) {
+            pourWith(q, 0.2);
+            for (int w = 0; w < extraWalls; ++w)
+                q.wallHandler.copyAndAddObject(
+                    InfiniteWall(Vec3D(0, 0, 1), Vec3D(0, 0, 1.0 + w), q.speciesHandler.getObject(0)));
+        };
+        configure(s, 2e-4);
+        s.solve();
+        std::vector<Vec3D> state;
+        for (std::size_t k = 0; k < s.particleHandler.getNumberOfObjects(); ++k)
+            state.push_back(s.particleHandler.x[s.particleHandler.slotOfId[k]]),
+                state.push_back(s.particleHandler.w[s.particleHandler.slotOfId[k]]);
+        return state;
+    };
+    const std::vector<Vec3D> bounded = run(0), checked = run(60);
+    REQUIRE(bounded.size() == checked.size());
+    bool same = true;
+    for (std::size_t k = 0; k < bounded.size(); ++k) same &= bounded[k] == checked[k];
+    CHECK(same);
 }

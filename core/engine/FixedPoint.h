@@ -14,10 +14,13 @@
 /// at one point, so only a blow-up (a grain through a wall, a speed beyond any impact) reaches it. A contribution
 /// beyond it, or not finite, counts 0 and sets the pass's sticky `beyond` flag (no branch: a select and an or); the
 /// pass then looks for the contact and the run stops with a blow-up error (DPMBase), so such sums are never used.
-/// The bound the sums rely on: a batch of the contact law (PairBatch::B = 64 contacts) sums at most 64 contributions
-/// in plain integer adds, below 64 x 2^56 = 2^62 < 2^63; every other sum (a particle's accumulators over its
-/// contacts, the walls' loads and the energy tallies over batches and threads) adds with an overflow check
-/// (addChecked: the add and a flag, no branch) that sets the same flag, since the number of its terms is not bounded.
+/// The bounds the sums rely on: a sum of at most 128 contributions cannot overflow (128 x (2^56 - 1) < 2^63). So a
+/// batch of the contact law (PairBatch::B = 64 contacts) sums its contributions in plain integer adds, and so do the
+/// grain rows of a force pass into the grains' accumulators while no grain has more than 64 listed contacts (pairs,
+/// large-particle pairs and wall candidates: one force and at most two torque contributions each, with rolling; the
+/// force pass counts them when the lists change). Every other sum, whose number of terms is not bounded (the listed
+/// particles' accumulators, the walls' loads, the energy tallies over batches and threads, the grains' when one has
+/// more contacts), adds with an overflow check (addChecked: the add and a flag, no branch) that sets the same flag.
 #include <array>
 #include <cstdint>
 
@@ -65,6 +68,17 @@ inline void subFixed(FixedVec& a, const V& x, double inv, std::int64_t& beyond) 
     subChecked(a[0], fixedOf(x.X * inv, beyond), beyond);
     subChecked(a[1], fixedOf(x.Y * inv, beyond), beyond);
     subChecked(a[2], fixedOf(x.Z * inv, beyond), beyond);
+}
+/// a += x, a -= x: checked, unless the caller has bounded the sum (Checked false; see the bounds above).
+template <bool Checked>
+[[gnu::always_inline]] inline void addSum(std::int64_t& a, std::int64_t x, std::int64_t& beyond) {
+    if constexpr (Checked) addChecked(a, x, beyond);
+    else a += x;
+}
+template <bool Checked>
+[[gnu::always_inline]] inline void subSum(std::int64_t& a, std::int64_t x, std::int64_t& beyond) {
+    if constexpr (Checked) subChecked(a, x, beyond);
+    else a -= x;
 }
 /// a += x, component by component, checked.
 inline void addChecked(FixedVec& a, const FixedVec& x, std::int64_t& beyond) {

@@ -172,8 +172,8 @@ void setParameters(Batch& b, const ContactParameters* table, bool uniform, std::
 /// Passes (1b)-(3) of a batch of touching pairs (grainRows): their data gathered, the contact law, then springs,
 /// fixed-point forces and torques and records written back in list order. b holds the pairs' separations and
 /// springs, is/js the pairs (i, j), sp where each spring goes back. CheckI, CheckJ: whether i, j may belong to
-/// another thread (Kernel::target).
-template <bool Record, bool OneSpecies, bool CheckI, bool CheckJ>
+/// another thread (Kernel::target). Checked: the particles' sums are checked for overflow (else bounded, FixedPoint.h).
+template <bool Record, bool OneSpecies, bool CheckI, bool CheckJ, bool Checked>
 void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, const std::uint32_t* js,
               Vec3D* const* sp, FixedTally& dOut, OverlapTally& oOut, std::vector<PairRecord>* rec) {
     // (1b) gather the touching pairs' data (their species pairs only if the grains are not all of one species)
@@ -201,8 +201,7 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
     setParameters(b, k.table, uniform, t0, ts, nt);
     // (2) the contact law
     k.law(b, nt, PairLawConstants{k.dt, k.invqF, k.invqT, Record, oOut.screen()});
-    // (3) write back in list order; the largest overlap in a local (the compiler cannot tell it from the sums); the
-    // sums checked for overflow (FixedPoint.h: a particle's number of contacts is not bounded)
+    // (3) write back in list order; the largest overlap in a local (the compiler cannot tell it from the sums)
     std::int64_t beyond = b.beyond;
     addChecked(dOut.normal, b.sumEN, beyond), addChecked(dOut.tangential, b.sumET, beyond);
     addChecked(dOut.sliding, b.sumES, beyond);
@@ -213,10 +212,14 @@ void runBatch(const Kernel& k, PairBatch& b, int nt, const std::uint32_t* is, co
         FixedVec *fa, *ta, *fj, *tj;
         k.target<CheckI>(a, fa, ta);
         k.target<CheckJ>(j, fj, tj);
-        addChecked((*fa)[0], b.Fx[c], beyond), addChecked((*fa)[1], b.Fy[c], beyond), addChecked((*fa)[2], b.Fz[c], beyond);
-        subChecked((*fj)[0], b.Fx[c], beyond), subChecked((*fj)[1], b.Fy[c], beyond), subChecked((*fj)[2], b.Fz[c], beyond);
-        addChecked((*ta)[0], b.tix[c], beyond), addChecked((*ta)[1], b.tiy[c], beyond), addChecked((*ta)[2], b.tiz[c], beyond);
-        addChecked((*tj)[0], b.tjx[c], beyond), addChecked((*tj)[1], b.tjy[c], beyond), addChecked((*tj)[2], b.tjz[c], beyond);
+        addSum<Checked>((*fa)[0], b.Fx[c], beyond), addSum<Checked>((*fa)[1], b.Fy[c], beyond);
+        addSum<Checked>((*fa)[2], b.Fz[c], beyond);
+        subSum<Checked>((*fj)[0], b.Fx[c], beyond), subSum<Checked>((*fj)[1], b.Fy[c], beyond);
+        subSum<Checked>((*fj)[2], b.Fz[c], beyond);
+        addSum<Checked>((*ta)[0], b.tix[c], beyond), addSum<Checked>((*ta)[1], b.tiy[c], beyond);
+        addSum<Checked>((*ta)[2], b.tiz[c], beyond);
+        addSum<Checked>((*tj)[0], b.tjx[c], beyond), addSum<Checked>((*tj)[1], b.tjy[c], beyond);
+        addSum<Checked>((*tj)[2], b.tjz[c], beyond);
         // the overlap relative to the smaller radius, for the pairs the law flagged as possibly the largest
         if (b.deeper[c] != 0) o.see(b.overlap[c] / std::min(b.ri[c], b.rj[c]), k.id[a], k.id[j], -1);
         if constexpr (Record)
@@ -271,8 +274,8 @@ inline bool stagePair(const Kernel& k, PairBatch& b, int nt, std::uint32_t i, st
 /// loop compiled per instruction set, which performs linearSpringDashpot's operations lane by lane (the same bits);
 /// (3) springs, fixed-point forces and torques and records written back, in list order. The arithmetic is exactly
 /// antisymmetric in (i, j), so the result does not depend on which of the two the list stores first. Shared: other
-/// threads share the pass (a partner may be another thread's).
-template <bool Record, bool Shared>
+/// threads share the pass (a partner may be another thread's). Checked: as runBatch's.
+template <bool Record, bool Shared, bool Checked>
 void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std::uint32_t end, Vec3D* springs,
                FixedTally& d, OverlapTally& o, std::vector<PairRecord>* rec) {
     constexpr int B = PairBatch::B;
@@ -291,7 +294,7 @@ void grainRows(const Kernel& k, const NeighbourList& L, std::uint32_t begin, std
             prefetchParticle(k, L.partner[std::min(q + 12, qLast)]);
             nt += stagePair(k, b, nt, i, j, k.x[i], k.r[i], springs[q], is, js, sp);
         }
-        runBatch<Record, true, false, Shared>(k, b, nt, is, js, sp, d, o, rec);
+        runBatch<Record, true, false, Shared, Checked>(k, b, nt, is, js, sp, d, o, rec);
     }
 }
 
@@ -309,7 +312,7 @@ void largeParticlePairs(const Kernel& k, NeighbourList& L, std::uint32_t ownFrom
     auto one = [&](NeighbourList::BigPair& p) {
         const bool touching = stagePair(k, b, nt, p.i, p.j, k.x[p.i], k.r[p.i], p.spring, is, js, sp);
         nt += touching;
-        if (nt == B) runBatch<Record, false, true, true>(k, b, nt, is, js, sp, d, o, rec), nt = 0;
+        if (nt == B) runBatch<Record, false, true, true, true>(k, b, nt, is, js, sp, d, o, rec), nt = 0;
         return touching;
     };
     if (Record) {
@@ -324,7 +327,7 @@ void largeParticlePairs(const Kernel& k, NeighbourList& L, std::uint32_t ownFrom
         for (std::uint32_t q = L.bigStartBySecond[std::min<std::size_t>(ownFrom, n)]; q < qEnd; ++q)
             one(L.bigPairs[q]);
     }
-    runBatch<Record, false, true, true>(k, b, nt, is, js, sp, d, o, rec);
+    runBatch<Record, false, true, true, true>(k, b, nt, is, js, sp, d, o, rec);
 }
 /// The contacts of one wall with its candidates [qb, qe) (its list, this thread's particles), batch by batch of
 /// touching ones (WallBatch): the overlaps, the touching candidates' data gathered (a separated one's history ends),
@@ -425,6 +428,7 @@ ForcePassOutput ForcePass::run(const ForcePassInput& in, Threads& threads, bool 
     if (record) records.clear();
     cutRows(in.neighbours, T, record);
     law_ = pairLaw(); // may throw (DPM_SIMD): not inside the threaded region
+    boundGrainSums(in);
     wallLaw_ = wallLaw();
     if (T > 1 && passDoneThreads_ != T) passDone_ = std::make_unique<PassSignal[]>(T), passDoneThreads_ = T;
     ++pass_;
@@ -458,6 +462,23 @@ void ForcePass::prepare(const ForcePassInput& in, int T, bool record) {
     threadOverlap_.assign(T, OverlapRecord{});
     threadRange_.assign(T, RangeRecord{});
     wallAcc_.assign(static_cast<std::size_t>(T) * in.walls.size(), WallLoad{});
+}
+
+void ForcePass::boundGrainSums(const ForcePassInput& in) {
+    const NeighbourList& L = in.neighbours;
+    if (L.getNumberOfBuilds() != degreeBuilds_[0] || L.getNumberOfLargeParticleBuilds() != degreeBuilds_[1] ||
+        degree_.size() != L.nSmall) {
+        // each grain's listed contacts: its half-list pairs and its large-particle pairs (at most one per listed
+        // particle); counted again only when a list has changed
+        degree_.assign(L.nSmall, 0);
+        const std::uint32_t entries = L.rowStart.empty() ? 0 : L.rowStart[L.nSmall];
+        for (std::uint32_t q = 0; q < entries; ++q) ++degree_[L.owner[q]], ++degree_[L.partner[q]];
+        for (const auto& p : L.bigPairs)
+            if (p.j < L.nSmall) ++degree_[p.j];
+        maxDegree_ = degree_.empty() ? 0 : *std::max_element(degree_.begin(), degree_.end());
+        degreeBuilds_ = {L.getNumberOfBuilds(), L.getNumberOfLargeParticleBuilds()};
+    }
+    grainSumsBounded_ = maxDegree_ + in.walls.size() <= 64; // FixedPoint.h: at most 128 contributions to a sum
 }
 
 void ForcePass::cutRows(const NeighbourList& L, int T, bool record) {
@@ -511,8 +532,13 @@ void ForcePass::threadPass(const ForcePassInput& in, int t, int T, bool record, 
         // (a row's own grain is always this thread's; so are its partners in the rows before uncheckedTo, all of
         // them when one thread does the whole pass: the check costs 2.5 % of the rows' time, and only the rows next
         // to the next thread's need it)
-        grainRows<R, false>(k, L, rowCut_[t], uncheckedTo, L.spring.data(), d, o, rec);
-        grainRows<R, true>(k, L, uncheckedTo, rowCut_[t + 1], L.spring.data(), d, o, rec);
+        auto rows = [&](auto shared, std::uint32_t from, std::uint32_t to) {
+            constexpr bool S = decltype(shared)::value;
+            if (grainSumsBounded_) grainRows<R, S, false>(k, L, from, to, L.spring.data(), d, o, rec);
+            else grainRows<R, S, true>(k, L, from, to, L.spring.data(), d, o, rec);
+        };
+        rows(std::false_type{}, rowCut_[t], uncheckedTo);
+        rows(std::true_type{}, uncheckedTo, rowCut_[t + 1]);
         // the large-particle pairs of this thread's grains (a pair of two large particles: the last thread's)
         largeParticlePairs<R>(k, L, rowCut_[t], t == T - 1 ? ~0u : rowCut_[t + 1], d, o, bigRec, bigPlaces);
     };

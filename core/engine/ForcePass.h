@@ -16,6 +16,7 @@
 #include "core/engine/NeighbourList.h"
 #include "core/engine/Threads.h"
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -82,6 +83,9 @@ public:
 private:
     /// Sizes the per-thread state for T threads, n particles and nw walls.
     void prepare(const ForcePassInput& in, int T, bool record);
+    /// Whether the grain rows may sum into the grains' accumulators without overflow checks (FixedPoint.h): no grain
+    /// has more than 64 listed contacts, walls included.
+    void boundGrainSums(const ForcePassInput& in);
     /// Thread t's block of grain rows: its share of the listed pairs (equal shares when recording, so that the
     /// records come in the same order whatever the threads' speeds).
     void cutRows(const NeighbourList& L, int T, bool record);
@@ -126,6 +130,12 @@ private:
     /// writes only to the particles from its first row on (rows list later grains only). The totals follow it too:
     /// a thread converts the particles it owns.
     std::vector<std::uint32_t> rowCut_;
+    /// boundGrainSums: each grain's listed contacts (walls aside), their largest number, the lists' builds they were
+    /// counted at, and whether the grain rows' sums are bounded in this pass
+    std::vector<std::uint32_t> degree_;
+    std::size_t maxDegree_ = 0;
+    std::array<std::uint64_t, 2> degreeBuilds_{~std::uint64_t(0), ~std::uint64_t(0)};
+    bool grainSumsBounded_ = false;
 };
 
 } // namespace dpm
