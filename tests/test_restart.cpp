@@ -7,6 +7,7 @@
 #include "walls/MovableWall.h"
 
 #include <cstdint>
+#include <cstring>
 #include <fmt/format.h>
 
 #include <doctest/doctest.h>
@@ -59,6 +60,14 @@ TEST_CASE("restart round trip with rolling friction: the rolling springs are car
     roundTrip([](Sim& q) { pourWith(q, 0.1); }, "restart-rolling");
 }
 
+/// A restart's text without its last line, signed as the restart writer signs its files (FNV-1a 64): an edited file
+/// that the checksum lets through, so that the value checks are what refuse it.
+std::string signedRestart(const std::string& body) {
+    std::uint64_t h = 1469598103934665603ULL;
+    for (unsigned char c : body) h = (h ^ c) * 1099511628211ULL;
+    return body + fmt::format("end {:016x}\n", h);
+}
+
 TEST_CASE("unreadable, truncated and corrupt restart files are refused") {
     const TempDir tmp("badrestart");
     const std::string dir = tmp.path();
@@ -109,11 +118,7 @@ TEST_CASE("unreadable, truncated and corrupt restart files are refused") {
     }
     // impossible values under a valid checksum (the file re-signed after the edit): each refused, naming the field
     const std::string body = text.substr(0, text.rfind("\nend ") + 1);
-    auto resigned = [&](const std::string& name, std::string b) {
-        std::uint64_t h = 1469598103934665603ULL; // FNV-1a 64, as the restart writer signs its files
-        for (unsigned char c : b) h = (h ^ c) * 1099511628211ULL;
-        return write(name, b + fmt::format("end {:016x}\n", h));
-    };
+    auto resigned = [&](const std::string& name, const std::string& b) { return write(name, signedRestart(b)); };
     auto replaceValue = [&](std::string b, const std::string& lineStart, const std::string& key, const std::string& v) {
         const std::size_t line = b.find("\n" + lineStart) + 1;
         const std::size_t at =
@@ -217,6 +222,32 @@ TEST_CASE("grains beyond the released wall's initial x load: the box is the wall
     Sim back;
     CHECK_NOTHROW(back.readRestartFile(tmp / "moved.restart"));
     CHECK(back.particleHandler.getNumberOfObjects() == 6);
+    // the wall's own state must be possible too: a negative mass or eta, or a velocity other than outward along x
+    std::ifstream in(tmp / "moved.restart");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string body = text.substr(0, text.rfind("\nend ") + 1);
+    const std::size_t line = body.find("\nMovableWall ") + 1;
+    REQUIRE(line > 0);
+    const struct {
+        const char* key;
+        std::size_t words; // of the value replaced
+        const char* value;
+        const char* error;
+    } cases[] = {{"mass", 1, "-1", "mass -1 kg must be finite and >= 0"},
+                 {"eta", 1, "-0.5", "eta -0.5 1/kg must be finite and >= 0"},
+                 {"velocity", 3, "-0.1 0 0", "velocity (-0.1, 0, 0) m/s must be along +x"},
+                 {"velocity", 3, "0.1 0.2 0", "velocity (0.1, 0.2, 0) m/s must be along +x"}};
+    for (const auto& c : cases) {
+        CAPTURE(c.key);
+        std::string b = body;
+        const std::size_t at = b.find(std::string(" ") + c.key + " ", line) + std::strlen(c.key) + 2;
+        std::size_t end = at;
+        for (std::size_t w = 0; w < c.words; ++w) end = b.find(' ', end + 1);
+        b.replace(at, end - at, c.value);
+        std::ofstream(tmp / "edited.restart") << signedRestart(b);
+        Sim edited;
+        CHECK_THROWS_WITH_AS(edited.readRestartFile(tmp / "edited.restart"), doctest::Contains(c.error), Error);
+    }
 }
 
 TEST_CASE("the shipped restarts in data/ load") {

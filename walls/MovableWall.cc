@@ -5,6 +5,8 @@
 #include "core/Error.h"
 #include "core/io/TextIO.h"
 
+#include <cmath>
+
 namespace dpm {
 
 MovableWall::MovableWall(double x0, const LinearViscoelasticSlidingFrictionSpecies* s) {
@@ -32,7 +34,13 @@ double MovableWall::gravity() const { return owner_ ? owner_->getGravity().getLe
 double MovableWall::getFrictionForce() const { return eta_ * mass_ * mass_ * gravity(); }
 
 void MovableWall::checkSettings() const {
+    // a restart may hold any of these: each must be possible whether or not the wall has been released yet
+    if (!(mass_ >= 0) || !std::isfinite(mass_)) fail("movable wall {}: mass {} kg must be finite and >= 0", index_, mass_);
     if (released_ && !(mass_ > 0)) fail("movable wall {} is released without a mass", index_);
+    if (!(eta_ >= 0) || !std::isfinite(eta_)) fail("movable wall {}: eta {} 1/kg must be finite and >= 0", index_, eta_);
+    if (!(velocity_.X >= 0) || !std::isfinite(velocity_.X) || velocity_.Y != 0 || velocity_.Z != 0)
+        fail("movable wall {}: velocity ({}, {}, {}) m/s must be along +x (the wall moves outward only)", index_,
+             velocity_.X, velocity_.Y, velocity_.Z);
 }
 
 double MovableWall::acceleration(double F) const {

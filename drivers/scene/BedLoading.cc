@@ -5,8 +5,10 @@
 #include "core/Error.h"
 #include "core/io/TextIO.h"
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <string_view>
 
 namespace dpm::scene {
 
@@ -15,9 +17,13 @@ bool isRestartFile(const std::string& path) {
     if (!std::filesystem::exists(path, ec))
         fail("cannot open '{}' (expected a restart file or an 'x y z r' bed file)", path);
     std::ifstream in = openInputFile(path, "bed or restart file");
-    std::string word;
-    in >> word;
-    return word == "dpm-impact-restart";
+    // the first bytes only: a file of one endless word is not read whole to learn that it is not a restart
+    const std::string_view magic = "dpm-impact-restart";
+    std::string head(magic.size() + 1, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    return head.size() > magic.size() && head.compare(0, magic.size(), magic) == 0 &&
+           std::isspace(static_cast<unsigned char>(head[magic.size()]));
 }
 
 void buildFromBedFile(DPMBase& sim, const SceneParameters& p, const std::string& path) {
