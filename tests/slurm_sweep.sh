@@ -162,6 +162,8 @@ for a, b in zip(local, slurm):
     diff = {k: (a[k], b.get(k)) for k in a if a[k] != b.get(k)}
     assert not diff, f"{a['run']}: {diff}"
 assert len(local) == len(slurm), (len(local), len(slurm))
+# each run took the one core Slurm gave it (--cpus-per-task 1 -> OMP_NUM_THREADS -> --threads)
+assert [r["threads"] for r in csv.DictReader(open(sys.argv[2]))] == ["1", "1"], "threads"
 print(f"same rows: {len(local)} impacts, {len(local[0])} columns compared, F_max {[r['F_max_N'] for r in local]}")
 PY
 
