@@ -29,6 +29,9 @@ cli_error(fill_option "unrecognised option '--bogus'"
           $<TARGET_FILE:fill> --bogus 3 --out @TMP@/fill_option)
 cli_error(fill_radius "--r-min -0.001 m is out of range; it must be > 0"
           $<TARGET_FILE:fill> --r-min -0.001 --out @TMP@/fill_radius)
+# a bed file's grain beyond a side wall by more than its radius
+cli_error(impact_bed_outside "bed file '.*outside-bed.txt': grain 2 at \\(0.2, 0.08, 0.01\\) m lies outside the box"
+          $<TARGET_FILE:impact> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/outside-bed.txt --out @TMP@/impact_bed_outside)
 # a restart keeps its species: --damping is for a bed file only
 cli_error(impact_damping_restart "--damping applies to an 'x y z r' bed file; the restart file '.*' keeps its species' damping"
           $<TARGET_FILE:impact> --damping reduced-mass --out @TMP@/impact_damping_restart)

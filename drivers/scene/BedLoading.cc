@@ -30,7 +30,16 @@ void buildFromBedFile(DPMBase& sim, const SceneParameters& p, const std::string&
     auto* grain = sim.speciesHandler.copyAndAddObject(makeSpecies(p, p.density));
     makeBox(sim, p, grain, false);
     sim.wallHandler.copyAndAddObject(MovableWall(p.X0, grain));
+    std::size_t n = 0;
     for (const auto& b : readBedFile(path)) {
+        ++n;
+        // inside the box, at most one radius beyond a wall's plane, as a restart's grains (there is no lid)
+        const Vec3D& x = b.position;
+        const double r = b.radius;
+        if (x.X < -r || x.X > p.X0 + r || x.Y < -r || x.Y > p.Y0 + r || x.Z < -r)
+            fail("bed file '{}': grain {} at ({}, {}, {}) m lies outside the box [0, {}] x [0, {}] x [0, inf) m by more "
+                 "than its radius {} m",
+                 path, n, x.X, x.Y, x.Z, p.X0, p.Y0, r);
         SphericalParticle g;
         g.setSpecies(grain);
         g.setRadius(b.radius);
