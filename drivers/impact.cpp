@@ -49,7 +49,7 @@ po::options_description optionTable(Options& o) {
         "offset-x", po::value(&p.offsetX)->default_value(0), "impact point: x offset from the centre [m]")(
         "offset-y", po::value(&p.offsetY)->default_value(0), "impact point: y offset from the centre [m]")(
         "placement-gap", po::value(&p.placementGap)->default_value(p.placementGap),
-        "gap above the highest grain beneath the projectile at placement [m]")(
+        "gap above the highest grain beneath the projectile at placement (above the base where none is) [m]")(
         "flight", po::bool_switch(&p.flight), "simulate the free fall from h0 instead of integrating it analytically")(
         "integrator", po::value(&o.integrator)->default_value(o.integrator),
         "'verlet' (velocity Verlet, MercuryDPM's), 'euler' (symplectic Euler) or 'explicit-euler'")(
