@@ -28,6 +28,13 @@ ldd "$work/build/impact" | grep -q "$(readlink -f "$llvm")/libomp.so\|$llvm/libo
 export OMP_TOOL_LIBRARIES=$llvm/libarcher.so
 export TSAN_OPTIONS="ignore_noninstrumented_modules=1:halt_on_error=1:second_deadlock_stack=1"
 export DPM_ADAPT_THREADS=0 # every pass on every thread
+# the set-up finds races: a planted one (two threads increment one counter) must be reported
+printf '%s\n' 'int main() {' '    long n = 0;' '#pragma omp parallel num_threads(2)' \
+  '    for (int k = 0; k < 100000; ++k) ++n;' '    return n == 0;' '}' > "$work/race.cpp"
+"$cxx" -fopenmp=libomp $flags -g "$work/race.cpp" -o "$work/race" -L"$llvm" -Wl,-rpath,"$llvm" &&
+  "$work/race" > "$work/race.log" 2>&1
+grep -q "WARNING: ThreadSanitizer: data race" "$work/race.log" ||
+  { echo "FAIL: a planted race went unreported:"; tail -5 "$work/race.log"; exit 1; }
 status=0
 check() {
   local name=$1 rc=$2 log=$3
@@ -44,7 +51,8 @@ export TMPDIR=$work/tmp # the tests' own temporary folders (a failed test's is k
 (cd "$work" && "$work/build/tests/unit_tests" -sf="*test_threads.cpp,*test_determinism.cpp") > "$work/unit.log" 2>&1
 check "the thread and determinism cases" $? "$work/unit.log"
 grep -q "test cases: *[1-9]" "$work/unit.log" || { echo "FAIL: no test case ran"; status=1; }
-"$work/build/impact" --from "$src/tests/data/tiny-bed.txt" --out "$work/impact" --threads 2 --v0 3 \
-  --rest-window 0.001 --after-peak 0.0005 > "$work/impact.log" 2>&1
+OMP_TOOL_VERBOSE_INIT=stderr "$work/build/impact" --from "$src/tests/data/tiny-bed.txt" --out "$work/impact" \
+  --threads 2 --v0 3 --rest-window 0.001 --after-peak 0.0005 > "$work/impact.log" 2>&1
 check "a two-thread impact on the tiny bed" $? "$work/impact.log"
+grep -q "Tool was started" "$work/impact.log" || { echo "FAIL: archer did not start (OMP_TOOL_LIBRARIES)"; status=1; }
 exit $status
