@@ -13,17 +13,22 @@ using namespace dpm::test;
 namespace fs = std::filesystem;
 
 namespace {
+/// The study's grains: nylon (1130 kg/m^3), k = 1.2e5 N/m, one constant gamma = 0.1417 kg/s.
+LinearViscoelasticSlidingFrictionSpecies studyGrains() {
+    LinearViscoelasticSlidingFrictionSpecies sp;
+    sp.setDensity(1130);
+    sp.setStiffness(1.2e5);
+    sp.setDissipation(0.1417);
+    return sp;
+}
+
 /// Two 2 mm grains colliding head-on at 0.5 m/s with the study's contact law (k = 1.2e5 N/m, constant gamma).
 struct Pair {
     Sim s;
     SphericalParticle *a = nullptr, *b = nullptr;
     explicit Pair(Integrator integrator, double dtOverLimit, bool check = true) {
         s.setup = [this](Sim& q) {
-            LinearViscoelasticSlidingFrictionSpecies sp;
-            sp.setDensity(1130);
-            sp.setStiffness(1.2e5);
-            sp.setDissipation(0.1417);
-            auto* p = q.speciesHandler.copyAndAddObject(sp);
+            auto* p = q.speciesHandler.copyAndAddObject(studyGrains());
             a = addParticle(q, p, 2e-3, Vec3D(4.001e-3, 0, 0), Vec3D(-0.25, 0, 0));
             b = addParticle(q, p, 2e-3, Vec3D(0, 0, 0), Vec3D(0.25, 0, 0));
         };
@@ -57,11 +62,7 @@ namespace {
 /// type present, two such grains (m_eff = m/2); the wall contact alone (m_eff = m) is stable up to ~sqrt(2) times it.
 void resting(Sim& s, double dtOverLimit, bool check) {
     s.setup = [](Sim& q) {
-        LinearViscoelasticSlidingFrictionSpecies sp;
-        sp.setDensity(1130);
-        sp.setStiffness(1.2e5);
-        sp.setDissipation(0.1417);
-        auto* p = q.speciesHandler.copyAndAddObject(sp);
+        auto* p = q.speciesHandler.copyAndAddObject(studyGrains());
         q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, 0), p));
         addParticle(q, p, 2e-3, Vec3D(0, 0, 2e-3));
     };
@@ -174,10 +175,7 @@ std::string errorOf(Run&& run) {
 /// is 16 x 256 N (k r_max = 240 N rounded up to a power of two): a dashpot force beyond it takes 3e4 m/s.
 void restingPair(Sim& s) {
     s.setup = [](Sim& q) {
-        LinearViscoelasticSlidingFrictionSpecies sp;
-        sp.setDensity(1130);
-        sp.setStiffness(1.2e5);
-        sp.setDissipation(0.1417);
+        LinearViscoelasticSlidingFrictionSpecies sp = studyGrains();
         sp.setSlidingFrictionCoefficient(0.5);
         sp.setSlidingStiffness(2.0 / 7.0 * 1.2e5);
         auto* p = q.speciesHandler.copyAndAddObject(sp);
@@ -215,11 +213,7 @@ TEST_CASE("a grain driven into a wall beyond the fixed-point range stops the run
     // a grain 10 um into the base at `speed`: the dashpot force 0.1417 kg/s x speed against the range, 4.1e3 N
     const auto into = [](Sim& s, double speed) {
         s.setup = [speed](Sim& q) {
-            LinearViscoelasticSlidingFrictionSpecies sp;
-            sp.setDensity(1130);
-            sp.setStiffness(1.2e5);
-            sp.setDissipation(0.1417);
-            auto* p = q.speciesHandler.copyAndAddObject(sp);
+            auto* p = q.speciesHandler.copyAndAddObject(studyGrains());
             q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, 0), p));
             addParticle(q, p, 2e-3, Vec3D(0, 0, 2e-3 - 1e-5), Vec3D(0, 0, -speed));
         };
