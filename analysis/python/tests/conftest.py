@@ -1,5 +1,5 @@
 """Shared set-up of the dpmimpact tests: a temporary base folder of their own (removed when every test passes, kept
-and printed otherwise), the project's programs from $DPM_BUILD, and one short impact shared by the session."""
+and printed otherwise), the project's programs from $DPM_BUILD, and one short impact shared by every test of a run."""
 import json
 import os
 import shutil
