@@ -37,14 +37,29 @@ std::vector<double> finiteNumbers(const std::vector<std::string>& t, const std::
 constexpr std::array<const char*, 7> dataHeader{"time", "xmin", "ymin", "zmin", "xmax", "ymax", "zmax"};
 constexpr std::array<const char*, 14> dataColumns{"x",        "y",        "z",  "vx", "vy", "vz", "r",
                                                   "column 8", "column 9", "column 10", "wx", "wy", "wz", "info"};
-constexpr std::array<const char*, 1> fstatTime{"time"};
+constexpr std::array<const char*, 5> dataHeader2D{"time", "xmin", "ymin", "xmax", "ymax"};
+constexpr std::array<const char*, 8> dataColumns2D{"x", "y", "vx", "vy", "r", "angle", "omega", "info"};
+constexpr std::array<const char*, 2> fstatTime{"time", "point marker"};
 constexpr std::array<const char*, 6> fstatBox{"xmin", "ymin", "zmin", "xmax", "ymax", "zmax"};
 constexpr std::array<const char*, 2> fstatRadii{"rmin", "rmax"};
 constexpr std::array<const char*, 13> fstatColumns{"cx", "cy", "cz", "delta", "deltat", "fn", "ft",
                                                    "nx", "ny", "nz", "tx",    "ty",     "tz"};
-/// Columns in which NaN is a value: "not yet" (the impact log's projectile columns before the projectile is placed).
-/// Everywhere else a table holds physical quantities, which are finite.
-bool mayBeNaN(const std::string& column) { return column == "z_p" || column == "vz_p"; }
+/// Columns in which NaN is a value: "not yet" (the impact log's projectile columns before the projectile is placed)
+/// and "none" (the centre of mass MercuryDPM writes into a .ene for a system without particles). Everywhere else a
+/// table holds physical quantities, which are finite.
+bool mayBeNaN(const std::string& column) {
+    return column == "z_p" || column == "vz_p" || column.rfind("centerOfMass", 0) == 0 || column == "X_COM" ||
+           column == "Y_COM" || column == "Z_COM";
+}
+/// A token that reads as a number (a headerless table's first row).
+bool isNumber(const std::string& s) {
+    try {
+        parseDouble(s, "a column name");
+        return true;
+    } catch (const Error&) {
+        return false;
+    }
+}
 std::string trimmed(std::string s, bool unquote) {
     const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
     while (!s.empty() && blank(s.back())) s.pop_back();
@@ -79,26 +94,49 @@ std::vector<DataFrame> readDataFile(const std::string& path) {
     LineReader lines(in, path);
     std::vector<DataFrame> frames;
     std::string line;
+    int dims = 0; // of the first frame header: every frame has them
     while (lines.next(line)) {
         auto t = tokenize(line);
         if (t.empty()) continue;
         const std::string where = lines.where();
-        if (t.size() != 8) fail("{}: expected a frame header 'N time xmin ymin zmin xmax ymax zmax' (3-D), found {} values",
-                                where, t.size());
+        const int d = t.size() == 8 ? 3 : t.size() == 6 ? 2 : 0;
+        if (d == 0 || (dims != 0 && d != dims))
+            fail("{}: expected a frame header {}, found {} values", where,
+                 dims == 2   ? "'N time xmin ymin xmax ymax' (2-D, as the first frame)"
+                 : dims == 3 ? "'N time xmin ymin zmin xmax ymax zmax' (3-D, as the first frame)"
+                             : "'N time xmin ymin zmin xmax ymax zmax' (3-D) or 'N time xmin ymin xmax ymax' (2-D)",
+                 t.size());
+        dims = d;
         const auto n = parseIntInRange(t[0], where, "N", 0, maxParticles);
-        const auto h = finiteNumbers(t, where, dataHeader, 1);
         DataFrame f;
-        f.time = h[0];
-        f.min = {h[1], h[2], h[3]};
-        f.max = {h[4], h[5], h[6]};
+        f.dimensions = d;
+        if (d == 3) {
+            const auto h = finiteNumbers(t, where, dataHeader, 1);
+            f.time = h[0];
+            f.min = {h[1], h[2], h[3]};
+            f.max = {h[4], h[5], h[6]};
+        } else {
+            const auto h = finiteNumbers(t, where, dataHeader2D, 1);
+            f.time = h[0];
+            f.min = {h[1], h[2], 0};
+            f.max = {h[3], h[4], 0};
+        }
+        const std::size_t columns = d == 3 ? 14 : 8;
         for (long long k = 0; k < n; ++k) {
             if (!lines.next(line))
                 fail("{}: truncated frame at time {} ({} of {} particles)", lines.where(), f.time, k, n);
             auto p = tokenize(line);
-            if (p.size() != 14) fail("{}: expected 14 columns, found {}", lines.where(), p.size());
-            const auto v = finiteNumbers(p, lines.where(), dataColumns);
-            if (!(v[6] > 0)) fail("{}: r {} m must be > 0", lines.where(), v[6]);
-            f.particles.push_back({{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[10], v[11], v[12]}, v[6], v[13]});
+            if (p.size() != columns)
+                fail("{}: expected {} columns ({}-D frame), found {}", lines.where(), columns, d, p.size());
+            if (d == 3) {
+                const auto v = finiteNumbers(p, lines.where(), dataColumns);
+                if (!(v[6] > 0)) fail("{}: r {} m must be > 0", lines.where(), v[6]);
+                f.particles.push_back({{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[10], v[11], v[12]}, v[6], v[13]});
+            } else {
+                const auto v = finiteNumbers(p, lines.where(), dataColumns2D);
+                if (!(v[4] > 0)) fail("{}: r {} m must be > 0", lines.where(), v[4]);
+                f.particles.push_back({{v[0], v[1], 0}, {v[2], v[3], 0}, {0, 0, v[6]}, v[4], v[7]});
+            }
         }
         frames.push_back(std::move(f));
     }
@@ -121,6 +159,12 @@ std::vector<FstatFrame> readFstatFile(const std::string& path) {
                 frames.emplace_back();
                 if (v.empty()) fail("{}: frame header without time", where);
                 frames.back().time = v[0];
+                // '# time 1': cx cy cz are the contact point; '# time 0': the contact's centre point
+                if (v.size() >= 2) {
+                    if (v[1] != 0 && v[1] != 1)
+                        fail("{}: point marker {} must be 1 (contact point) or 0 (centre point)", where, v[1]);
+                    frames.back().centrePoint = v[1] == 0;
+                }
                 headerLine = 1;
             } else if (headerLine == 1) {
                 const auto v = finiteNumbers(t, where, fstatBox, 1);
@@ -129,6 +173,11 @@ std::vector<FstatFrame> readFstatFile(const std::string& path) {
                     frames.back().max = {v[3], v[4], v[5]};
                 }
                 headerLine = 2;
+            } else if (t.size() >= 3 && t[1] == "nan" && t[2] == "nan") {
+                // MercuryDPM's radii of a system without particles
+                frames.back().rMin = frames.back().rMax = std::nan("");
+                finiteNumbers(t, where, fstatRadii, 3);
+                headerLine = 3;
             } else {
                 const auto v = finiteNumbers(t, where, fstatRadii, 1);
                 if (v.size() >= 2) {
@@ -195,6 +244,9 @@ Table readTable(const std::string& path, TableSyntax syntax) {
         if (f.empty() || f[0].empty() || f[0][0] == '#') continue;
         const std::string where = lines.where();
         if (t.columns.empty()) {
+            if (std::all_of(f.begin(), f.end(), isNumber))
+                fail("{}: expected a header line of column names, found {} numbers (a table without a header)", where,
+                     f.size());
             for (std::size_t c = 0; c < f.size(); ++c)
                 if (std::find(f.begin(), f.begin() + c, f[c]) != f.begin() + c)
                     fail("{}: column '{}' is named twice", where, printable(f[c]));
@@ -219,22 +271,46 @@ Table readTable(const std::string& path, TableSyntax syntax) {
 Table readEneFile(const std::string& path) {
     Table t = readTable(path);
     // MercuryDPM's older header names
-    const std::pair<const char*, const char*> old[] = {{"ene_gra", "gravitEnergy"},  {"ene_kin", "traKineticEnergy"},
+    const std::pair<const char*, const char*> old[] = {{"t", "time"}, {"ene_gra", "gravitEnergy"},  {"ene_kin", "traKineticEnergy"},
                                                        {"ene_rot", "rotKineticEnergy"}, {"ene_ela", "elasticEnergy"},
                                                        {"X_COM", "centerOfMassX"},   {"Y_COM", "centerOfMassY"},
                                                        {"Z_COM", "centerOfMassZ"}};
     for (auto& c : t.columns)
         for (auto& [o, n] : old)
-            if (c == o) c = n;
+            if (c == o) {
+                c = n;
+                t.oldHeader = true;
+            }
     return t;
 }
+
+namespace {
+/// A `BP x y z vx vy vz r ax ay az wx wy wz invMass invInertia indSpecies ...` particle of MercuryDPM's
+/// restart_version 2 and 3 (after an optional `TSP`, then its tangential springs).
+DataParticle oldLayoutParticle(const std::vector<std::string>& t, std::size_t from, const std::string& where) {
+    constexpr std::array<const char*, 16> names{"x",  "y",  "z",  "vx",      "vy",         "vz",        "r", "ax",
+                                                "ay", "az", "wx", "wy", "wz", "invMass", "invInertia", "indSpecies"};
+    if (t.size() < from + names.size())
+        fail("{}: expected at least {} values after '{}' (x y z vx vy vz r ax ay az wx wy wz invMass invInertia "
+             "indSpecies), found {}",
+             where, names.size(), t[from - 1], t.size() - from);
+    std::vector<std::string> head(t.begin() + static_cast<long>(from), t.begin() + static_cast<long>(from + 16));
+    const auto v = finiteNumbers(head, where, names);
+    if (!(v[6] > 0)) fail("{}: r {} m must be > 0", where, v[6]);
+    DataParticle p{{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[10], v[11], v[12]}, v[6], 0};
+    p.info = static_cast<double>(parseIntInRange(t[from + 15], where, "indSpecies", 0, INT_MAX));
+    return p;
+}
+} // namespace
 
 RestartSummary readRestartSummary(const std::string& path) {
     auto in = open(path, ".restart");
     LineReader lines(in, path);
     RestartSummary s;
     std::string line;
-    bool first = true;
+    bool first = true, oldLayout = false;
+    std::string section, sectionLine; // the section being read, and its header's line
+    long long remaining = 0;          // its lines still to come
     while (lines.next(line)) {
         auto t = tokenize(line);
         if (t.empty()) continue;
@@ -245,31 +321,88 @@ RestartSummary readRestartSummary(const std::string& path) {
             first = false;
             if (t[0] == "dpm-impact-restart") s.format = "dpm-impact";
             else if (t[0] == "MercuryDPM") s.format = "MercuryDPM";
-            else fail("{}: not a restart file (first word '{}')", where, printable(t[0]));
+            else if (t[0] == "restart_version") {
+                s.format = "MercuryDPM";
+                oldLayout = true;
+                const auto v = t.size() == 2 ? parseIntInRange(t[1], where, "restart_version", 2, 3) : 0;
+                if (v == 0) fail("{}: expected 'restart_version 2' or 'restart_version 3'", where);
+                s.version = fmt::format("restart_version {}", v);
+                continue;
+            } else
+                fail("{}: not a restart file (first word '{}'; expected dpm-impact-restart, MercuryDPM or "
+                     "restart_version)",
+                     where, printable(t[0]));
+            if (t.size() > 1) s.version = t[1];
             if (l.has("name")) s.name = l.after("name");
             continue;
         }
-        if (l.has("timeStep") && l.has("time")) {
+        static const char* const sections[] = {"Species", "Walls", "Boundaries", "Particles", "Interactions"};
+        if (t.size() == 2 && std::find(std::begin(sections), std::end(sections), t[0]) != std::end(sections)) {
+            if (remaining > 0)
+                fail("{}: '{}' where {} more {} lines were due (from {})", where, t[0], remaining, section, sectionLine);
+            section = t[0];
+            sectionLine = where;
+            remaining = parseIntInRange(t[1], where, section, 0, maxParticles);
+            if (section == "Species") remaining = 0; // N species, then their mixed pairs too: not counted
+            continue;
+        }
+        // a line of a section; a particle line outside one is read as well (a hand-written file)
+        const bool looseParticle = !oldLayout && t[0].size() > 8 && t[0].ends_with("Particle");
+        if (remaining > 0 || looseParticle) {
+            const std::string kind = remaining > 0 ? section : std::string("Particles");
+            if (remaining > 0) --remaining;
+            if (kind == "Walls") {
+                s.wallTypes.push_back(t[0]);
+            } else if (kind == "Boundaries") {
+                ++s.boundaryTypes[t[0]];
+            } else if (kind == "Interactions") {
+                ++s.interactions;
+                ++s.interactionTypes[t[0]];
+            } else if (kind == "Particles") {
+                if (oldLayout) {
+                    const std::size_t bp = t[0] == "TSP" && t.size() > 1 ? 1 : 0;
+                    if (t[bp] != "BP") {
+                        ++s.unreadParticleTypes[t[0]];
+                        continue;
+                    }
+                    s.particles.push_back(oldLayoutParticle(t, bp + 1, where));
+                    ++s.particleTypes[bp ? "TSP BP" : "BP"];
+                    continue;
+                }
+                // any particle type: its common fields
+                if (!l.has("position") || !l.has("radius")) {
+                    ++s.unreadParticleTypes[t[0]];
+                    continue;
+                }
+                DataParticle p;
+                p.position = l.getVec3D("position");
+                if (l.has("velocity")) p.velocity = l.getVec3D("velocity");
+                if (l.has("angularVelocity")) p.angularVelocity = l.getVec3D("angularVelocity");
+                p.radius = l.getDouble("radius");
+                if (!(p.radius > 0)) fail("{}: radius {} m must be > 0", where, p.radius);
+                if (l.has("indSpecies")) p.info = static_cast<double>(l.getIntInRange("indSpecies", 0, INT_MAX));
+                s.particles.push_back(p);
+                ++s.particleTypes[t[0]];
+            }
+            continue;
+        }
+        if (oldLayout) {
+            if (t[0] == "name" && t.size() > 1) s.name = t[1];
+            if (t[0] == "dt" && l.has("t")) {
+                s.timeStep = l.getDouble("dt");
+                s.time = l.getDouble("t");
+                if (!(s.timeStep > 0) || !(s.time >= 0))
+                    fail("{}: dt {} s must be > 0 and t {} s >= 0", where, s.timeStep, s.time);
+            }
+        } else if (l.has("timeStep") && l.has("time")) {
             s.timeStep = l.getDouble("timeStep");
             s.time = l.getDouble("time");
             if (!(s.timeStep > 0) || !(s.time >= 0))
                 fail("{}: timeStep {} s must be > 0 and time {} s >= 0", where, s.timeStep, s.time);
-        } else if (t[0] == "BaseParticle" || t[0] == "SphericalParticle") {
-            DataParticle p;
-            p.position = l.getVec3D("position");
-            p.velocity = l.getVec3D("velocity");
-            if (l.has("angularVelocity")) p.angularVelocity = l.getVec3D("angularVelocity");
-            p.radius = l.getDouble("radius");
-            if (!(p.radius > 0)) fail("{}: radius {} m must be > 0", where, p.radius);
-            p.info = static_cast<double>(l.getIntInRange("indSpecies", 0, INT_MAX));
-            s.particles.push_back(p);
-        } else if (t[0].find("Wall") != std::string::npos && l.has("id") && l.has("indSpecies")) {
-            s.wallTypes.push_back(t[0]);
-        } else if (t[0].find("Interaction") != std::string::npos && t[0] != "Interactions" &&
-                   (l.has("particleIds") || l.has("particleWallIds"))) {
-            ++s.interactions;
         }
     }
+    if (first) fail("{}: empty restart file", path);
+    if (remaining > 0) fail("{}: the file ends {} {} lines short (from {})", path, remaining, section, sectionLine);
     return s;
 }
 

@@ -20,8 +20,11 @@ struct DataFrame {
     double time = 0;
     Vec3D min, max;
     std::vector<DataParticle> particles;
+    int dimensions = 3; ///< 3: `N time xmin ymin zmin xmax ymax zmax`, 14 columns; 2: `N time xmin ymin xmax ymax`, 8
 };
-/// All frames of a .data file (3-D format: 14 columns per particle).
+/// All frames of a .data file: 3-D (14 columns per particle `x y z vx vy vz r ax ay az wx wy wz info`) or MercuryDPM's
+/// 2-D (8 columns `x y vx vy r angle omega info`; z, vz, wx, wy are 0 and omega is wz). Every frame of a file has the
+/// dimensions of its first.
 std::vector<DataFrame> readDataFile(const std::string& path);
 
 /// One contact line of a .fstat frame.
@@ -37,7 +40,10 @@ struct FstatContact {
 struct FstatFrame {
     double time = 0;
     Vec3D min, max;
-    double rMin = 0, rMax = 0;
+    double rMin = 0, rMax = 0; ///< NaN where MercuryDPM wrote `nan nan` (a system without particles)
+    /// The frame header's marker: `# time 1` (our files and MercuryDPM's default): cx cy cz are the contact point;
+    /// `# time 0`: they are the contact's centre point instead.
+    bool centrePoint = false;
     std::vector<FstatContact> contacts;
 };
 std::vector<FstatFrame> readFstatFile(const std::string& path);
@@ -53,22 +59,30 @@ struct Table {
     std::size_t column(const std::string& name) const;
     std::vector<double> get(const std::string& name) const;
     std::string source;
+    bool oldHeader = false; ///< readEneFile mapped MercuryDPM's older names (`t`, `ene_gra`, ...)
 };
-/// Reads a .ene file (ours or MercuryDPM's; old headers "time ene_gra ene_kin ..." are mapped to the current names).
+/// Reads a .ene file (ours or MercuryDPM's; old headers "t ene_gra ene_kin ..." or "time ene_gra ..." are mapped to
+/// the current names, `t` to `time`). NaN is a value in the centre of mass columns only (MercuryDPM's empty system).
 Table readEneFile(const std::string& path);
 /// How readTable splits a line: on blanks (our logs, .ene), or on commas or semicolons when the line has one, else on
 /// blanks, with quotes around names removed (CSV from a spreadsheet or a sweep).
 enum class TableSyntax { Blanks, CsvOrBlanks };
-/// Reads any table whose first non-comment line names the columns ('#' comments allowed before it).
+/// Reads any table whose first non-comment line names the columns ('#' comments allowed before it); a first line of
+/// numbers only (a headerless table) is refused.
 Table readTable(const std::string& path, TableSyntax syntax = TableSyntax::Blanks);
 
-/// Particles, walls and time of a .restart file, ours or MercuryDPM's.
+/// Particles, walls and time of a .restart file, ours or MercuryDPM's ("MercuryDPM 1.0" key-value layout, or the
+/// older `restart_version 2` and `3` layouts with positional `BP` particle lines). Lines are counted per section
+/// (`Walls N`, `Particles N`, ...): every wall is listed whatever its type; a particle of any type is read from its
+/// common fields (position, velocity, radius); one whose fields cannot be read is counted in unreadParticleTypes.
 struct RestartSummary {
-    std::string format; ///< "dpm-impact" or "MercuryDPM"
+    std::string format;  ///< "dpm-impact" or "MercuryDPM"
+    std::string version; ///< the first line's version ("1", "1.0") or "restart_version 3"
     std::string name;
     double time = 0, timeStep = 0;
     std::vector<DataParticle> particles;
     std::vector<std::string> wallTypes;
+    std::map<std::string, std::size_t> particleTypes, unreadParticleTypes, boundaryTypes, interactionTypes;
     std::size_t interactions = 0;
 };
 RestartSummary readRestartSummary(const std::string& path);

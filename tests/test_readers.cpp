@@ -210,3 +210,138 @@ TEST_CASE("errors quote file content in one line; JSON numbers are finite; a fil
                          ("test file '" + big + "' has 20 bytes; the limit is 10 bytes").c_str(), Error);
     CHECK(readFileText(big, "test file", 20) == std::string(20, 'x'));
 }
+
+// ---- MercuryDPM's own files (tests/data/mercurydpm, copied unchanged; their provenance in its README.md) ----
+// Counts and values below were read off the files' text. doctest's default Approx (1.2e-5 relative): the numbers
+// are read back from the text as written, and a wrong column is far outside it.
+namespace {
+std::string sample(const std::string& name) {
+    return (fs::path(__FILE__).parent_path() / "data" / "mercurydpm" / name).string();
+}
+} // namespace
+
+TEST_CASE("MercuryDPM's 2-D .data: 6-value frame header, 8 columns x y vx vy r angle omega info") {
+    const auto frames = analysis::readDataFile(sample("ForceSelfTest5.data"));
+    REQUIRE(frames.size() == 402); // frame headers with 6 values
+    CHECK(frames[0].dimensions == 2);
+    CHECK(frames[0].max.X == doctest::Approx(0.005));
+    CHECK(frames[0].max.Y == doctest::Approx(0.005));
+    REQUIRE(frames[0].particles.size() == 2);
+    const auto& p = frames[0].particles[0]; // 0.00153183510663748 0.0025 0.09800981055 0.0997480718 0.0009681648934
+    CHECK(p.position.X == doctest::Approx(0.00153183510663748));
+    CHECK(p.position.Y == doctest::Approx(0.0025));
+    CHECK(p.position.Z == 0);
+    CHECK(p.velocity.X == doctest::Approx(0.09800981055));
+    CHECK(p.velocity.Y == doctest::Approx(0.0997480718));
+    CHECK(p.radius == doctest::Approx(0.0009681648934));
+    CHECK(frames.back().time == doctest::Approx(1.479214905e-05));
+    // the 3-D layout still reads, and a file does not switch between them
+    const auto three = analysis::readDataFile(sample("Bottom.data"));
+    REQUIRE(three.size() == 1);
+    CHECK(three[0].dimensions == 3);
+    CHECK(three[0].particles.size() == 4247);
+    CHECK(three[0].max.Z == doctest::Approx(0.13994));
+    const TempDir dir("readers-2d");
+    CHECK_THROWS_WITH_AS(analysis::readDataFile(writeText(dir, "mixed.data",
+                                                          "1 0 0 0 1 1\n0.5 0.5 0 0 0.1 0 0 0\n"
+                                                          "1 0.1 0 0 0 1 1 1\n")),
+                         doctest::Contains("mixed.data line 3: expected a frame header 'N time xmin ymin xmax ymax' "
+                                           "(2-D, as the first frame), found 8 values"),
+                         Error);
+}
+
+TEST_CASE("MercuryDPM's .fstat marker '# t 0' (the centre point) is read and reported") {
+    const auto centre = analysis::readFstatFile(sample("chute_periodic.fstat"));
+    REQUIRE(centre.size() == 2); // '# 0 0' and '# 0.100008 0'
+    CHECK(centre[0].centrePoint);
+    CHECK(centre[1].centrePoint);
+    CHECK(centre[1].time == doctest::Approx(0.100008));
+    const auto contact = analysis::readFstatFile(sample("MindlinSelfTestLoading.fstat"));
+    REQUIRE(contact.size() == 502);
+    CHECK_FALSE(contact[0].centrePoint);
+    // '# nan nan 0 0 0 0': MercuryDPM's radii of a system still without particles
+    const auto empty = analysis::readFstatFile(sample("InsertionBoundarySelfTest.fstat"));
+    REQUIRE(empty.size() == 12);
+    CHECK(std::isnan(empty[0].rMin));
+    const TempDir dir("readers-marker");
+    CHECK_THROWS_WITH_AS(analysis::readFstatFile(writeText(dir, "m.fstat", "# 0 2\n")),
+                         doctest::Contains("m.fstat line 1: point marker 2 must be 1 (contact point) or 0"), Error);
+}
+
+TEST_CASE("MercuryDPM's older .ene header 't ene_gra ...' maps t to time; a headerless table is refused") {
+    const auto old = analysis::readEneFile(sample("AxisymmetricHopper.ene"));
+    CHECK(old.oldHeader);
+    REQUIRE(old.rows.size() == 49);
+    CHECK(old.get("time").back() == doctest::Approx(8.95));
+    CHECK(old.get("gravitEnergy")[0] == doctest::Approx(364.3121114019));
+    CHECK(old.get("centerOfMassZ")[1] == doctest::Approx(18.27917048116));
+    const auto current = analysis::readEneFile(sample("FreeFallSelfTest.ene"));
+    CHECK_FALSE(current.oldHeader);
+    CHECK(current.rows.size() == 2001);
+    // MercuryDPM writes nan for the centre of mass of a system without particles
+    const auto empty = analysis::readEneFile(sample("InsertionBoundarySelfTest.ene"));
+    CHECK(std::isnan(empty.get("centerOfMassX")[0]));
+    CHECK(empty.get("traKineticEnergy")[1] == doctest::Approx(208.1300292));
+    CHECK_THROWS_WITH_AS(analysis::readEneFile(sample("SinterBed1.ene")),
+                         doctest::Contains("SinterBed1.ene line 1: expected a header line of column names, found 2 "
+                                           "numbers (a table without a header)"),
+                         Error);
+}
+
+TEST_CASE("MercuryDPM's restarts: any particle and wall type, restart_version 3; nothing dropped silently") {
+    const auto coil = analysis::readRestartSummary(sample("CoilSelfTest.restart"));
+    CHECK(coil.version == "1.0");
+    CHECK(coil.particles.size() == 197);
+    REQUIRE(coil.wallTypes.size() == 7); // 5 InfiniteWall, InfiniteWallWithHole, Coil
+    CHECK(coil.wallTypes[5] == "InfiniteWallWithHole");
+    CHECK(coil.wallTypes[6] == "Coil");
+    CHECK(coil.interactions == 192);
+    CHECK(coil.time == doctest::Approx(0.5));
+    // HourGlass3D: AxisymmetricIntersectionOfWalls x2 and InfiniteWall
+    const auto hour = analysis::readRestartSummary(sample("HourGlass3DSelfTest.restart"));
+    CHECK(hour.particles.size() == 612);
+    CHECK(hour.wallTypes.size() == 3);
+    CHECK(hour.interactionTypes.at("LinearViscoelasticFrictionInteraction") == 33);
+
+    const auto old = analysis::readRestartSummary(sample("chute_periodic.restart"));
+    CHECK(old.format == "MercuryDPM");
+    CHECK(old.version == "restart_version 3");
+    CHECK(old.name == "chute_periodic");
+    CHECK(old.time == doctest::Approx(0.100008));
+    CHECK(old.timeStep == doctest::Approx(8e-06));
+    REQUIRE(old.particles.size() == 107);
+    CHECK(old.particleTypes.at("TSP BP") == 107);
+    CHECK(old.boundaryTypes.at("PeriodicBoundary") == 2);
+    CHECK(old.particles[0].position.X == doctest::Approx(0.0034975064));
+    CHECK(old.particles[0].radius == doctest::Approx(0.0005));
+    // a moving grain: TSP BP 0.0019184347 0.0016110898 0.0017437225 0.023308099 ... 0.0005 -2.23 -2.01 -2.63
+    // -61.00746 37.458118 14.625547 ...
+    const auto moving = std::find_if(old.particles.begin(), old.particles.end(),
+                                     [](const auto& p) { return std::abs(p.position.X - 0.0019184347) < 1e-10; });
+    REQUIRE(moving != old.particles.end());
+    CHECK(moving->velocity.X == doctest::Approx(0.023308099));
+    CHECK(moving->angularVelocity.X == doctest::Approx(-61.00746));
+
+    // LiquidFilmBaseParticle (a type of its own, with more fields): read from its common fields; a particle type
+    // whose fields are unknown is counted by name
+    const std::string freeFall = readFileText(sample("FreeFallSelfTest.restart"), "sample", 1 << 20);
+    std::string text = freeFall;
+    const std::size_t at = text.find("BaseParticle id 0");
+    REQUIRE(at != std::string::npos);
+    text.replace(at, std::string("BaseParticle").size(), "LiquidFilmBaseParticle");
+    const TempDir dir("readers-types");
+    const auto liquid = analysis::readRestartSummary(writeText(dir, "liquid.restart", text));
+    REQUIRE(liquid.particles.size() == 1);
+    CHECK(liquid.particleTypes.at("LiquidFilmBaseParticle") == 1);
+    CHECK(liquid.particles[0].position.Y == doctest::Approx(0.060162719426194)); // as the BaseParticle line
+    std::string strange = freeFall;
+    strange.replace(freeFall.find("Particles 1\n"), 12, "Particles 2\nStrangeParticle id 1 shape 4\n");
+    const auto unread = analysis::readRestartSummary(writeText(dir, "strange.restart", strange));
+    CHECK(unread.particles.size() == 1);
+    CHECK(unread.unreadParticleTypes.at("StrangeParticle") == 1);
+    // a section shorter than its count is refused
+    std::string shortFile = freeFall;
+    shortFile.replace(freeFall.find("Particles 1\n"), 12, "Particles 3\n");
+    CHECK_THROWS_WITH_AS(analysis::readRestartSummary(writeText(dir, "short.restart", shortFile)),
+                         doctest::Contains("more Particles lines were due"), Error);
+}
