@@ -4,6 +4,7 @@
 /// a force log to W*, F_base^max, its time and the wall's displacement; fit the paper's laws (Eqs. 7, 9, 11, 17) to a
 /// table of reduced runs; predict F_max, or the wall mass at a force limit, from a fitted master curve.
 ///   analyse reduce impact-ref
+///   analyse inspect tests/data/mercurydpm/chute_periodic.restart
 ///   analyse fit eq7 static-wall.csv --v v_impact_mps --F F_max_N
 ///   analyse fit master runs.csv --mass wall_mass_kg --v v_impact_mps --F F_max_N --out master.json
 ///   analyse predict --params master.json --v 10.1 --max-force 40
@@ -24,6 +25,9 @@ const char* overview =
     "  analyse reduce <impact-dir | impact.log | file.fstat | release-wall.log> [--rest-window s] [--out json]\n"
     "      W* (mean F_base over the rest window), F_base^max after contact and its time, dx_max of the wall;\n"
     "      compared with the driver's summary.json when there is one; writes <name>-reduce.json\n"
+    "  analyse inspect <file.data | file.fstat | file.ene | file.restart>\n"
+    "      what a file (ours or MercuryDPM's, any layout read) holds: format, version, columns, frames, particle and\n"
+    "      wall types with counts; last line 'inspect: <file>: <format> frames=<n> particles=<n> time=<a>..<b>'\n"
     "  analyse fit eq7 <csv> --v COL --F COL [--sigma COL] [--fix-wstar W] [--out json]\n"
     "      Eq. 7 F_max = a v^alpha + W* (paper: a = 2.49, alpha = 1.36, W* = 5.19 N) and beta from Eq. 16\n"
     "  analyse fit eq9 <csv> --mass COL --dx COL [--eta 0.21] [--out json]\n"
@@ -58,6 +62,20 @@ int reduceCommand(int argc, char** argv) {
                              opts, given, "input"))
         return 0;
     return scene::reduce(o);
+}
+
+int inspectCommand(int argc, char** argv) {
+    scene::InspectOptions o;
+    po::options_description opts("options");
+    opts.add_options()("input", po::value(&o.input)->required(),
+                       "a .data, .fstat, .ene or .restart file (or the first argument)");
+    po::variables_map given;
+    if (!scene::parseCommand(argc, argv,
+                             "analyse inspect <file>: format, version, columns, frames, particle and wall types of a "
+                             ".data, .fstat, .ene or .restart, ours or MercuryDPM's",
+                             opts, given, "input"))
+        return 0;
+    return scene::inspect(o);
 }
 
 int fitEq7Command(int argc, char** argv) {
@@ -187,12 +205,13 @@ int main(int argc, char** argv) {
         const std::string cmd = argc > 1 ? argv[1] : "";
         if (cmd.empty() || cmd == "--help" || cmd == "-h" || cmd == "help") {
             std::cout << overview;
-            if (cmd.empty()) fail("no command given; one of: reduce, fit, predict");
+            if (cmd.empty()) fail("no command given; one of: reduce, inspect, fit, predict");
             return 0;
         }
         if (cmd == "reduce") return reduceCommand(argc - 1, argv + 1);
+        if (cmd == "inspect") return inspectCommand(argc - 1, argv + 1);
         if (cmd == "predict") return predictCommand(argc - 1, argv + 1);
         if (cmd == "fit") return fitCommand(argc - 1, argv + 1);
-        fail("unknown command '{}'; one of: reduce, fit, predict (see analyse --help)", cmd);
+        fail("unknown command '{}'; one of: reduce, inspect, fit, predict (see analyse --help)", cmd);
     });
 }

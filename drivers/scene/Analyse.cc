@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
+#include <set>
 
 namespace dpm::scene {
 
@@ -101,6 +102,22 @@ void reduceRelease(const Table& head, const std::string& path, driver::Json& j) 
     j.add("dx_max_m", l.maxDx()).add("dx_final_m", l.dx.back()).add("t_end_s", l.time.back());
 }
 
+/// Refuses a .fstat without any contact with the base wall `wallIndex` (F_base would be 0 throughout), naming the
+/// walls it does hold contacts with.
+void requireWallContacts(const std::string& path, int wallIndex) {
+    const auto frames = readFstatFile(path);
+    std::set<int> walls;
+    for (const auto& f : frames)
+        for (const auto& c : f.contacts)
+            if (c.isWall()) walls.insert(c.wallIndex());
+    if (walls.count(wallIndex)) return;
+    std::string found;
+    for (int w : walls) found += fmt::format("{}{}", found.empty() ? "" : ", ", w);
+    fail("{}: no contact with wall {} (--wall-index) in {} frames; expected the base wall's contacts; wall indices "
+         "in contact: {}",
+         path, wallIndex, frames.size(), found.empty() ? "none" : found);
+}
+
 /// The driver's own numbers beside ours (summary.json's t_peak_s is the time after contact).
 void compareWithSummary(const ImpactReduction& r, const std::string& summary) {
     const JsonObject d = readJson(summary);
@@ -121,6 +138,7 @@ void compareWithSummary(const ImpactReduction& r, const std::string& summary) {
 /// W*, F_base^max, its time, the contact and dx_max of an impact.log (`head`) or a .fstat.
 void reduceImpactSeries(const Table& head, const std::string& path, bool fstat, const ReduceOptions& o,
                         const std::string& summary, driver::Json& j) {
+    if (fstat) requireWallContacts(path, o.wallIndex);
     const ImpactSeries s = fstat ? readFstatBaseForce(path, o.wallIndex) : impactSeries(head);
     const ImpactReduction r = reduceImpact(s, o.restWindow);
     std::string line = fmt::format("reduce: {}: W* = {:.6g} N (mean of {} rows over {} s at rest), F_base^max = "
@@ -374,6 +392,129 @@ void addGeometryOptions(po::options_description& opts, JanssenGeometry& g) {
         "area", withDefault(&g.area), "constant ZX area A of Eq. 12 [m^2]; default X0 Z0 = 0.1 m x 0.1 m")(
         "eta", withDefault(&g.eta), "base friction mu* = eta M_w [1/kg]")(
         "reference-mass", withDefault(&g.referenceMass), "the static wall where mu_eff K~ = muK (Eq. 13) [kg]");
+}
+
+// ---- inspect ----
+
+namespace {
+/// "name n, name n" of a count by name.
+std::string counts(const std::map<std::string, std::size_t>& m) {
+    std::string s;
+    for (const auto& [k, n] : m) s += fmt::format("{}{} {}", s.empty() ? "" : ", ", k, n);
+    return s.empty() ? "none" : s;
+}
+std::string timeRange(bool any, double first, double last) {
+    return any ? fmt::format("{}..{}", first, last) : std::string("-..-");
+}
+/// Which reader a file is for: by its name (`.data`, `.fstat`, `.ene`, `.restart`, also before a counter suffix).
+std::string inspectKind(const std::string& path) {
+    const std::string name = fs::path(path).filename().string();
+    for (const char* k : {".restart", ".fstat", ".ene", ".data"})
+        if (name.size() >= std::string(k).size() && name.find(k) != std::string::npos) return k;
+    fail("{}: expected a .data, .fstat, .ene or .restart file (by its name)", path);
+}
+
+std::string inspectData(const std::string& path) {
+    const auto frames = readDataFile(path);
+    const int d = frames.empty() ? 3 : frames.front().dimensions;
+    fmt::print("inspect: {}: .data (MercuryDPM's layout), {}-D: frame header {}, {} columns per particle '{}'\n",
+               path, d, d == 3 ? "'N time xmin ymin zmin xmax ymax zmax'" : "'N time xmin ymin xmax ymax'",
+               d == 3 ? 14 : 8, d == 3 ? "x y z vx vy vz r ax ay az wx wy wz info" : "x y vx vy r angle omega info");
+    std::size_t lo = frames.empty() ? 0 : SIZE_MAX, hi = 0;
+    for (const auto& f : frames) {
+        lo = std::min(lo, f.particles.size());
+        hi = std::max(hi, f.particles.size());
+    }
+    const std::size_t n = frames.empty() ? 0 : frames.back().particles.size();
+    fmt::print("inspect: {} frames, {}..{} particles per frame ({} in the last)\n", frames.size(), lo, hi, n);
+    if (!frames.empty()) {
+        std::map<std::string, std::size_t> info;
+        for (const auto& p : frames.back().particles) ++info[fmt::format("{}", p.info)];
+        const auto& f = frames.back();
+        fmt::print("inspect: last frame: box ({} {} {}) .. ({} {} {}), info (species) values: {}\n", f.min.X, f.min.Y,
+                   f.min.Z, f.max.X, f.max.Y, f.max.Z, counts(info));
+    }
+    return fmt::format(".data {}-D frames={} particles={} time={}", d, frames.size(), n,
+                       timeRange(!frames.empty(), frames.empty() ? 0 : frames.front().time,
+                                 frames.empty() ? 0 : frames.back().time));
+}
+
+std::string inspectFstat(const std::string& path) {
+    const auto frames = readFstatFile(path);
+    std::size_t centre = 0, contacts = 0;
+    std::map<std::string, std::size_t> walls;
+    for (const auto& f : frames) {
+        centre += f.centrePoint;
+        contacts += f.contacts.size();
+        for (const auto& c : f.contacts)
+            if (c.isWall()) ++walls[fmt::format("wall {}", c.wallIndex())];
+    }
+    const std::string point = centre == 0 ? "contact-point" : centre == frames.size() ? "centre-point" : "mixed-point";
+    fmt::print("inspect: {}: .fstat (MercuryDPM's layout): frame headers '# time marker', '# box', '# rmin rmax'; 16 "
+               "columns 'time i j cx cy cz delta deltat fn ft nx ny nz tx ty tz'\n",
+               path);
+    fmt::print("inspect: cx cy cz are {} ({} of {} frames marked '# time 0': the centre point; the others '# time 1': "
+               "the contact point)\n",
+               centre == 0 ? "the contact point" : centre == frames.size() ? "the contact's centre point" : "mixed",
+               centre, frames.size());
+    std::set<int> ids;
+    if (!frames.empty())
+        for (const auto& c : frames.back().contacts) {
+            ids.insert(c.i);
+            if (!c.isWall()) ids.insert(c.j);
+        }
+    fmt::print("inspect: {} frames, {} contact lines, wall contact lines by wall: {}; {} contacts and {} particles in "
+               "contact in the last frame\n",
+               frames.size(), contacts, counts(walls), frames.empty() ? 0 : frames.back().contacts.size(), ids.size());
+    return fmt::format(".fstat {} frames={} particles={} time={}", point, frames.size(), ids.size(),
+                       timeRange(!frames.empty(), frames.empty() ? 0 : frames.front().time,
+                                 frames.empty() ? 0 : frames.back().time));
+}
+
+std::string inspectEne(const std::string& path) {
+    const Table t = readEneFile(path);
+    std::string cols;
+    for (const auto& c : t.columns) cols += (cols.empty() ? "" : " ") + c;
+    fmt::print("inspect: {}: .ene, {} header; {} columns '{}'\n", path,
+               t.oldHeader ? "MercuryDPM's older ('t ene_gra ...' or 'time ene_gra ...', mapped to the current names)"
+                           : "the current",
+               t.columns.size(), cols);
+    const auto time = t.get("time");
+    fmt::print("inspect: {} rows\n", t.rows.size());
+    return fmt::format(".ene {} frames={} particles=- time={}", t.oldHeader ? "old-header" : "current-header",
+                       t.rows.size(), timeRange(!time.empty(), time.empty() ? 0 : time.front(),
+                                                time.empty() ? 0 : time.back()));
+}
+
+std::string inspectRestart(const std::string& path) {
+    const RestartSummary s = readRestartSummary(path);
+    std::size_t unread = 0;
+    for (const auto& [k, n] : s.unreadParticleTypes) unread += n;
+    std::map<std::string, std::size_t> walls;
+    for (const auto& w : s.wallTypes) ++walls[w];
+    fmt::print("inspect: {}: .restart, {} {} layout, name '{}', time {} s, time step {} s\n", path, s.format,
+               s.version, s.name, s.time, s.timeStep);
+    fmt::print("inspect: particles: {} read ({})\n", s.particles.size(), counts(s.particleTypes));
+    if (unread)
+        fmt::print("inspect: particles not read (unknown fields): {} ({})\n", unread, counts(s.unreadParticleTypes));
+    fmt::print("inspect: walls: {} ({})\n", s.wallTypes.size(), counts(walls));
+    fmt::print("inspect: boundaries: {}\n", counts(s.boundaryTypes));
+    fmt::print("inspect: interactions: {} ({})\n", s.interactions, counts(s.interactionTypes));
+    return fmt::format(".restart {} {} frames=1 particles={} time={}", s.format, s.version, s.particles.size() + unread,
+                       timeRange(true, s.time, s.time));
+}
+} // namespace
+
+int inspect(const InspectOptions& o) {
+    const std::string& path = o.input;
+    if (fs::is_directory(path)) fail("{}: a directory; expected a .data, .fstat, .ene or .restart file", path);
+    const std::string kind = inspectKind(path);
+    const std::string last = kind == ".data"    ? inspectData(path)
+                             : kind == ".fstat" ? inspectFstat(path)
+                             : kind == ".ene"   ? inspectEne(path)
+                                                : inspectRestart(path);
+    fmt::print("inspect: {}: {}\n", path, last);
+    return 0;
 }
 
 // ---- predict ----

@@ -33,6 +33,13 @@ struct ReduceOptions {
 /// driver's summary.json beside it.
 int reduce(const ReduceOptions& o);
 
+struct InspectOptions {
+    std::string input;
+};
+/// What a .data, .fstat, .ene or .restart (ours or MercuryDPM's, any layout the readers know) holds; the last line
+/// reads `inspect: <file>: <format and version> frames=<n> particles=<n> time=<first>..<last>`.
+int inspect(const InspectOptions& o);
+
 /// Column names of a table (empty: the column is not used).
 struct FitColumns {
     std::string input, out;
