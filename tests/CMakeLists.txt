@@ -129,12 +129,12 @@ add_test(NAME bench_goals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_goals_test.s
 add_test(NAME report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh ${PROJECT_SOURCE_DIR}/scripts/report.py
          $<TARGET_FILE:analyse>)
 set_tests_properties(report PROPERTIES TIMEOUT 120)
+# ... and its comparison table reads "undetermined" for a degenerate fit, not a value beside the paper's.
+add_test(NAME report_degenerate_fit COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_degenerate_fit.py ${PROJECT_SOURCE_DIR})
 # `analyse inspect` on MercuryDPM's own files (tests/data/mercurydpm) and on ours, against values read off their text.
 add_test(NAME analyse_inspect COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analyse_inspect.sh $<TARGET_FILE:analyse>
          $<TARGET_FILE:impact> ${PROJECT_SOURCE_DIR})
 set_tests_properties(analyse_inspect PROPERTIES TIMEOUT 120)
-# ... and its comparison table reads "undetermined" for a degenerate fit, not a value beside the paper's.
-add_test(NAME report_degenerate_fit COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_degenerate_fit.py ${PROJECT_SOURCE_DIR})
 # The Python readers (analysis/python/dpmimpact, pytest) on a short impact against its summary.json, on MercuryDPM
 # samples and on broken files; the example plot script on a sweep's results.csv (about 40 s, mostly the impact).
 add_test(NAME python_readers COMMAND ${CMAKE_COMMAND} -E env DPM_BUILD=$<TARGET_FILE_DIR:impact>
