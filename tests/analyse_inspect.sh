@@ -111,6 +111,16 @@ rc=$?
 out=$("$analyse" inspect "$tmp/impact/impact.ini" 2>&1)
 [ $? -eq 2 ] || fail "impact.ini accepted: $out"
 
+# analyse reduce on a .fstat without contacts of the chosen base wall: exit 2, one line naming the walls found
+# (ObliqueImpactSelfTest.fstat: every contact has j = -1, wall 0), no JSON written
+cp "$samples/ObliqueImpactSelfTest.fstat" "$tmp/oblique.fstat"
+out=$("$analyse" reduce "$tmp/oblique.fstat" --wall-index 3 2>&1)
+rc=$?
+[ $rc -eq 2 ] && [ "$(printf '%s\n' "$out" | wc -l)" -eq 1 ] && grep -qF "no contact with wall 3" <<<"$out" &&
+    grep -qF "wall indices in contact: 0" <<<"$out" || fail "reduce without the base wall: exit status $rc: $out"
+[ ! -e "$tmp/oblique-reduce.json" ] || fail "reduce without the base wall wrote oblique-reduce.json"
+"$analyse" reduce "$tmp/oblique.fstat" --wall-index 0 >"$tmp/reduce.out" 2>&1 || fail "reduce wall 0: $(cat "$tmp/reduce.out")"
+
 if [ $failures -ne 0 ]; then
     echo "$failures failures; the outputs are kept in $tmp"
     exit 1
