@@ -4,8 +4,10 @@
 /// for M_w = 3.4914 kg), W* is the mean of F_base over --rest-window seconds at rest; the steel projectile is placed
 /// --placement-gap above the highest grain beneath it with the speed of its free fall from h0 (--flight simulates the
 /// fall instead); F_base, the wall's x and velocity and the projectile's z and v_z are logged at every step to
-/// impact.log, the .fstat of the wall contacts every --fstat-every steps; the run stops --after-peak seconds after the
-/// maximum of F_base. One summary line is printed and written with every input to summary.json.
+/// impact.log, the .fstat of the wall contacts (and the grain pairs with --fstat-pairs) and the .ene every
+/// --fstat-every steps (--save-count: .data, .fstat and .ene every n steps); the run stops --after-peak seconds after
+/// the maximum of F_base and writes its final state to impact.restart (not with --no-restart). One summary line is
+/// printed and written with every input to summary.json.
 ///   impact --v0 10 --out impact-ref
 #include "scene/BedLoading.h"
 #include "scene/DriverCommon.h"
@@ -25,7 +27,8 @@ struct Options {
     std::string out = "impact-out", integrator = "verlet", damping = "constant";
     double stiffness = p.stiffness, overlapLimit = 0.5;
     bool unchecked = false;
-    unsigned vtkEvery = 0, dataEvery = 0;
+    unsigned vtkEvery = 0, dataEvery = 0, saveCount = 0;
+    bool noRestart = false;
     int threads = 1;
 };
 
@@ -60,7 +63,13 @@ po::options_description optionTable(Options& o) {
         "after-peak", po::value(&p.afterPeak)->default_value(p.afterPeak), "run time after the peak of F_base [s]")(
         "until-wall-rest", po::bool_switch(&p.untilWallRest),
         "run on after --after-peak until the movable wall has been at rest 1 ms (dx_max complete)")(
-        "fstat-every", po::value(&p.fstatEvery)->default_value(p.fstatEvery), "steps between .fstat frames")(
+        "fstat-every", po::value(&p.fstatEvery)->default_value(p.fstatEvery), "steps between .fstat and .ene frames")(
+        "fstat-pairs", po::bool_switch(&p.fstatPairs),
+        "impact.fstat lists the grain pairs too, each twice (i-j and j-i, as MercuryDPM), not the wall contacts only")(
+        "save-count", po::value(&o.saveCount)->default_value(0),
+        "impact.data, .fstat and .ene every n steps, in step (MercuryDPM's saveCount; not with --data-every or "
+        "--fstat-every; 0: those options decide)")(
+        "no-restart", po::bool_switch(&o.noRestart), "do not write the final state as impact.restart")(
         "vtk-every", po::value(&o.vtkEvery)->default_value(0), "ParaView output every n steps (0: none)")(
         "data-every", po::value(&o.dataEvery)->default_value(0),
         "impact.data (MercuryDPM's xballs format: positions, velocities, radii) every n steps (0: none)");
@@ -86,6 +95,13 @@ void checkOptions(Options& o, const po::variables_map& given) {
     driver::requireInRange("placement-gap", p.placementGap, 0, 0.1, "m");
     driver::requireInRange("after-peak", p.afterPeak, 0, 10, "s");
     if (p.fstatEvery == 0) fail("--fstat-every must be >= 1");
+    if (o.saveCount > 0) {
+        if (driver::isGiven(given, "data-every") || driver::isGiven(given, "fstat-every"))
+            fail("--save-count {} sets .data, .fstat and .ene together; give it or --data-every/--fstat-every, not both",
+                 o.saveCount);
+        o.dataEvery = p.fstatEvery = o.saveCount;
+    }
+    p.writeRestart = !o.noRestart;
     if (p.stiffnessGiven) p.setStiffnessKeepingRestitution(o.stiffness);
     scene::applyDampingOption(p, o.damping);
 }

@@ -126,7 +126,7 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_afte
 
     def impact(sweep, name, rel, v0, h0=H0, rp=0.005, k=None, after=after_peak, wall_rest=False):
         args = ["--from", os.path.join(rel.outdir, "release.restart"), "--v0", f"{v0:.10g}", "--h0", f"{h0:.10g}",
-                "--projectile-radius", f"{rp:g}", "--after-peak", f"{after:g}"]
+                "--projectile-radius", f"{rp:g}", "--after-peak", f"{after:g}", "--no-restart"]  # 15 MB each
         if wall_rest:  # on until the wall stops: its largest displacement (docs/study-budget.md)
             args += ["--until-wall-rest"]
         if k:

@@ -21,14 +21,15 @@ skip() { echo "skipped: needs root to mount a tmpfs${1:+ ($1)}"; exit 77; }
 [ "$(id -u)" = 0 ] || skip
 case $kind in
 impact | impact_large)
-  # about 300 KB in six files, --fstat-every 1: the projectile (1 mm, slow enough that no overlap warning joins the
+  # about 300 KB in seven files, --fstat-every 1: the projectile (1 mm, slow enough that no overlap warning joins the
   # error line) falls onto the base where the tiny bed has no grain; the run ends just after the peak (impact_large:
   # after 0.4 ms at rest, 2 MB)
   rest=1e-5
   [ "$kind" = impact_large ] && rest=4e-4 step=16384
   args=(--from "$bed" --threads 1 --fstat-every 1 --data-every 10 --projectile-radius 0.001 --v0 2 --h0 0.002
         --placement-gap 2e-5 --rest-window "$rest" --after-peak 1e-5)
-  outputs="impact.data impact.ene impact.fstat impact.ini impact.log summary.json" record=summary.json rewritten= ;;
+  outputs="impact.data impact.ene impact.fstat impact.ini impact.log impact.restart summary.json" record=summary.json
+  rewritten= ;;
 release | resume)
   # release: about 150 KB; the checkpoint release.restart is rewritten (a second copy while it is replaced). resume:
   # killed after its first checkpoints, some 0.8 s before its end; resumed with what the checkpoint says

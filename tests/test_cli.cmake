@@ -60,12 +60,23 @@ cli_error(prepare_not_restart "is not a restart file of fill"
 # A write that fails (DPM_FAIL_OUTPUT=<name>: every write to that output fails as on a full disk) at each of an
 # impact's outputs (a short impact on the shipped bed, slow enough that no overlap warning joins the error line): the
 # run removes the files it had already finished, so nothing is left
-foreach(output impact.fstat impact.ene impact.log impact.data summary.json impact.ini)
-  cli_error(impact_write_${output} "cannot write output file .*${output}.*: No space left on device"
+foreach(output impact.fstat impact.ene impact.log impact.data impact.restart summary.json impact.ini)
+  # test and folder names without the output's name (DPM_FAIL_OUTPUT matches any part of the path)
+  string(REPLACE "." "_" tag ${output})
+  cli_error(impact_write_${tag} "cannot write output file .*/out/${output}.*: No space left on device"
             ${CMAKE_COMMAND} -E env DPM_FAIL_OUTPUT=${output} $<TARGET_FILE:impact> --data-every 1000 --threads 1
             --from ${PROJECT_SOURCE_DIR}/data/released-3.4914.restart --v0 3 --rest-window 0.001 --after-peak 0.0005
-            --out @TMP@/impact_write_${output})
+            --out @TMP@/out)
 endforeach()
+# --save-count sets the three files together: a separate count beside it is refused, not silently overridden
+cli_error(impact_save_count_mix "--save-count 10 sets .data, .fstat and .ene together; give it or --data-every/--fstat-every, not both"
+          $<TARGET_FILE:impact> --save-count 10 --fstat-every 5 --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt
+          --out @TMP@/impact_save_count_mix)
+# Not bad input, but beside the impact's outputs above: --fstat-pairs (each pair twice, walls once, against the
+# contacts of the .data frame), --save-count's frames in step, deltat's sign, impact.restart and --no-restart.
+add_test(NAME impact_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/impact_outputs.sh $<TARGET_FILE:impact>
+         ${PROJECT_SOURCE_DIR}/data/released-3.4914.restart)
+set_tests_properties(impact_outputs PROPERTIES TIMEOUT 120)
 cli_error(release_write_checkpoint "cannot write output file .*release.restart.*: No space left on device"
           ${CMAKE_COMMAND} -E env DPM_FAIL_OUTPUT=release.restart $<TARGET_FILE:release>
           --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out @TMP@/release_write_checkpoint)

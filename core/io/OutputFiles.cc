@@ -71,7 +71,7 @@ void FstatWriter::write(const DPMBase& s, File& f, bool wallsOnly) {
             if (u < pairs.size()) {
                 const PairRecord& r = pairs[u];
                 const Interaction c = s.makePairInteraction(r);
-                const double dt = r.spring.getLength();
+                const double dt = -r.spring.getLength(); // MercuryDPM's sign: minus the spring's length
                 if (!c.getP()->isFixed())
                     line(out, r.idP, static_cast<int>(r.idI), c.getContactPoint(), c.getOverlap(), dt, r.fn, r.ft,
                          c.getNormal());
@@ -81,7 +81,7 @@ void FstatWriter::write(const DPMBase& s, File& f, bool wallsOnly) {
             } else {
                 const Interaction& c = walls[u - pairs.size()];
                 line(out, c.getP()->getId(), -1 - c.getWallIndex(), c.getContactPoint(), c.getOverlap(),
-                     c.getTangentialOverlap().getLength(), c.getNormalForce(), c.getTangentialForce(), -c.getNormal());
+                     -c.getTangentialOverlap().getLength(), c.getNormalForce(), c.getTangentialForce(), -c.getNormal());
             }
         }
     };

@@ -20,7 +20,8 @@ void writeDataFrame(const DPMBase& s, File& f);
 
 /// Writes .fstat frames: three comment lines, then "time i j cx cy cz delta deltat fn ft nx ny nz tx ty tz" per
 /// contact; walls as j = -1 - wallIndex with the wall's own normal (from the grain into the wall); particle pairs
-/// once from each side (as MercuryDPM lists them). The text is formatted in blocks on the run's threads and written
+/// once from each side (as MercuryDPM lists them); deltat is minus the tangential spring's length, as MercuryDPM
+/// writes it (-0 without a spring). The text is formatted in blocks on the run's threads and written
 /// in block order: the same bytes for any number of threads.
 class FstatWriter {
 public:

@@ -18,10 +18,14 @@ void Impact::setOutputs(const std::string& out, unsigned dataEvery) {
     if (dataEvery > 0) dataFile.setSaveCount(dataEvery);
     fStatFile.setFileType(FileType::ONE_FILE);
     fStatFile.setSaveCount(p.fstatEvery);
-    setFstatWallContactsOnly(true);
+    setFstatWallContactsOnly(!p.fstatPairs);
     eneFile.setFileType(FileType::ONE_FILE);
     eneFile.setSaveCount(p.fstatEvery);
-    restartFile.setFileType(FileType::NO_FILE);
+    restartFile.setFileType(FileType::NO_FILE); // no checkpoints during the run; the final state: actionsAfterSolve
+}
+
+void Impact::actionsAfterSolve() {
+    if (p.writeRestart) writeRestartFile();
 }
 
 void Impact::setupInitialConditions() {

@@ -39,7 +39,9 @@ struct ImpactParameters : SceneParameters {
     bool untilWallRest = false;
     double wallRestTime = 1e-3;      ///< [s]
     bool flight = false;             ///< simulate the free fall from h0
-    unsigned fstatEvery = 100;       ///< steps between .fstat frames of the wall contacts
+    unsigned fstatEvery = 100;       ///< steps between .fstat (and .ene) frames
+    bool fstatPairs = false;         ///< .fstat lists the grain pairs too (each twice, i-j and j-i), not walls only
+    bool writeRestart = true;        ///< write the final state as impact.restart
 };
 
 class Impact : public Mercury3D {
@@ -49,8 +51,9 @@ public:
     ImpactParameters p;
     File log; ///< impact.log: one row a step
 
-    /// The outputs in `out`: impact.log every step, the wall contacts' .fstat and the .ene every fstatEvery steps,
-    /// impact.data every `dataEvery` steps (0: none); no restart file.
+    /// The outputs in `out`: impact.log every step, the .fstat (wall contacts, and the grain pairs with fstatPairs)
+    /// and the .ene every fstatEvery steps, impact.data every `dataEvery` steps (0: none); the final state as
+    /// impact.restart unless writeRestart is off.
     void setOutputs(const std::string& out, unsigned dataEvery);
 
     void setupInitialConditions() override;
@@ -60,6 +63,8 @@ public:
     /// of the pass at t, the same numbers the .fstat frame of that step holds.
     void writeOutputFiles() override;
     bool continueSolve() const override { return !done_; }
+    /// impact.restart: the final state, after the final frames (writeRestart).
+    void actionsAfterSolve() override;
     /// End estimate: the peak comes ~1-2 ms after contact, at ~h/v after placement.
     double getTargetTime() const override;
 
