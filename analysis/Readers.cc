@@ -44,13 +44,6 @@ constexpr std::array<const char*, 6> fstatBox{"xmin", "ymin", "zmin", "xmax", "y
 constexpr std::array<const char*, 2> fstatRadii{"rmin", "rmax"};
 constexpr std::array<const char*, 13> fstatColumns{"cx", "cy", "cz", "delta", "deltat", "fn", "ft",
                                                    "nx", "ny", "nz", "tx",    "ty",     "tz"};
-/// Columns in which NaN is a value: "not yet" (the impact log's projectile columns before the projectile is placed)
-/// and "none" (the centre of mass MercuryDPM writes into a .ene for a system without particles). Everywhere else a
-/// table holds physical quantities, which are finite.
-bool mayBeNaN(const std::string& column) {
-    return column == "z_p" || column == "vz_p" || column.rfind("centerOfMass", 0) == 0 || column == "X_COM" ||
-           column == "Y_COM" || column == "Z_COM";
-}
 /// A token that reads as a number (a headerless table's first row).
 bool isNumber(const std::string& s) {
     try {
@@ -88,6 +81,11 @@ std::vector<std::string> fields(const std::string& line) {
     return out;
 }
 } // namespace
+
+bool mayBeNaN(const std::string& column) {
+    return column == "z_p" || column == "vz_p" || column.rfind("centerOfMass", 0) == 0 || column == "X_COM" ||
+           column == "Y_COM" || column == "Z_COM";
+}
 
 std::vector<DataFrame> readDataFile(const std::string& path) {
     auto in = open(path, ".data");

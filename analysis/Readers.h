@@ -61,6 +61,10 @@ struct Table {
     std::string source;
     bool oldHeader = false; ///< readEneFile mapped MercuryDPM's older names (`t`, `ene_gra`, ...)
 };
+/// Columns of a table in which NaN is a value: "not yet" (the impact log's projectile columns before the projectile is
+/// placed) and "none" (the centre of mass MercuryDPM writes into a .ene for a system without particles). Everywhere
+/// else a table holds physical quantities, which must be finite.
+bool mayBeNaN(const std::string& column);
 /// Reads a .ene file (ours or MercuryDPM's; old headers "t ene_gra ene_kin ..." or "time ene_gra ..." are mapped to
 /// the current names, `t` to `time`). NaN is a value in the centre of mass columns only (MercuryDPM's empty system).
 Table readEneFile(const std::string& path);

@@ -267,7 +267,7 @@ Check checkTable(const std::string& path) {
         if (r.size() != t.columns.size())
             return fmt::format("a row of {} values for {} columns", r.size(), t.columns.size());
         for (std::size_t c = 0; c < r.size(); ++c)
-            if (!std::isfinite(r[c]) && !(std::isnan(r[c]) && (t.columns[c] == "z_p" || t.columns[c] == "vz_p")))
+            if (!std::isfinite(r[c]) && !(std::isnan(r[c]) && analysis::mayBeNaN(t.columns[c])))
                 return fmt::format("column '{}' value {}", t.columns[c], r[c]);
     }
     return {};
