@@ -46,7 +46,7 @@ def build_dir():
 
 @pytest.fixture(scope="session")
 def short_run(build_dir, tmp_path_factory):
-    """The folder of one short impact (impact.log, .fstat, .ene, .data, summary.json), made once per session."""
+    """The folder of one short impact (impact.log, .fstat, .ene, .data, summary.json), made once per test run."""
     out = tmp_path_factory.mktemp("impact") / "run"
     cmd = [str(build_dir / "impact"), "--out", str(out)] + SHORT_IMPACT
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=300)
