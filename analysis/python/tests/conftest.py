@@ -1,11 +1,9 @@
-"""Shared set-up of the dpmimpact tests: a temporary base folder of their own (removed when every test passes, kept
-and printed otherwise), the project's programs from $DPM_BUILD, and one short impact shared by every test of a run."""
+"""Shared set-up of the dpmimpact tests: the project's programs from $DPM_BUILD, and one short impact shared by every
+test of a run (run_tests.sh gives them a temporary folder of their own, removed when every test passes)."""
 import json
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 import pytest
@@ -19,23 +17,7 @@ sys.path.insert(0, str(HERE.parent))  # the package, also when PYTHONPATH does n
 SHORT_IMPACT = ["--after-peak", "0.002", "--fstat-every", "100", "--data-every", "1000", "--threads", "1"]
 
 
-def pytest_configure(config):
-    if not config.option.basetemp:
-        config.option.basetemp = tempfile.mkdtemp(prefix="dpm-python-readers-", dir=os.environ.get("TMPDIR"))
-        config._dpm_own_basetemp = config.option.basetemp
-
-
-def pytest_sessionfinish(session, exitstatus):
-    base = getattr(session.config, "_dpm_own_basetemp", None)
-    if base is None:
-        return
-    if exitstatus == 0:
-        shutil.rmtree(base, ignore_errors=True)
-    else:
-        print("\nkept the files of the failed tests in %s" % base)
-
-
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")
 def build_dir():
     """The folder of the project's programs: $DPM_BUILD (the ctest sets it), else the repository's build/."""
     d = Path(os.environ.get("DPM_BUILD") or REPO / "build")
@@ -44,7 +26,7 @@ def build_dir():
     return d
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")
 def short_run(build_dir, tmp_path_factory):
     """The folder of one short impact (impact.log, .fstat, .ene, .data, summary.json), made once per test run."""
     out = tmp_path_factory.mktemp("impact") / "run"
@@ -55,7 +37,7 @@ def short_run(build_dir, tmp_path_factory):
     return out
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")
 def fill_json():
     """The shipped fill's summary (its N grains are the bed of data/released-3.4914.restart)."""
     with open(REPO / "data" / "fill.json") as fh:

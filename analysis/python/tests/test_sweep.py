@@ -7,7 +7,7 @@ import sys
 import pytest
 
 import dpmimpact as dpm
-from conftest import REPO
+from .conftest import REPO
 
 
 def _sweep_module():
