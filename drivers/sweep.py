@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Sweeps of the paper reproduction: independent runs of the drivers, resumable, a results table.
 
-  drivers/sweep.py SWEEP [SWEEP ...] --out DIR [--jobs 2] [--bin build] [--bed data/fill.restart | --fill-seed N]
+  drivers/sweep.py SWEEP [SWEEP ...] --out DIR [--jobs 2] [--bin build] [--from data/fill.restart | --fill-seed N]
   drivers/sweep.py table1 --out sweep --dry-run               # list the runs
   drivers/sweep.py table1 fig9 --out sweep --slurm submit.sh [--partition P --account A --mem 2G --time-limit T
                    --cpus-per-task N --preamble modules.sh]  # Slurm job arrays instead of running here: bash submit.sh
@@ -14,6 +14,10 @@ Sweeps (paper Sec. III-IV):
   fig11    the same speeds with grains ten times stiffer (k = 1.2e6 N/m, t_c and the time step from the new stiffness):
            its own fill and release first (Fig. 11)
   fig12    projectile radius 5, 10, 20, 40 mm at the four v0 (16 impacts; Fig. 12)
+  ensemble F_max against M_w with the bed's scatter (paper Figs. 7-8): 8 masses (the heaviest and lightest of Table I
+           and those around where the walls start to slide), 3 fills (--seeds; seed 1 is the shipped bed), each
+           released and hit at 3 points (the centre and 5 mm, a mean grain diameter, either side of it along y, at
+           the same distance from the movable wall) at v0 = 10 and 5 m/s (144 impacts; docs/ensemble.md)
   reduced  a few masses at one velocity (3.4914 and 1.0474 kg, v0 = 10 m/s): the pipeline end to end, for the tests
 The releases run at the bed's own time step (t_c/50; --release-time-step-factor) to 1e-5 M g d
 (--release-tolerance). The table1 impacts stop 3 ms after the peak once the movable wall has been at rest 1 ms
@@ -44,7 +48,11 @@ BED_TOP = 0.0954  # height of the projectile's centre at first contact on the sh
 H0, G = 0.2, 9.8
 STIFF_K = 1.2e6
 STIFF_TC = 55e-6 * math.sqrt(1.2e5 / STIFF_K)
-COLUMNS = ["sweep", "run", "status", "wall_mass_kg", "v0_mps", "h0_m", "projectile_radius_m", "stiffness_Npm",
+ENSEMBLE_MASSES = [3.4914, 2.0948, 1.3966, 1.0474, 0.931, 0.8146, 0.4655, 0.2606]  # from Table I [kg]
+ENSEMBLE_V0S = [10.0, 5.0]
+ENSEMBLE_OFFSETS_Y = [0.0, -0.005, 0.005]  # impact points: y offsets from the centre [m]
+SHIPPED_BED = os.path.join(REPO, "data", "fill.restart")  # build/fill --seed 1, bit for bit (ctest -L long)
+COLUMNS = ["sweep", "run", "status", "fill_seed", "offset_y_m", "wall_mass_kg", "v0_mps", "h0_m", "projectile_radius_m", "stiffness_Npm",
            "v_impact_mps", "W_star_N", "F_max_N", "t_peak_s", "t_contact_s", "dx_max_m", "dx_release_m",
            "max_overlap_ratio", "energy_error", "time_step_s", "wall_s", "threads", "dir"]
 
@@ -101,7 +109,7 @@ def table1_masses():
 
 
 def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_after_peak=0.003,
-                release_tolerance=1e-5, release_time_step_factor=0, fill_seed=None):
+                release_tolerance=1e-5, release_time_step_factor=0, fill_seed=None, seeds=(1, 2, 3)):
     tasks, by_name = [], {}
 
     def add(t):
@@ -110,29 +118,36 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_afte
             tasks.append(t)
         return by_name[t.name]
 
+    def seed_fill(seed):
+        return add(Task(f"fill-seed{seed}", "fill", os.path.join(out, "fills", f"seed{seed}"), ["--seed", str(seed)]))
+
     bed_fill = None
-    if fill_seed is not None:  # the sweep's own bed instead of --bed (seed 1 is the shipped data/fill.restart)
-        bed_fill = add(Task(f"fill-seed{fill_seed}", "fill", os.path.join(out, "fills", f"seed{fill_seed}"),
-                            ["--seed", str(fill_seed)]))
+    if fill_seed is not None:  # the sweep's own bed instead of --from (seed 1 is the shipped data/fill.restart)
+        bed_fill = seed_fill(fill_seed)
         bed = os.path.join(bed_fill.outdir, "fill.restart")
 
-    def release(mass, source=bed, tag=""):
+    def release(mass, source=bed, tag="", fill=None):
         args = ["--from", source, "--wall-mass", f"{mass:g}", "--t-max", "10", "--settle-tolerance",
                 f"{release_tolerance:g}"]
         if release_time_step_factor:  # 0: the bed's own time step
             args += ["--time-step-factor", f"{release_time_step_factor:g}"]
+        fill = fill or (bed_fill if source == bed else None)
         return add(Task(f"release{tag}-{mass:g}", "release", os.path.join(out, "releases", f"{tag or 'bed'}-{mass:g}"),
-                        args, [bed_fill.name] if bed_fill and source == bed else []))
+                        args, [fill.name] if fill else []))
 
-    def impact(sweep, name, rel, v0, h0=H0, rp=0.005, k=None, after=after_peak, wall_rest=False):
+    def impact(sweep, name, rel, v0, h0=H0, rp=0.005, k=None, after=after_peak, wall_rest=False, offset_y=0.0,
+               seed=None):
         args = ["--from", os.path.join(rel.outdir, "release.restart"), "--v0", f"{v0:.10g}", "--h0", f"{h0:.10g}",
                 "--projectile-radius", f"{rp:g}", "--after-peak", f"{after:g}", "--no-restart"]  # 15 MB each
         if wall_rest:  # on until the wall stops: its largest displacement (docs/study-budget.md)
             args += ["--until-wall-rest"]
         if k:
             args += ["--stiffness", f"{k:g}"]
+        if offset_y:
+            args += ["--offset-y", f"{offset_y:g}"]
         meta = dict(sweep=sweep, run=name, wall_mass_kg=rel.args[3], v0_mps=v0, h0_m=h0, projectile_radius_m=rp,
-                    stiffness_Npm=k or 1.2e5)
+                    stiffness_Npm=k or 1.2e5, offset_y_m=offset_y,
+                    fill_seed=seed if seed is not None else (fill_seed if fill_seed is not None else ""))
         return add(Task(f"{sweep}/{name}", "impact", os.path.join(out, sweep, name), args, [rel.name], meta))
 
     for sweep in sweeps:
@@ -162,13 +177,26 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_afte
             for v in SPEEDS:
                 v0, h0 = speed_setup(v)
                 impact(sweep, f"v{v:g}", rel, v0, h0, k=STIFF_K)
+        elif sweep == "ensemble":
+            for seed in seeds:
+                if seed == 1 and bed == SHIPPED_BED and fill_seed is None:
+                    source, fill = bed, None  # the shipped bed is fill --seed 1
+                else:
+                    fill = seed_fill(seed)
+                    source = os.path.join(fill.outdir, "fill.restart")
+                for m in masses or ENSEMBLE_MASSES:
+                    rel = release(m, source, f"seed{seed}", fill)
+                    for v0 in v0s or ENSEMBLE_V0S:
+                        for dy in ENSEMBLE_OFFSETS_Y:
+                            impact(sweep, f"seed{seed}/M{m:g}-v{v0:.4g}-y{dy * 1e3:+g}mm", rel, v0,
+                                   after=table1_after_peak, offset_y=dy, seed=seed)
         elif sweep == "fig12":
             rel = release(REFERENCE_MASS)
             for rp in (0.005, 0.01, 0.02, 0.04):
                 for v0 in V0S:
                     impact(sweep, f"r{rp * 1e3:g}mm-v{v0:.4g}", rel, v0, rp=rp)
         else:
-            raise UsageError(f"unknown sweep '{sweep}' (table1, fig9, fig11, fig12, reduced)")
+            raise UsageError(f"unknown sweep '{sweep}' (table1, fig9, fig11, fig12, ensemble, reduced)")
     return tasks
 
 
@@ -424,7 +452,7 @@ def write_slurm(path, tasks, argv, out, opts):
     # Dependencies: Slurm's belong to a whole job array, not to one of its tasks, so one impact array would wait for
     # every release (and one failed release would block every impact). So a stage's runs are submitted in one array per
     # set of runs they need: the impacts of one release form an array that waits only for that release's array task
-    # (afterok:<jobid>_<task>), and starts as soon as it ends; the releases from the same fill (or from --bed) form one.
+    # (afterok:<jobid>_<task>), and starts as soon as it ends; the releases from the same fill (or from --from) form one.
     # --kill-on-invalid-dep cancels the runs of a failed one instead of leaving them pending for ever.
     # (aftercorr would pair task i with task i, which needs one impact per release.)
     by_name = {t.name: (t.kind, i) for kind in STAGES for i, t in enumerate(x for x in tasks if x.kind == kind)}
@@ -507,7 +535,7 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--bin", default=os.path.join(REPO, "build"))
-    ap.add_argument("--bed", default=os.path.join(REPO, "data", "fill.restart"), help="settled bed (a fill's restart)")
+    ap.add_argument("--from", dest="bed", default=SHIPPED_BED, help="settled bed (a fill's restart)")
     ap.add_argument("--after-peak", type=float, default=0.02, help="impact run time after the peak [s] (fig9, fig11, "
                     "fig12, reduced: at 0.25 m/s the peak comes 14 ms after contact)")
     ap.add_argument("--table1-after-peak", type=float, default=0.003,
@@ -521,8 +549,9 @@ def main():
                     help="the releases' time step dt = factor x t_c (0, the default: the bed's own, the fill's t_c/50; "
                     "the impacts keep t_c/50 whatever the release used). 0.1 is five times cheaper but raises the mean "
                     "F_max of the walls that slide by 13 %% at 10 m/s: docs/speed-accuracy.md")
-    ap.add_argument("--fill-seed", type=int, help="make the bed with build/fill --seed N first, instead of --bed "
+    ap.add_argument("--fill-seed", type=int, help="make the bed with build/fill --seed N first, instead of --from "
                     "(seed 1 gives the shipped data/fill.restart, bit for bit)")
+    ap.add_argument("--seeds", default="1,2,3", help="ensemble: the fills' seeds (1: the shipped bed, unless --from)")
     ap.add_argument("--masses", help="comma-separated wall masses instead of the sweep's")
     ap.add_argument("--v0", help="comma-separated v0 instead of the sweep's")
     mode = ap.add_mutually_exclusive_group()
@@ -545,7 +574,7 @@ def main():
     if a.jobs < 1 or a.jobs > 256:
         raise UsageError(f"--jobs {a.jobs} is out of range; allowed: [1, 256]")
     if not os.path.exists(a.bed):
-        raise UsageError(f"--bed '{a.bed}' does not exist")
+        raise UsageError(f"--from '{a.bed}' does not exist")
     slurm_opts = [o for o in ("partition", "account", "mem", "time_limit", "preamble") if getattr(a, o)]
     if not a.slurm and (slurm_opts or a.cpus_per_task != 1):
         raise UsageError(f"--{(slurm_opts or ['cpus_per_task'])[0].replace('_', '-')} needs --slurm")
@@ -572,12 +601,22 @@ def main():
             return [float(x) for x in s.split(",")] if s else None
         except ValueError:
             raise UsageError(f"{opt} '{s}' is not a comma-separated list of numbers") from None
+    def seeds(s):
+        try:
+            v = [int(x) for x in s.split(",")]
+        except ValueError:
+            raise UsageError(f"--seeds '{s}' is not a comma-separated list of integers") from None
+        if any(x < 1 for x in v) or len(set(v)) != len(v):
+            raise UsageError(f"--seeds '{s}': the seeds must be distinct and at least 1")
+        return v
     tasks = build_tasks(a.sweeps, a.out, a.bed, a.after_peak, floats("--masses", a.masses), floats("--v0", a.v0),
-                        a.table1_after_peak, a.release_tolerance, a.release_time_step_factor, a.fill_seed)
-    argv = a.sweeps + ["--out", a.out, "--bed", a.bed, "--bin", a.bin, "--after-peak", f"{a.after_peak:g}",
+                        a.table1_after_peak, a.release_tolerance, a.release_time_step_factor, a.fill_seed,
+                        seeds(a.seeds))
+    argv = a.sweeps + ["--out", a.out, "--from", a.bed, "--bin", a.bin, "--after-peak", f"{a.after_peak:g}",
                        "--table1-after-peak", f"{a.table1_after_peak:g}", "--release-tolerance",
                        f"{a.release_tolerance:g}", "--release-time-step-factor", f"{a.release_time_step_factor:g}"]
     argv += ["--fill-seed", str(a.fill_seed)] if a.fill_seed is not None else []
+    argv += ["--seeds", a.seeds] if "ensemble" in a.sweeps else []
     argv += (["--masses", a.masses] if a.masses else []) + (["--v0", a.v0] if a.v0 else [])
     if a.dry_run:
         for t in tasks:
