@@ -176,6 +176,8 @@ add_test(NAME read_only COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/read_only.sh $<TARGE
          ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
 set_tests_properties(read_only PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME sweep_eta COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_eta.py ${PROJECT_SOURCE_DIR})
+# scripts/release-vs-eq9.py on made-up releases: the push at rest, the critical mass, Eq. 9's slide.
+add_test(NAME release_vs_eq9 COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/release_vs_eq9.py ${PROJECT_SOURCE_DIR})
 # The sweep's Slurm scripts without Slurm: #SBATCH options, quoted paths, logs, each impact on its own release.
 add_test(NAME sweep_slurm_scripts COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm_scripts.py
          ${PROJECT_SOURCE_DIR})
