@@ -1,7 +1,7 @@
 """The report generator behind scripts/report.py, one module per concept.
 
 generator      Report: the order of the steps (load, fits, checks, figures, report.md and summary.json)
-constants      the paper's values, the geometry of Eqs. 8-13, the sweeps, results.csv's columns, colours
+constants      the paper's values, the geometry of Eqs. 8-13, the sweeps, colours
 common         the progress log, number parsing and formatting, Table I's nominal v0
 stats          Kendall's tau, mean and standard deviation, the chi^2 survival function
 laws           the paper's laws (Eqs. 7, 9-13, 17) for the curves

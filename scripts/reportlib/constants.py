@@ -1,5 +1,5 @@
 """Constants of the report: the paper's fitted values, the geometry of Eqs. 8-13, the sweeps and results.csv's columns,
-the checks' thresholds and the figures' colours."""
+the checks' thresholds and the figures' colours (results.csv's columns are dpmimpact's, analysis/python)."""
 import math
 from pathlib import Path
 
@@ -21,10 +21,8 @@ X0, Y0, AREA, ETA, MREF = 0.1, 0.16, 0.01, 0.21, 3.49
 STATIC_MASS = 3.4914
 ALPHA_P_MIN = 0.05  # the alpha(r_p) check: alphas consistent at the 95 % level
 NOMINAL_V0 = [(10.0, "10"), (10 / math.sqrt(2), "10/√2"), (10 / math.sqrt(4), "10/√4"), (10 / math.sqrt(8), "10/√8")]
-REQUIRED = ["sweep", "status", "wall_mass_kg", "v0_mps", "F_max_N", "dir"]
-NUMERIC = ["wall_mass_kg", "v0_mps", "h0_m", "projectile_radius_m", "stiffness_Npm", "v_impact_mps", "W_star_N",
-           "F_max_N", "t_peak_s", "dx_max_m", "dx_release_m", "max_overlap_ratio", "energy_error", "wall_s", "threads"]
-SWEEPS = ["table1", "fig9", "fig11", "fig12"]
+SWEEPS = ["table1", "fig9", "fig11", "fig12"]  # the paper's: a note when one is absent
+OPTIONAL_SWEEPS = ["ensemble"]  # drawn when present (F_max(M_w) over fills and impact points)
 SLID_M = 1e-3  # a wall whose release moved it more than this [m] "slid" (the trend check's split)
 # rainbow from blue (largest mass) to red (lightest), as in the paper's Figs. 7, 8 and 13
 PALETTE = [(0.0, (0, 0, 255)), (0.33, (0, 200, 255)), (0.5, (0, 190, 0)), (0.67, (240, 200, 0)), (1.0, (255, 0, 0))]

@@ -18,12 +18,12 @@ class ForceFigures:
             return None
         try:
             lg = read_log(p)
-        except (OSError, InputError) as e:
-            self.notes.append("Unreadable %s: %s" % (p, e))
+        except InputError as e:
+            self.notes.append("Unreadable %s." % e)  # the reader's message names the file and the line
             return None
         tc, note = contact_time(read_summary(self.run_dir(r)), lg)
-        t = [(x - tc) * 1e3 for x in lg["time"]]
-        f = lg["F_base"]
+        t = ((lg["time"] - tc) * 1e3).tolist()
+        f = lg["F_base"].tolist()
         if t_from is not None:
             i0 = bisect.bisect_left(t, t_from)
             t, f = t[i0:], f[i0:]

@@ -151,8 +151,10 @@ class MassFigures:
         s = ["set logscale xy", "set xlabel 'M_w [kg]'", "set ylabel '%s'" % ylabel,
              "set key bottom left", "set yrange [%g:%g]" % (lo / 3, hi * 3), "set format y '10^{%L}'",
              "plot " + ", ".join(plots)]
-        what = ("The movable wall's maximum displacement during the impact" if self.args.dx == "impact" else
-                "The movable wall's largest displacement from X_0, its release's and the impact's together (`--dx total`)")
+        what = ("The movable wall's maximum displacement during the impact alone (`--dx impact`)"
+                if self.args.dx == "impact" else
+                "The movable wall's largest displacement from X_0, its release's and the impact's together (Eq. 10's "
+                "width change; `--dx impact` takes the impact's alone)")
         fig.caption = ("%s against its mass, each v0, with the Eq. 9 fit to the v0 = %s m/s runs (paper: Δx_0 = "
                        "29.8 m, ζ = 102.3)." % (what, v0_label(self.eq9_v0)))
         self.render(fig, "\n".join(s))

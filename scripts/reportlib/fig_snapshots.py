@@ -1,6 +1,6 @@
 """Fig. 4: side views of the bed before, during and after the impact, from a run's impact.data."""
 from .common import fmt, fnum, isfin
-from .inputs import InputError, index_xballs, read_summary, read_xballs_frame
+from .inputs import InputError, log_clock_offset, read_summary, read_xballs, xballs_frame
 from .plotting import gp_palette, gp_str
 
 
@@ -22,8 +22,8 @@ class SnapshotFigure:
         path = self.run_dir(src) / "impact.data"
         fig.sweeps = ["%s (run %s)" % (src["sweep"], src["run"] or src["dir"])]
         try:
-            frames = index_xballs(path)
-        except (OSError, InputError, ValueError) as e:
+            data, frames = read_xballs(path)
+        except InputError as e:
             fig.note = "unreadable %s: %s" % (path, e)
             return
         if not frames:
@@ -31,7 +31,7 @@ class SnapshotFigure:
             return
         summ = read_summary(self.run_dir(src))
         times, choice, tc = self._snapshot_choice(fig, frames, summ)
-        panels, vmax, ztop, xlo, xhi = self._snapshot_panels(path, frames, times, choice, tc)
+        panels, vmax, ztop, xlo, xhi = self._snapshot_panels(data, frames, times, choice, tc)
         zlo = min(p[4] for p in panels)
         ztop = ztop + 0.1 * (ztop - zlo)
         lay = [(0.25, 0.5), (0.0, 0.0), (0.5, 0.0)]
@@ -55,32 +55,32 @@ class SnapshotFigure:
 
     def _snapshot_choice(self, fig, frames, summ):
         """The three frames shown: before contact, nearest the peak and the last (else first, middle and last);
-        returns the frames' times on the run's clock, [(label, frame index)] and t_contact (nan if unusable)."""
+        returns the frames' times on the clock of t_contact_s, [(label, frame index)] and t_contact (nan if
+        unusable)."""
         tc, tp = fnum(summ.get("t_contact_s")), fnum(summ.get("t_peak_s"))
-        t0 = fnum(summ.get("t_start_s"))  # .data frames carry the simulation clock, the log the run's own
-        times = [fr[0] - (t0 if isfin(t0) else 0.0) for fr in frames]
+        t0 = log_clock_offset(summ)  # .data frames carry the simulation clock; t_contact_s may count from the start
+        times = [fr[0] - t0 for fr in frames]
         if isfin(tc) and times[0] < tc:
             ib = max(i for i, t in enumerate(times) if t < tc)
             tpk = tc + (tp if isfin(tp) else 0.0)
             id_ = min(range(len(times)), key=lambda i: (abs(times[i] - tpk), i == ib))
             choice = [("before", ib), ("during", id_), ("after", len(frames) - 1)]
-            fig.note = "frames at t = %s ms (before contact), %s ms (nearest the peak at %s ms), %s ms (last) " \
-                       "from the start of the run" % (fmt(times[ib] * 1e3), fmt(times[id_] * 1e3), fmt(tpk * 1e3),
-                                                      fmt(times[-1] * 1e3))
+            fig.note = "frames at t − t_c = %s ms (before contact), %s ms (nearest the peak at %s ms), %s ms " \
+                       "(last)" % tuple(fmt((x - tc) * 1e3) for x in (times[ib], times[id_], tpk, times[-1]))
         else:
             choice = [("first", 0), ("middle", len(frames) // 2), ("last", len(frames) - 1)]
             tc = float("nan")
             fig.note = "no t_contact_s before the first frame: first, middle and last frames shown"
         return times, choice, tc
 
-    def _snapshot_panels(self, path, frames, times, choice, tc):
+    def _snapshot_panels(self, data, frames, times, choice, tc):
         """Each chosen frame's grains and projectile as data files; the panels, the colour scale's top speed and
         the extent (z top, x range) over the three frames."""
         panels, vmax, ztop, xlo, xhi = [], 1e-6, 0.0, None, None
         for label, i in choice:
-            _, off, n, bounds = frames[i]
-            t = times[i]  # on the run's clock
-            grains, proj = read_xballs_frame(path, off, n)
+            bounds = frames[i][1]
+            t = times[i]  # on the clock of t_contact_s
+            grains, proj = xballs_frame(data, i)
             grains.sort(key=lambda g: -g[1])  # far (large y) first, the near ones drawn over them
             speeds = sorted(g[4] for g in grains)
             if speeds:

@@ -7,7 +7,7 @@ import os
 from pathlib import Path
 
 from .common import fm, fmt, isfin, pm, rel, v0_label
-from .constants import ALPHA_P_MIN, PAPER, SLID_M, SWEEPS
+from .constants import ALPHA_P_MIN, PAPER, SLID_M
 
 
 class MarkdownReport:
@@ -96,7 +96,7 @@ class MarkdownReport:
                     continue
                 runs.append(run(p, j.get("wall_s"), j.get("input_threads", 1)))
             parts.append((kind + "s", [r for r in runs if r]))
-        for s in SWEEPS:
+        for s in self.sweeps_listed:
             runs = [run(self.sweep_out / r["dir"] / "summary.json", r["wall_s"], r.get("threads"))
                     for r in self.runs if r["sweep"] == s and isfin(r["wall_s"])]
             parts.append(("impacts, " + s, [r for r in runs if r]))
@@ -169,7 +169,7 @@ class MarkdownReport:
         md.append("| sweep | done | not done | expected | wall-clock (sum) | max overlap ratio | max abs(energy error) |")
         md.append("|---|---|---|---|---|---|---|")
         expected = {"table1": len(self.masses) * 4 if self.masses else None}
-        for s in SWEEPS:
+        for s in self.sweeps_listed:
             rows = [r for r in self.runs if r["sweep"] == s]
             nd = len([r for r in self.failed if r["sweep"] == s])
             ws = sum(r["wall_s"] for r in rows if isfin(r["wall_s"]))
@@ -342,7 +342,12 @@ class MarkdownReport:
         md.append("")
         md += [
             "- v is the projectile's speed at first contact (`v_impact_mps`); F_max is the maximum of F_base after "
-            "first contact (`F_max_N`); Δx is the wall's maximum displacement (`dx_max_m`).",
+            "first contact (`F_max_N`); Δx of Eqs. 9-11 is %s." % (
+                "the wall's largest displacement during the impact alone (`dx_max_m`; `--dx impact`)"
+                if self.args.dx == "impact" else
+                "the wall's displacement from X0 at the impact, the container's width change of Eq. 10: its slide in "
+                "the release (`dx_release_m`) plus its largest displacement during the impact (`dx_max_m`); "
+                "`--dx impact` takes the impact's alone"),
             "- Fig. 10 plots (F_max − W*) / (a v^α) with a, α, W* of Eq. 7 fitted to the fig9 sweep (the Eq. 11 factor "
             "of Eq. 17), not F_max / (a v^α + W*) (analyse fit eq11 --eq7); Eq. 11 is fitted to that column.",
             "- Eqs. 10-13 use X0 = 0.1 m, Y0 = 0.16 m, A = X0 Z0 = 0.01 m², η = 0.21 1/kg, μ_eff K~ = μK at "

@@ -3,7 +3,7 @@ import datetime
 import json
 import math
 
-from .constants import PAPER, SWEEPS
+from .constants import PAPER
 
 
 class SummaryJson:
@@ -14,7 +14,8 @@ class SummaryJson:
             "generated": datetime.datetime.now().isoformat(timespec="seconds"),
             "sweep_out": str(self.sweep_out), "analyse": str(self.analyse.path),
             "counts": {s: {"done": len([r for r in self.runs if r["sweep"] == s]),
-                           "not_done": len([r for r in self.failed if r["sweep"] == s])} for s in SWEEPS},
+                           "not_done": len([r for r in self.failed if r["sweep"] == s])}
+                       for s in self.sweeps_listed},
             "failed_runs": [{k: r[k] for k in ("sweep", "run", "status", "dir")} for r in self.failed],
             "paper": PAPER,
             "fits": {k: f.as_json() for k, f in self.fits.items()},

@@ -3,7 +3,7 @@ rank, the table1 runs by v0, the reference run of Fig. 6."""
 import math
 
 from .common import fmt, isfin, log, same_mass, v0_key
-from .constants import REPO, STATIC_MASS, SWEEPS
+from .constants import OPTIONAL_SWEEPS, REPO, STATIC_MASS, SWEEPS
 from .inputs import InputError, read_masses, read_results
 
 
@@ -27,13 +27,16 @@ class SweepData:
                 self.duplicates += 1
             seen[key] = r
         self.runs = list(seen.values())
-        unknown = sorted({r["sweep"] for r in self.runs} - set(SWEEPS))
+        unknown = sorted({r["sweep"] for r in self.runs} - set(SWEEPS) - set(OPTIONAL_SWEEPS))
         if unknown:
             self.notes.append("Rows of unknown sweeps were ignored: %s." % ", ".join(unknown))
         if self.duplicates:
             self.notes.append("%d duplicate done rows: the last one of each counts." % self.duplicates)
-        self.sweep = {s: [r for r in self.runs if r["sweep"] == s and isfin(r["F_max_N"])] for s in SWEEPS}
-        for s in SWEEPS:
+        self.sweep = {s: [r for r in self.runs if r["sweep"] == s and isfin(r["F_max_N"])]
+                      for s in SWEEPS + OPTIONAL_SWEEPS}
+        # the sweeps of the tables: the paper's always, the optional ones when results.csv has rows of them
+        self.sweeps_listed = SWEEPS + [s for s in OPTIONAL_SWEEPS if any(r["sweep"] == s for r in self.all_runs)]
+        for s in self.sweeps_listed:
             nofmax = [r for r in self.runs if r["sweep"] == s and not isfin(r["F_max_N"])]
             if nofmax:
                 self.notes.append("%s: %d done rows without F_max_N were ignored." % (s, len(nofmax)))
@@ -42,11 +45,17 @@ class SweepData:
         self.mass_rank = {}
         for i, m in enumerate(self.masses):
             self.mass_rank[m] = i / max(1, len(self.masses) - 1)
-        for s in SWEEPS:
+        if self.args.dx == "total":
+            norel = [r for r in self.sweep["table1"] if not isfin(r["dx_release_m"])]
+            if norel:
+                self.notes.append("%d of %d table1 runs have no dx_release_m (results.csv without the release's "
+                                  "displacement): their Δx is the impact's alone." % (len(norel),
+                                                                                       len(self.sweep["table1"])))
+        for s in self.sweeps_listed:
             d = len(self.sweep[s])
             f = len([r for r in self.failed if r["sweep"] == s])
             log("sweep %-6s: %d done, %d not done" % (s, d, f))
-            if d == 0:
+            if d == 0 and s in SWEEPS:
                 self.notes.append("Sweep %s is absent from results.csv (or has no done run): its figures are left "
                                   "out." % s)
 

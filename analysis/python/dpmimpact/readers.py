@@ -32,9 +32,9 @@ LOG_REQUIRED = ["time", "F_base"]
 NAN_COLUMNS = ("z_p", "vz_p")
 # results.csv (drivers/sweep.py): the text columns; every other column is a number (empty: NaN)
 RESULTS_TEXT = ["sweep", "run", "status", "dir"]
-RESULTS_NUMERIC = ["wall_mass_kg", "v0_mps", "h0_m", "projectile_radius_m", "stiffness_Npm", "v_impact_mps",
-                   "W_star_N", "F_max_N", "t_peak_s", "t_contact_s", "dx_max_m", "dx_release_m", "max_overlap_ratio",
-                   "energy_error", "time_step_s", "wall_s", "threads"]
+RESULTS_NUMERIC = ["fill_seed", "offset_y_m", "wall_mass_kg", "v0_mps", "h0_m", "projectile_radius_m",
+                   "stiffness_Npm", "v_impact_mps", "W_star_N", "F_max_N", "t_peak_s", "t_contact_s", "dx_max_m",
+                   "dx_release_m", "max_overlap_ratio", "energy_error", "time_step_s", "wall_s", "threads"]
 RESULTS_REQUIRED = ["sweep", "status", "wall_mass_kg", "v0_mps", "F_max_N", "dir"]
 MAX_JSON_BYTES = 1 << 24
 
