@@ -15,7 +15,9 @@ paper's, the trend checks as PASS/FAIL) and REPORT_DIR/summary.json (every fitte
 
 Sweeps: table1 (Table I masses x four v0: Figs. 6, 7, 8, 10, 13, Delta x), fig9 (M_w = 3.49 kg, v from near 0 to
 15 m/s: Fig. 9, Eq. 7), fig11 (the same with k = 1.2e6 N/m: Fig. 11), fig12 (r_p = 5-40 mm: Fig. 12, the alpha(r_p)
-check). A missing sweep leaves its figures out with a note; a failed fit is reported with analyse's message.
+check), and, when results.csv has its rows, ensemble (masses x fills x impact points x v0: the mean F_max(M_w) with
+its standard error, the trend's significance and size against the bed-to-bed scatter, REPORT_DIR/ensemble.csv). A
+missing paper sweep leaves its figures out with a note; a failed fit is reported with analyse's message.
 Python 3 with numpy and pandas (the dpmimpact readers; Debian: /usr/bin/python3 with python3-numpy python3-pandas);
 gnuplot 5.4.
 """

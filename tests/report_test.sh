@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The report generator (scripts/report.py) end to end on a tiny synthetic sweep written by
-# tests/data/report/make_sweep.py (the sweep runner's results.csv schema, 53 rows, short impact.log files, a
-# 13-particle impact.data). Checks:
+# tests/data/report/make_sweep.py (the sweep runner's results.csv schema, 53 rows and 144 of the ensemble sweep,
+# short impact.log files, a 13-particle impact.data). Checks:
 #  - every figure is produced as a non-empty PNG;
 #  - report.md's Eq. 7 alpha of the fig9 sweep is within ALPHA_TOL of the alpha the data were generated with;
 #  - the monotonic-trend check says PASS on the monotonic data and FAIL (one violating pair at v0 = 10 m/s) when one
@@ -9,6 +9,8 @@
 #  - the stiff grains' Eq. 7 fit is printed beside the paper's Fig. 11 values, the soft one beside Fig. 9's;
 #  - the rank trend: Kendall's tau = 1 with p = 0.0024 on six monotonic masses (exact: the normal approximation's
 #    z = 15 / sqrt(6 * 5 * 17 / 18)), 0.73 = 11/15 with one point moved above two heavier walls' values;
+#  - the ensemble sweep's trend (section 5): found, and recovered within its standard errors, where the synthetic
+#    ensemble has one, not found where it has none; its blocked regression equal to numpy's;
 #  - Delta x of Eqs. 9-11 is by default the release's displacement plus the impact's (--dx total), the impact's alone
 #    with --dx impact;
 #  - with an analyse that exits non-zero, the report is still written and names each fit as failed.
@@ -28,7 +30,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 gen=$here/data/report/make_sweep.py
 ALPHA_GEN=1.45 ALPHA_TOL=0.02
 FIGS="fig04_snapshots fig06_reference_force fig07_force_vs_time fig08_fmax_vs_mass fig09_fmax_vs_v fig10_collapse
-      fig11_stiff fig12_projectile_size fig13_master_curve fig_dx_vs_mass"
+      fig11_stiff fig12_projectile_size fig13_master_curve fig_dx_vs_mass fig_ensemble_fmax_vs_mass"
 fail() { echo "FAIL: $*"; exit 1; }
 ok() { echo "ok: $*"; }
 py=""
@@ -44,8 +46,8 @@ run_report() {  # SWEEP OUT [ANALYSE] [OPTIONS...]
 }
 make_work_folder report
 
-# 1. the monotonic synthetic sweep
-"$py" "$gen" "$work/sweep" > /dev/null
+# 1. the monotonic synthetic sweep, with an ensemble whose F_max rises with M_w
+"$py" "$gen" "$work/sweep" --ensemble trend > /dev/null
 run_report "$work/sweep" "$work/report"
 md=$work/report/report.md
 test -s "$md" || fail "no report.md"
@@ -55,7 +57,7 @@ for f in $FIGS; do
     test -s "$png" || fail "$f.png missing or empty"
     [ "$(head -c 8 "$png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || fail "$f.png is not a PNG"
 done
-ok "10 PNGs"
+ok "11 PNGs"
 ! grep -q "Not produced" "$md" || fail "a figure was not produced: $(grep -m1 'Not produced' "$md")"
 alpha=$(sed -n 's/^| Eq\. 7 soft: α | \([0-9.]*\) ± .*/\1/p' "$md")
 [ -n "$alpha" ] || fail "no 'Eq. 7 soft: α' row in report.md"
@@ -84,6 +86,8 @@ ok "failed run listed"
 run_report "$work/sweep-perturbed" "$work/report-perturbed"
 md=$work/report-perturbed/report.md
 grep -q "^### FAIL: F_max falls monotonically as M_w falls, for every v0" "$md" || fail "perturbed: check is not FAIL"
+! grep -q "Ensemble" "$md" && [ ! -e "$work/report-perturbed/ensemble.csv" ] &&
+    [ ! -e "$work/report-perturbed/fig_ensemble_fmax_vs_mass.png" ] || fail "an ensemble section without ensemble rows"
 grep -q "^- v0 = 10 m/s: FAIL, 1 of 5 adjacent pairs violate it; largest excess .* from 1.3966 kg .* to 0.5819 kg" \
     "$md" || fail "perturbed: the violating pair is not reported"
 grep -q "^- v0 = 10/√4 m/s: PASS, 0 of 5" "$md" || fail "perturbed: v0 = 5 m/s should still PASS"
@@ -120,6 +124,73 @@ grep -q "displacement during the impact alone (\`--dx impact\`)" "$work/report-i
 grep -q "^- 12 of 12 table1 runs have no dx_release_m" "$work/report/report.md" ||
     fail "no note that the table1 runs lack dx_release_m"
 ok "Delta x is by default release + impact (Delta x_0 $a -> $b), --dx impact the impact's"
+
+# 5. the ensemble (make_sweep.py --ensemble: 8 masses x 3 fills x 3 points x v0 = 10, 5 m/s, nested Gaussian noise).
+#    With a trend (6 and 3 N/kg, the release means' t about 7) the report must call it "rises" and recover it: the
+#    slope within 3 of its standard errors (0.84 and 0.44 N/kg here) of the generated one; the lightest-minus-heaviest
+#    difference within 3 of its standard errors of slope x (0.2606 - 3.4914 kg); the release means' Kendall p < 0.01.
+#    Without one (slope 0) it must find none: verdict "no significant trend" (p >= 0.05), the slope within 3 standard
+#    errors of 0, the release means' Kendall p >= 0.05. In both: n = 9 runs and 3 fills at each of the 16 (v0, mass)
+#    rows of ensemble.csv, and the slope and its standard error equal to 1e-9 (relative) to numpy's least squares on
+#    results.csv's release means with fill indicators. Student's t survival function: t(0.975; 20) = 2.086,
+#    t(0.995; 20) = 2.845, t(0.975; 1) = 12.706 (tables, 3 decimals: 5e-5 in p).
+"$py" - "$(dirname "$report")" <<'PY' || fail "Student's t survival function against the tables"
+import sys
+sys.path.insert(0, sys.argv[1])
+from reportlib.stats import student_t_sf
+for t, dof, p in ((2.086, 20, 0.025), (2.845, 20, 0.005), (12.706, 1, 0.025)):
+    q = student_t_sf(t, dof)
+    assert abs(q - p) < 5e-5 and abs(student_t_sf(-t, dof) - (1 - p)) < 5e-5, (t, dof, q, p)
+PY
+"$py" "$gen" "$work/sweep-flat" --ensemble none > /dev/null
+run_report "$work/sweep-flat" "$work/report-flat"
+check_ensemble() {  # SWEEP REPORT_DIR trend|none
+    "$py" - "$1/results.csv" "$2" "$3" <<'PY'
+import csv, json, math, sys
+import numpy as np
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["sweep"] == "ensemble"]
+out, kind = sys.argv[2], sys.argv[3]
+ens = json.load(open(out + "/summary.json"))["checks"]["ensemble"]
+SLOPE = {10.0: 6.0, 5.0: 3.0} if kind == "trend" else {10.0: 0.0, 5.0: 0.0}
+table = list(csv.DictReader(open(out + "/ensemble.csv")))
+assert len(table) == 16 and all(r["n_runs"] == "9" and r["n_fills"] == "3" for r in table), table
+for g in ens["per_v0"]:
+    v0, reg, e, kl = g["v0_mps"], g["regression"], g["effect"], g["kendall_releases"]
+    s, se = reg["slope_N_per_kg"], reg["slope_se_N_per_kg"]
+    assert abs(s - SLOPE[v0]) < 3 * se, (v0, s, se)
+    assert abs(e["diff_N"] - SLOPE[v0] * (0.2606 - 3.4914)) < 3 * e["diff_se_N"], (v0, e)
+    if kind == "trend":
+        assert g["verdict"] == "F_max rises with M_w" and kl["p_rise"] < 0.01, (v0, g["verdict"], kl)
+    else:
+        assert g["verdict"] == "no significant trend" and reg["p_two_sided"] >= 0.05 and kl["p_rise"] >= 0.05, \
+            (v0, g["verdict"], reg, kl)
+    # the blocked regression, independently: numpy's least squares on the release means with fill indicators
+    rel = {}
+    for r in rows:
+        if abs(float(r["v0_mps"]) - v0) < 1e-9:
+            rel.setdefault((r["fill_seed"], float(r["wall_mass_kg"])), []).append(float(r["F_max_N"]))
+    keys = sorted(rel)
+    fills = sorted({f for f, _ in keys})
+    X = np.array([[1.0, m] + [float(f == b) for b in fills[1:]] for f, m in keys])
+    y = np.array([np.mean(rel[k]) for k in keys])
+    b = np.linalg.lstsq(X, y, rcond=None)[0]
+    res = y - X @ b
+    cov = res @ res / (len(y) - X.shape[1]) * np.linalg.inv(X.T @ X)
+    assert math.isclose(b[1], s, rel_tol=1e-9) and math.isclose(math.sqrt(cov[1, 1]), se, rel_tol=1e-9), (b, s, se)
+    print("ok: v0 = %g m/s, %s: %s, slope %.3g +- %.2g N/kg, p = %.2g" % (v0, kind, g["verdict"], s, se,
+                                                                        reg["p_two_sided"]))
+PY
+}
+check_ensemble "$work/sweep" "$work/report" trend || fail "the ensemble with a trend"
+check_ensemble "$work/sweep-flat" "$work/report-flat" none || fail "the ensemble without a trend"
+for v in 10 5; do
+    grep -q "^- v0 = $v m/s: \*\*F_max rises with M_w\*\*; slope" "$work/report/report.md" ||
+        fail "report.md: no rising trend at v0 = $v m/s"
+    grep -q "^- v0 = $v m/s: \*\*no significant trend\*\*; slope" "$work/report-flat/report.md" ||
+        fail "report.md: a trend where there is none at v0 = $v m/s"
+done
+grep -q "^| 10 | 0.2606 | 9 | 3 | " "$work/report/report.md" || fail "report.md: no n per mass in the ensemble table"
+ok "ensemble: the trend found where there is one, none where there is none"
 
 # 4. every fit fails (analyse exits non-zero): still a report, each fit named as failed with the message
 run_report "$work/sweep" "$work/report-nofit" /bin/false

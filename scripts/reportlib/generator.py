@@ -3,6 +3,8 @@ from pathlib import Path
 
 from .checks import TrendChecks
 from .common import log
+from .ensemble import EnsembleAnalysis
+from .fig_ensemble import EnsembleFigure
 from .fig_force import ForceFigures
 from .fig_mass import MassFigures
 from .fig_snapshots import SnapshotFigure
@@ -14,8 +16,8 @@ from .summary import SummaryJson
 from .sweep import SweepData
 
 
-class Report(SweepData, Fits, TrendChecks, FigureList, SnapshotFigure, ForceFigures, MassFigures, SpeedFigures,
-             MarkdownReport, SummaryJson):
+class Report(SweepData, Fits, TrendChecks, EnsembleAnalysis, FigureList, SnapshotFigure, ForceFigures, MassFigures,
+             SpeedFigures, EnsembleFigure, MarkdownReport, SummaryJson):
     """One report of one sweep directory; each part is a mixin of its own module, sharing the state set here and in
     SweepData.load."""
 
@@ -34,8 +36,9 @@ class Report(SweepData, Fits, TrendChecks, FigureList, SnapshotFigure, ForceFigu
         self.fit_all()
         self.check_monotonic()
         self.check_alpha_rp()
+        self.check_ensemble()
         for f in (self.fig04, self.fig06, self.fig07, self.fig08, self.fig09, self.fig10, self.fig11, self.fig12,
-                  self.fig13, self.fig_dx):
+                  self.fig13, self.fig_dx, self.fig_ensemble):
             f()
         self.write()
         made = [f.png for f in self.figures if f.ok]

@@ -141,6 +141,7 @@ class MarkdownReport:
         md += ["## Trend checks", ""]
         md += self._md_monotonic()
         md += self._md_alpha_rp()
+        md += self.md_ensemble() if hasattr(self, "md_ensemble") else []
         md += self._md_figures()
         md += self._md_fits()
         md += self._md_definitions()

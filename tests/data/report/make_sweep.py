@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes a tiny synthetic SWEEP_OUT for tests/report_test.sh, in the sweep runner's schema.
 
-Usage: make_sweep.py OUT [--perturb]
+Usage: make_sweep.py OUT [--perturb] [--ensemble trend|none]
 
 The numbers follow the paper's laws with parameters deliberately unlike the paper's, so that a report that printed
 the paper's values instead of fitting would fail the test:
@@ -17,6 +17,14 @@ F_max of M_w = 0.5819 kg at v0 = 10 m/s by 15 %, which makes exactly one adjacen
 table1 runs get a short impact.log (301 rows) whose maximum is F_max at t_contact + t_peak, and a summary.json; the
 reference run (3.4914 kg, 10 m/s) also gets impact.data (the 13-particle xballs file next to this script). One
 failed row is included (it must be skipped and listed).
+
+--ensemble adds the ensemble sweep's 144 rows (drivers/sweep.py ensemble: the 8 masses ENSEMBLE_MASSES, fills
+1-3, impact points y = 0, -5, +5 mm, v0 = 10 and 5 m/s; results.csv rows only, no run folders), nested as the real
+runs are:
+  F_max = F0 + slope M_w + fill + release + point
+with F0 = 150 / 60 N at v0 = 10 / 5 m/s, slope ENSEMBLE_SLOPE (trend: 6 and 3 N/kg; none: 0), and Gaussian terms of
+sd 4 / 2 N per fill (the same at every mass), 3 / 1.5 N per release (fill and mass) and 5 / 2.5 N per point, from
+their own fixed seed (the other sweeps' numbers do not change).
 """
 import json
 import math
@@ -30,10 +38,14 @@ SOFT = dict(a=3.0, alpha=1.45, wstar=6.0)
 STIFF = dict(a=9.0, alpha=1.30, wstar=5.8)
 MUK, DX0, ZETA = 1.5, 20.0, 95.0
 MASSES = [3.4914, 1.3966, 0.5819, 0.3491, 0.3025, 0.2606]
+ENSEMBLE_MASSES = [3.4914, 2.0948, 1.3966, 1.0474, 0.931, 0.8146, 0.4655, 0.2606]
+ENSEMBLE_OFFSETS = [0.0, -0.005, 0.005]
+# v0: (F0 [N], slope [N/kg] of the trend, sd per fill, per release, per point [N])
+ENSEMBLE = {10.0: (150.0, 6.0, 4.0, 3.0, 5.0), 5.0: (60.0, 3.0, 2.0, 1.5, 2.5)}
 V0S = [10.0, 10.0 / math.sqrt(4)]
 FALL = 0.1045  # free fall from h0 = 0.2 m to the bed's surface [m]
 HEADER = ("sweep,run,status,wall_mass_kg,v0_mps,h0_m,projectile_radius_m,stiffness_Npm,v_impact_mps,W_star_N,"
-          "F_max_N,t_peak_s,dx_max_m,max_overlap_ratio,energy_error,wall_s,dir")
+          "F_max_N,t_peak_s,dx_max_m,max_overlap_ratio,energy_error,wall_s,dir,fill_seed,offset_y_m")
 DT, T_END, T_PLACE, T_CONTACT, T_PEAK = 2e-5, 0.006, 0.001, 0.0012, 0.0006
 
 
@@ -95,6 +107,12 @@ def main():
         sys.exit(__doc__)
     out = sys.argv[1]
     perturb = "--perturb" in sys.argv[2:]
+    ensemble = None
+    if "--ensemble" in sys.argv[2:]:
+        ensemble = sys.argv[sys.argv.index("--ensemble") + 1:][:1]
+        if ensemble not in (["trend"], ["none"]):
+            sys.exit("make_sweep.py: --ensemble takes trend or none")
+        ensemble = ensemble[0]
     here = os.path.dirname(os.path.abspath(__file__))
     rnd = random.Random(20240613)
     if os.path.exists(out):
@@ -115,7 +133,7 @@ def main():
         lines.append(",".join([sweep, run, status, num(m), num(v0), "0.2", num(rp), num(k),
                                num(vimp if status == "done" else None), num(ws if status == "done" else None),
                                num(fmax), num(T_PEAK if status == "done" else None), num(dx), "0.05", "1e-4",
-                               "0.5", d]))
+                               "0.5", d, "", ""]))
         return d
 
     # table1: masses x v0, F_max strictly falling with M_w at each v0
@@ -151,10 +169,27 @@ def main():
             f = SOFT["wstar"] + (f - SOFT["wstar"]) * (1 + rnd.gauss(0, 0.005))
             add("fig12", "r%.3f_v%.4f" % (rp, v0), 3.4914, v0, rp, 1.2e5, vimp, f, 1e-6)
 
+    if ensemble:
+        ens = random.Random(20240614)
+        for v0, (f0, slope, sd_fill, sd_release, sd_point) in ENSEMBLE.items():
+            slope = slope if ensemble == "trend" else 0.0
+            vimp = v_impact(v0)
+            for seed in (1, 2, 3):
+                fill = ens.gauss(0, sd_fill)
+                for m in ENSEMBLE_MASSES:
+                    release = ens.gauss(0, sd_release)
+                    for dy in ENSEMBLE_OFFSETS:
+                        f = f0 + slope * m + fill + release + ens.gauss(0, sd_point)
+                        run = "seed%d/M%g-v%.4g-y%+gmm" % (seed, m, v0, dy * 1e3)
+                        lines.append(",".join(["ensemble", run, "done", "%g" % m, "%g" % v0, "0.2", "0.005", "1.2e+05",
+                                               "%.10g" % vimp, "9.4", "%.10g" % f, "0.0012", "1e-5", "0.05", "1e-4",
+                                               "0.5", "ensemble/" + run, str(seed), "%g" % dy]))
+
     with open(os.path.join(out, "results.csv"), "w") as fh:
         fh.write("\n".join(lines) + "\n")
-    print("make_sweep: wrote %d rows to %s%s" % (len(lines) - 1, os.path.join(out, "results.csv"),
-                                                 " (perturbed)" if perturb else ""))
+    print("make_sweep: wrote %d rows to %s%s%s" % (len(lines) - 1, os.path.join(out, "results.csv"),
+                                                   " (perturbed)" if perturb else "",
+                                                   " (ensemble: %s)" % ensemble if ensemble else ""))
 
 
 if __name__ == "__main__":
