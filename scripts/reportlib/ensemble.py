@@ -143,17 +143,22 @@ class EnsembleAnalysis:
             reg, kr, kl, e = g["regression"], g["kendall_runs"], g["kendall_releases"], g["effect"]
             line = "- v0 = %s m/s: **%s**" % (fmt(g["v0_mps"]), g["verdict"])
             if reg:
-                line += ("; slope %s N/kg (t = %s, %d dof, two-sided p = %s; %d release means, %d fills as blocks)"
+                line += ("; slope %s N/kg (t = %s, %d dof, two-sided p = %s; %d release means, %d fill%s as blocks)"
                          % (_pm(reg["slope_N_per_kg"], reg["slope_se_N_per_kg"]), fmt(reg["t"], 3), reg["dof"],
-                            fmt(reg["p_two_sided"], 2), reg["points"], reg["blocks"]))
+                            fmt(reg["p_two_sided"], 2), reg["points"], reg["blocks"],
+                            "" if reg["blocks"] == 1 else "s"))
             line += (". Kendall's τ(M_w, F_max) over the %d release means = %s (one-sided p = %s that F_max rises with "
                      "M_w); over all %d runs = %s (p = %s, the points taken as independent)" % (
                          g["releases"], fmt(kl["tau"], 2), fmt(kl["p_rise"], 2), g["runs"], fmt(kr["tau"], 2),
                          fmt(kr["p_rise"], 2)))
-            line += (". Size: F_max(%s kg) − F_max(%s kg) = %s N, against a bed-to-bed scatter (sd between fills at "
-                     "one mass, pooled) of %s N: %s sd." % (
-                         fm(e["M_light_kg"]), fm(e["M_heavy_kg"]), _pm(e["diff_N"], e["diff_se_N"]),
-                         fmt(e["sd_between_fills_N"], 3), fmt(e["diff_over_sd"], 2)))
+            line += ". Size: F_max(%s kg) − F_max(%s kg) = %s N" % (fm(e["M_light_kg"]), fm(e["M_heavy_kg"]),
+                                                                _pm(e["diff_N"], e["diff_se_N"]))
+            if isfin(e["sd_between_fills_N"]):
+                line += (", against a bed-to-bed scatter (sd between fills at one mass, pooled) of %s N: %s sd" % (
+                    fmt(e["sd_between_fills_N"], 3), fmt(e["diff_over_sd"], 2)))
+            else:
+                line += " (no mass with two fills: no bed-to-bed scatter)"
+            line += "."
             md.append(line)
         md.append("")
         return md

@@ -18,8 +18,8 @@ class EnsembleFigure:
                           "fig_ensemble_fmax_vs_mass.png", ["ensemble"])
         fills = sorted({r["fill_seed"] for r in self.sweep["ensemble"] if isfin(r["fill_seed"])})
         offsets = sorted({r["offset_y_m"] for r in self.sweep["ensemble"] if isfin(r["offset_y_m"])})
-        s = ["set logscale x", "set xtics (0.25, 0.5, 1, 2, 3.5)", "set mxtics 10", "set xlabel 'M_w [kg]'", "set ylabel 'F_{base}^{max} [N]'", "set key top left",
-             "set bars small"]
+        s = ["set logscale x", "set xtics (0.25, 0.5, 1, 2, 3.5)", "set mxtics 10", "set xlabel 'M_w [kg]'",
+             "set ylabel 'F_{base}^{max} [N]'", "set key top left", "set bars small"]
         plots, ms = [], []
         for k, g in enumerate(res["per_v0"]):
             col = SERIES[k % len(SERIES)]
