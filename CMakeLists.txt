@@ -52,6 +52,7 @@ add_library(dpm
   # files: outputs, restarts, bed files
   core/io/BedFile.cc
   core/io/File.cc
+  core/io/MercuryRestartWriter.cc
   core/io/OutputFiles.cc
   core/io/RunOutputs.cc
   core/io/RestartFile.cc

@@ -2,6 +2,7 @@
 #include "Readers.h"
 
 #include "core/Error.h"
+#include "core/io/MercuryRestartWriter.h"
 #include "core/io/TextIO.h"
 
 #include <algorithm>
@@ -285,7 +286,7 @@ Table readEneFile(const std::string& path) {
 namespace {
 /// A `BP x y z vx vy vz r ax ay az wx wy wz invMass invInertia indSpecies ...` particle of MercuryDPM's
 /// restart_version 2 and 3 (after an optional `TSP`, then its tangential springs).
-DataParticle oldLayoutParticle(const std::vector<std::string>& t, std::size_t from, const std::string& where) {
+RestartParticle oldLayoutParticle(const std::vector<std::string>& t, std::size_t from, const std::string& where) {
     constexpr std::array<const char*, 16> names{"x",  "y",  "z",  "vx",      "vy",         "vz",        "r", "ax",
                                                 "ay", "az", "wx", "wy", "wz", "invMass", "invInertia", "indSpecies"};
     if (t.size() < from + names.size())
@@ -295,9 +296,61 @@ DataParticle oldLayoutParticle(const std::vector<std::string>& t, std::size_t fr
     std::vector<std::string> head(t.begin() + static_cast<long>(from), t.begin() + static_cast<long>(from + 16));
     const auto v = finiteNumbers(head, where, names);
     if (!(v[6] > 0)) fail("{}: r {} m must be > 0", where, v[6]);
-    DataParticle p{{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[10], v[11], v[12]}, v[6], 0};
+    if (!(v[13] >= 0)) fail("{}: invMass {} 1/kg must be >= 0", where, v[13]);
+    RestartParticle p;
+    static_cast<DataParticle&>(p) = {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[10], v[11], v[12]}, v[6], 0};
     p.info = static_cast<double>(parseIntInRange(t[from + 15], where, "indSpecies", 0, INT_MAX));
+    p.invMass = v[13];
     return p;
+}
+
+/// 1/mass of a key-value particle line: MercuryDPM's invMass, or our mass (infinite when fixed); NaN without either.
+double restartInverseMass(const KeyValueLine& l, const std::string& where) {
+    if (l.has("invMass")) {
+        const double inv = l.getDouble("invMass");
+        if (!(inv >= 0)) fail("{}: invMass {} 1/kg must be >= 0", where, inv);
+        return inv;
+    }
+    if (!l.has("mass")) return std::numeric_limits<double>::quiet_NaN();
+    const double m = l.getDouble("mass");
+    if (!(m > 0)) fail("{}: mass {} kg must be > 0", where, m);
+    return l.has("fixed") && l.getIntInRange("fixed", 0, 1) == 1 ? 0.0 : 1.0 / m;
+}
+
+/// A key-value wall line: type, species, position, velocity and its normal, ours or from MercuryDPM's orientation.
+RestartWall restartWall(const KeyValueLine& l, const std::string& where) {
+    RestartWall w;
+    w.type = l.tokens()[0];
+    if (l.has("indSpecies")) w.species = static_cast<unsigned>(l.getIntInRange("indSpecies", 0, INT_MAX));
+    if (l.has("position")) w.position = l.getVec3D("position");
+    if (l.has("velocity")) w.velocity = l.getVec3D("velocity");
+    if (l.has("normal")) {
+        w.normal = l.getVec3D("normal");
+        w.hasNormal = true;
+    } else if (l.has("orientation")) {
+        double qq[4];
+        for (int k = 0; k < 4; ++k) qq[k] = parseFinite(l.after("orientation", k), where, "orientation");
+        const double len = std::sqrt(qq[0] * qq[0] + qq[1] * qq[1] + qq[2] * qq[2] + qq[3] * qq[3]);
+        // MercuryDPM writes unit quaternions to 15 digits
+        if (!(std::abs(len - 1) <= 1e-9))
+            fail("{}: orientation {} {} {} {} has length {}; it must be a unit quaternion", where, qq[0], qq[1], qq[2],
+                 qq[3], len);
+        w.normal = normalFromWallOrientation(qq);
+        w.hasNormal = true;
+    }
+    return w;
+}
+
+/// A key-value interaction line: the pair (or particle and wall) and the sliding spring.
+RestartContact restartContact(const KeyValueLine& l, const std::string& where) {
+    RestartContact c;
+    c.type = l.tokens()[0];
+    c.wall = !l.has("particleIds");
+    const char* key = c.wall ? "particleWallIds" : "particleIds";
+    c.p = static_cast<unsigned>(parseIntInRange(l.after(key, 0), where, key, 0, INT_MAX));
+    c.i = static_cast<unsigned>(parseIntInRange(l.after(key, 1), where, key, 0, INT_MAX));
+    if (l.has("slidingSpring")) c.slidingSpring = l.getVec3D("slidingSpring");
+    return c;
 }
 } // namespace
 
@@ -351,11 +404,14 @@ RestartSummary readRestartSummary(const std::string& path) {
             if (remaining > 0) --remaining;
             if (kind == "Walls") {
                 s.wallTypes.push_back(t[0]);
+                if (!oldLayout) s.walls.push_back(restartWall(l, where));
             } else if (kind == "Boundaries") {
                 ++s.boundaryTypes[t[0]];
             } else if (kind == "Interactions") {
                 ++s.interactions;
                 ++s.interactionTypes[t[0]];
+                if (!oldLayout && (l.has("particleIds") || l.has("particleWallIds")))
+                    s.contacts.push_back(restartContact(l, where));
             } else if (kind == "Particles") {
                 if (oldLayout) {
                     const std::size_t bp = t[0] == "TSP" && t.size() > 1 ? 1 : 0;
@@ -372,13 +428,14 @@ RestartSummary readRestartSummary(const std::string& path) {
                     ++s.unreadParticleTypes[t[0]];
                     continue;
                 }
-                DataParticle p;
+                RestartParticle p;
                 p.position = l.getVec3D("position");
                 if (l.has("velocity")) p.velocity = l.getVec3D("velocity");
                 if (l.has("angularVelocity")) p.angularVelocity = l.getVec3D("angularVelocity");
                 p.radius = l.getDouble("radius");
                 if (!(p.radius > 0)) fail("{}: radius {} m must be > 0", where, p.radius);
                 if (l.has("indSpecies")) p.info = static_cast<double>(l.getIntInRange("indSpecies", 0, INT_MAX));
+                p.invMass = restartInverseMass(l, where);
                 s.particles.push_back(p);
                 ++s.particleTypes[t[0]];
             }

@@ -5,6 +5,7 @@
 /// reductions the study needs (F_base per frame from a .fstat).
 #include "core/Vec3D.h"
 
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -75,17 +76,43 @@ enum class TableSyntax { Blanks, CsvOrBlanks };
 /// numbers only (a headerless table) is refused.
 Table readTable(const std::string& path, TableSyntax syntax = TableSyntax::Blanks);
 
-/// Particles, walls and time of a .restart file, ours or MercuryDPM's ("MercuryDPM 1.0" key-value layout, or the
-/// older `restart_version 2` and `3` layouts with positional `BP` particle lines). Lines are counted per section
-/// (`Walls N`, `Particles N`, ...): every wall is listed whatever its type; a particle of any type is read from its
-/// common fields (position, velocity, radius); one whose fields cannot be read is counted in unreadParticleTypes.
+/// A particle line of a restart: the .data fields (info = indSpecies) and the inverse mass.
+struct RestartParticle : DataParticle {
+    /// 1/mass [1/kg]: MercuryDPM's `invMass` (0: a fixed particle), or 1/`mass` of ours (0 when `fixed 1`); NaN on a
+    /// line with neither (the older layouts' invMass is read too)
+    double invMass = std::numeric_limits<double>::quiet_NaN();
+};
+/// A wall line of a key-value restart (ours or "MercuryDPM 1.0").
+struct RestartWall {
+    std::string type;
+    unsigned species = 0;
+    Vec3D position, velocity;
+    /// The outward unit normal: our `normal`, or the image of the x axis under MercuryDPM's `orientation` quaternion
+    /// (an InfiniteWall's normal; for other MercuryDPM types just that axis); hasNormal false on a line with neither.
+    Vec3D normal;
+    bool hasNormal = false;
+};
+/// An interaction line of a key-value restart: its partners and tangential spring.
+struct RestartContact {
+    std::string type;
+    unsigned p = 0, i = 0; ///< particle ids, or (wall) the particle's id and the wall's index
+    bool wall = false;     ///< `particleWallIds` rather than `particleIds`
+    Vec3D slidingSpring;   ///< zero on a line without `slidingSpring` (a frictionless interaction)
+};
+/// Particles, walls, contacts and time of a .restart file, ours or MercuryDPM's ("MercuryDPM 1.0" key-value layout,
+/// or the older `restart_version 2` and `3` layouts with positional `BP` particle lines). Lines are counted per
+/// section (`Walls N`, `Particles N`, ...): every wall is listed whatever its type; a particle of any type is read
+/// from its common fields (position, velocity, radius); one whose fields cannot be read is counted in
+/// unreadParticleTypes. Walls and contacts in detail (walls, contacts) from the key-value layouts only.
 struct RestartSummary {
     std::string format;  ///< "dpm-impact" or "MercuryDPM"
     std::string version; ///< the first line's version ("1", "1.0") or "restart_version 3"
     std::string name;
     double time = 0, timeStep = 0;
-    std::vector<DataParticle> particles;
+    std::vector<RestartParticle> particles;
     std::vector<std::string> wallTypes;
+    std::vector<RestartWall> walls;
+    std::vector<RestartContact> contacts;
     std::map<std::string, std::size_t> particleTypes, unreadParticleTypes, boundaryTypes, interactionTypes;
     std::size_t interactions = 0;
 };

@@ -5,6 +5,7 @@
 /// table of reduced runs; predict F_max, or the wall mass at a force limit, from a fitted master curve.
 ///   analyse reduce impact-ref
 ///   analyse inspect tests/data/mercurydpm/chute_periodic.restart
+///   analyse export data/released-3.4914.restart --format mercurydpm --out released.restart
 ///   analyse fit eq7 static-wall.csv --v v_impact_mps --F F_max_N
 ///   analyse fit master runs.csv --mass wall_mass_kg --v v_impact_mps --F F_max_N --out master.json
 ///   analyse predict --params master.json --v 10.1 --max-force 40
@@ -28,6 +29,8 @@ const char* overview =
     "  analyse inspect <file.data | file.fstat | file.ene | file.restart>\n"
     "      what a file (ours or MercuryDPM's, any layout read) holds: format, version, columns, frames, particle and\n"
     "      wall types with counts; last line 'inspect: <file>: <format> frames=<n> particles=<n> time=<a>..<b>'\n"
+    "  analyse export <file.restart> --format mercurydpm --out FILE\n"
+    "      our restart in MercuryDPM's 'MercuryDPM 1.0' restart layout (docs/file-formats.md says what maps to what)\n"
     "  analyse fit eq7 <csv> --v COL --F COL [--sigma COL] [--fix-wstar W] [--out json]\n"
     "      Eq. 7 F_max = a v^alpha + W* (paper: a = 2.49, alpha = 1.36, W* = 5.19 N) and beta from Eq. 16\n"
     "  analyse fit eq9 <csv> --mass COL --dx COL [--eta 0.21] [--out json]\n"
@@ -76,6 +79,22 @@ int inspectCommand(int argc, char** argv) {
                              opts, given, "input"))
         return 0;
     return scene::inspect(o);
+}
+
+int exportCommand(int argc, char** argv) {
+    scene::ExportOptions o;
+    po::options_description opts("options");
+    opts.add_options()("input", po::value(&o.input)->required(),
+                       "our restart file, first line 'dpm-impact-restart 1' (or the first argument)")(
+        "format", po::value(&o.format)->required(), "the layout to write: mercurydpm ('MercuryDPM 1.0' restart)")(
+        "out", po::value(&o.out)->required(), "the restart file to write (replaced atomically)");
+    po::variables_map given;
+    if (!scene::parseCommand(argc, argv,
+                             "analyse export <file.restart> --format mercurydpm --out FILE: our restart in "
+                             "MercuryDPM's restart layout",
+                             opts, given, "input"))
+        return 0;
+    return scene::exportRestart(o);
 }
 
 int fitEq7Command(int argc, char** argv) {
@@ -205,13 +224,14 @@ int main(int argc, char** argv) {
         const std::string cmd = argc > 1 ? argv[1] : "";
         if (cmd.empty() || cmd == "--help" || cmd == "-h" || cmd == "help") {
             std::cout << overview;
-            if (cmd.empty()) fail("no command given; one of: reduce, inspect, fit, predict");
+            if (cmd.empty()) fail("no command given; one of: reduce, inspect, export, fit, predict");
             return 0;
         }
         if (cmd == "reduce") return reduceCommand(argc - 1, argv + 1);
         if (cmd == "inspect") return inspectCommand(argc - 1, argv + 1);
+        if (cmd == "export") return exportCommand(argc - 1, argv + 1);
         if (cmd == "predict") return predictCommand(argc - 1, argv + 1);
         if (cmd == "fit") return fitCommand(argc - 1, argv + 1);
-        fail("unknown command '{}'; one of: reduce, inspect, fit, predict (see analyse --help)", cmd);
+        fail("unknown command '{}'; one of: reduce, inspect, export, fit, predict (see analyse --help)", cmd);
     });
 }

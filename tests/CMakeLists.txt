@@ -16,6 +16,7 @@ add_executable(unit_tests main.cpp
   test_fits.cpp            # the paper's fits and the reductions of the logs
   test_format.cpp          # the outputs' number format
   test_half_kicks.cpp      # merged half-kicks
+  test_mercury_restart.cpp # our restart in MercuryDPM's layout and read back
   test_neighbour_list.cpp  # the neighbour list against brute force, its rebuild criteria
   test_outputs.cpp         # outputs and contact records, whatever the threads
   test_overlaps.cpp        # the largest overlap, the overlap limit

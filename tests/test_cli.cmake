@@ -92,6 +92,19 @@ cli_error(impact_config_folder "config file '.*' is not a regular file"
 cli_error(impact_from_device "cannot read bed or restart file '/dev/zero': not a regular file"
           $<TARGET_FILE:impact> --from /dev/zero --out @TMP@/impact_from_device)
 cli_error(analyse_device "cannot read .* '/dev/zero': not a regular file" $<TARGET_FILE:analyse> reduce /dev/zero)
+# analyse export: a missing input, a file that is not our restart (a bed file, MercuryDPM's own restart), a format
+# it does not write; no output file either way
+cli_error(analyse_export_missing "cannot open restart file '.*nonexistent.restart'"
+          $<TARGET_FILE:analyse> export @TMP@/nonexistent.restart --format mercurydpm --out @TMP@/out.restart)
+cli_error(analyse_export_not_restart "restart file '.*tiny-bed.txt' is truncated or not a restart file of this code"
+          $<TARGET_FILE:analyse> export ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --format mercurydpm
+          --out @TMP@/out.restart)
+cli_error(analyse_export_mercury_input "restart file '.*NewtonsCradleSelfTest.restart' is truncated or not a restart file of this code"
+          $<TARGET_FILE:analyse> export ${CMAKE_CURRENT_SOURCE_DIR}/data/mercurydpm/NewtonsCradleSelfTest.restart
+          --format mercurydpm --out @TMP@/out.restart)
+cli_error(analyse_export_format "--format 'liggghts' is unknown; the formats: mercurydpm"
+          $<TARGET_FILE:analyse> export ${PROJECT_SOURCE_DIR}/data/released-3.4914.restart --format liggghts
+          --out @TMP@/out.restart)
 # an output folder that cannot be made (even root cannot write into /proc)
 cli_error(impact_folder_unwritable "cannot create output directory '/proc/dpm-impact-out'"
           $<TARGET_FILE:impact> --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out /proc/dpm-impact-out)

@@ -2,6 +2,7 @@
 #include "Analyse.h"
 
 #include "analysis/Reduce.h"
+#include "core/io/MercuryRestartWriter.h"
 
 #include <algorithm>
 #include <cmath>
@@ -514,6 +515,17 @@ int inspect(const InspectOptions& o) {
                              : kind == ".ene"   ? inspectEne(path)
                                                 : inspectRestart(path);
     fmt::print("inspect: {}: {}\n", path, last);
+    return 0;
+}
+
+// ---- export ----
+
+int exportRestart(const ExportOptions& o) {
+    if (o.format != "mercurydpm") fail("--format '{}' is unknown; the formats: mercurydpm", o.format);
+    if (o.out.empty()) fail("export needs --out FILE (the restart file to write)");
+    if (fs::is_directory(o.out)) fail("--out '{}' is a directory; give the restart file to write", o.out);
+    exportMercuryRestart(o.input, o.out);
+    fmt::print("export: wrote {} (MercuryDPM 1.0 restart layout)\n", o.out);
     return 0;
 }
 

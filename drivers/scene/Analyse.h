@@ -40,6 +40,13 @@ struct InspectOptions {
 /// reads `inspect: <file>: <format and version> frames=<n> particles=<n> time=<first>..<last>`.
 int inspect(const InspectOptions& o);
 
+struct ExportOptions {
+    std::string input, format, out;
+};
+/// Our restart file in another code's layout: `--format mercurydpm` writes MercuryDPM's "MercuryDPM 1.0" restart
+/// (core/io/MercuryRestartWriter.h), atomically.
+int exportRestart(const ExportOptions& o);
+
 /// Column names of a table (empty: the column is not used).
 struct FitColumns {
     std::string input, out;
