@@ -4,6 +4,8 @@
 # paraview: opens the VTK output in Debian's ParaView (ctest -L paraview); fuzz: 10 000 mutated inputs per parser
 # (ctest -L fuzz); sanitize, tsan: sanitizer builds of their own (ctest -L sanitize, ctest -L tsan);
 # slurm: the sweep through a one-node Slurm cluster it starts, so it needs root (ctest -L slurm; skipped otherwise).
+# liggghts: this code against LIGGGHTS on the same bed (ctest -L liggghts; installs Debian's liggghts when missing,
+# which needs root; skipped otherwise).
 find_package(doctest REQUIRED)
 # One file per subject; shared set-up in TestHelpers.h.
 add_executable(unit_tests main.cpp
@@ -186,6 +188,10 @@ add_test(NAME sweep_slurm_scripts COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/sw
 # same sweep run here.
 add_test(NAME slurm_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(slurm_sweep PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 3600)
+# Opt-in (ctest -L liggghts): this code and LIGGGHTS on data/bed-12568.txt with the same scene, --damping constant at
+# 10/sqrt(8) and 10 m/s: W*, F_base^max and its time after contact within docs/validation.md's tolerances.
+add_test(NAME liggghts_validation COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/liggghts_validation.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(liggghts_validation PROPERTIES LABELS liggghts SKIP_RETURN_CODE 77 TIMEOUT 1800)
 add_test(NAME sweep_threads_per_job COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=4 python3
          ${PROJECT_SOURCE_DIR}/drivers/sweep.py reduced --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-dry-run --jobs 2 --dry-run)
 set_tests_properties(sweep_threads_per_job PROPERTIES PASS_REGULAR_EXPRESSION "release .*--threads 2[^0-9]"
