@@ -17,7 +17,7 @@ namespace dpm::analysis {
 
 /// F_base(t) and, where the source has them, the wall's and the projectile's columns (else empty).
 struct ImpactSeries {
-    std::vector<double> time;          ///< [s] (impact.log: from the start of the run; .fstat: simulation time)
+    std::vector<double> time;          ///< [s] (impact.log and .fstat: the simulation clock)
     std::vector<double> force;         ///< F_base, signed (Eq. 6) [N]
     std::vector<double> forceClipped;  ///< F_base without tensile contacts [N]
     std::vector<double> xWall;         ///< position of the movable wall [m]

@@ -150,9 +150,11 @@ void report(const scene::Impact& sim, const Options& o, const driver::RunClock& 
         .add("particle_steps_per_s", clock.rate())
         .add("F_max_clipped_N", r.fMaxClipped)
         .add("weight_N", sim.weight())
+        // the simulation clock (that of impact.log, .data, .fstat, .ene) at the first contact, the placement and the
+        // start of the run; t_peak_s above is the time from the contact to the peak
         .add("t_contact_s", r.tContact)
         .add("t_place_s", sim.placeTime())
-        .add("t_start_s", sim.startTime()) // simulation clock at the start of the run (.data/.fstat times)
+        .add("t_start_s", sim.startTime())
         .add("z_place_m", sim.zPlace())
         .add("v_place_mps", sim.vPlace())
         .add("v_impact_analytic_mps", sim.vImpactAnalytic())

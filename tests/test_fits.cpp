@@ -325,19 +325,22 @@ TEST_CASE("fits: predict round-trips; the wall mass at a force limit gives that 
 
 TEST_CASE("fits: reduction of a hand-written impact.log, .fstat, release-wall.log and CSV") {
     const test::TempDir dir("fits");
-    // impact.log: dt = 1e-4 s; at rest F = 5 +- 0.01 alternating for 5 ms; the projectile placed at 5.1 ms in free
-    // fall, contact at 5.5 ms; F_base a triangle peaking at 60 N at 6.2 ms; the wall moves 2e-4 m out and back 5e-5 m
-    std::string log = "# impact: M_w = 0.3 kg, v0 = 10 m/s; time from the start of this run\n"
+    // impact.log on the simulation clock of a bed released before, from t0 = 0.6853 s: dt = 1e-4 s; at rest
+    // F = 5 +- 0.01 alternating for 5 ms; the projectile placed 5.1 ms after t0 in free fall, contact at 5.5 ms;
+    // F_base a triangle peaking at 60 N at 6.2 ms; the wall moves 2e-4 m out and back 5e-5 m. The times are checked
+    // to 1e-12 s: the text's 12 digits (5e-13 s) and the sums of the rows' times.
+    const double t0 = 0.6853;
+    std::string log = "# impact: M_w = 0.3 kg, v0 = 10 m/s; time: the simulation clock (this run starts at t = 0.6853 s)\n"
                       "time F_base F_base_clipped x_wall v_wall z_p vz_p\n";
     const double dt = 1e-4, g = 9.8;
     double z = 0.1, vz = -10;
     for (int i = 0; i <= 100; ++i) {
-        const double t = i * dt;
+        const double t = t0 + i * dt;
         double F = 5 + (i % 2 ? 0.01 : -0.01);
         if (i > 50) F = 5;
         if (i >= 55 && i <= 62) F = 5 + (60.0 - 5) * (i - 55) / 7.0;
         if (i > 62 && i <= 69) F = 60 - (60.0 - 5) * (i - 62) / 7.0;
-        if (i == 51) log += "# W* = 5 N; projectile placed at t = 0.0051 s\n";
+        if (i == 51) log += "# W* = 5 N; projectile placed at t = 0.6904 s\n";
         const double x = 0.1 + (i < 60 ? 0 : i <= 70 ? 2e-5 * (i - 60) : 2e-4 - 5e-5);
         std::string zs = "nan", vs = "nan";
         if (i >= 51) {
@@ -346,21 +349,21 @@ TEST_CASE("fits: reduction of a hand-written impact.log, .fstat, release-wall.lo
             z += vz * dt;
             vz += (i >= 54 ? 500.0 : -g) * dt; // the grains decelerate it from the row at 5.5 ms on
         }
-        log += fmt::format("{:.9g} {:.9g} {:.9g} {:.9g} 0 {} {}\n", t, F, std::max(F, 0.0), x, zs, vs);
+        log += fmt::format("{:.12g} {:.9g} {:.9g} {:.9g} 0 {} {}\n", t, F, std::max(F, 0.0), x, zs, vs);
     }
     const auto s = readImpactLog(writeText(dir, "fits-impact.log", log));
     REQUIRE(s.time.size() == 101);
     const RestWeight w = restWeight(s, 5e-3);
     CHECK(w.samples == 50); // rows at 0.1 ... 5.0 ms
     CHECK(w.value == doctest::Approx(5.0).epsilon(1e-12)); // the +-0.01 alternation averages out: rounding only
-    CHECK(w.tEnd == doctest::Approx(5e-3));
+    CHECK(std::abs(w.tEnd - (t0 + 5e-3)) < 1e-12);
     CHECK(contactIndex(s) == 55);
     const ImpactReduction r = reduceImpact(s);
     CHECK(r.wStar == doctest::Approx(5.0));
     CHECK(r.fMax == doctest::Approx(60.0));
-    CHECK(r.tPeak == doctest::Approx(6.2e-3));
-    CHECK(r.tContact == doctest::Approx(5.5e-3));
-    CHECK(r.tPeakAfterContact == doctest::Approx(0.7e-3));
+    CHECK(std::abs(r.tPeak - (t0 + 6.2e-3)) < 1e-12);   // on the log's clock
+    CHECK(std::abs(r.tContact - (t0 + 5.5e-3)) < 1e-12); // likewise (summary.json's t_contact_s)
+    CHECK(std::abs(r.tPeakAfterContact - 0.7e-3) < 1e-12); // a duration
     CHECK(r.fMaxClipped == doctest::Approx(60.0));
     CHECK(r.dxMax == doctest::Approx(2e-4));
     // a window reaching past the placement stops at it

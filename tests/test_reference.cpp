@@ -73,11 +73,19 @@ TEST_CASE("reference impact: F_base^max, its time and W* are pinned; the log equ
     const auto time = log.get("time"), fbase = log.get("F_base");
     const auto frames = analysis::readFstatFile(dir + "/impact.fstat");
     REQUIRE(frames.size() > 10);
-    const double t0 = frames.front().time; // the .fstat carries the simulation clock, the log the run's own
+    // both carry the simulation clock, and so does summary.json's t_contact_s; the log's first row is t_start_s
+    REQUIRE(!time.empty());
+    // (to the texts' rounding: the log's 12 significant digits, 5e-13 s here; the .fstat's 10, 5e-11 s)
+    CHECK(std::abs(time.front() - s.number("t_start_s")) < 1e-12);
+    CHECK(std::abs(time.front() - frames.front().time) < 1e-10);
+    CHECK(s.number("t_start_s") > 0.68); // the released bed's clock
+    CHECK(s.number("t_place_s") > s.number("t_start_s"));
+    CHECK(s.number("t_contact_s") > s.number("t_place_s"));
     std::size_t row = 0, matched = 0;
     double worst = 0;
     for (const auto& f : frames) {
-        while (row < time.size() && time[row] + t0 < f.time - 1e-10) ++row;
+        // the same step within the texts' rounding (the .fstat's 10 digits, the log's 12; the steps are 1.1 us apart)
+        while (row < time.size() && time[row] < f.time - 1e-10) ++row;
         if (row == time.size()) break;
         const double fromFstat = analysis::wallNormalForce(f, scene::BASE);
         worst = std::max(worst, std::abs(fromFstat - fbase[row]) / std::max(1.0, std::abs(fbase[row])));

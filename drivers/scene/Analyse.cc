@@ -142,11 +142,12 @@ void reduceImpactSeries(const Table& head, const std::string& path, bool fstat, 
     if (fstat) requireWallContacts(path, o.wallIndex);
     const ImpactSeries s = fstat ? readFstatBaseForce(path, o.wallIndex) : impactSeries(head);
     const ImpactReduction r = reduceImpact(s, o.restWindow);
+    // the times on the simulation clock (0.69 s for the shipped released bed), to a tenth of a 1.1 us step
     std::string line = fmt::format("reduce: {}: W* = {:.6g} N (mean of {} rows over {} s at rest), F_base^max = "
-                                   "{:.6g} N at t = {:.6g} s",
+                                   "{:.6g} N at t = {:.9g} s",
                                    path, r.wStar, r.restSamples, o.restWindow, r.fMax, r.tPeak);
     if (std::isfinite(r.tContact))
-        line += fmt::format(" ({:.5g} ms after contact at {:.6g} s)", 1e3 * r.tPeakAfterContact, r.tContact);
+        line += fmt::format(" ({:.5g} ms after contact at {:.9g} s)", 1e3 * r.tPeakAfterContact, r.tContact);
     if (std::isfinite(r.dxMax)) line += fmt::format(", dx_max = {:.6g} m", r.dxMax);
     if (fstat && s.time.size() > 1)
         line += fmt::format(" (.fstat frames every {:.3g} s: the peak is sampled that coarsely)", s.time[1] - s.time[0]);

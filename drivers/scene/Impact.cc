@@ -40,10 +40,11 @@ void Impact::prepareBed() {
     start_ = getTime();
     observed_ = analysis::ImpactReducer(p.restWindow, getTimeStep(), {}, "impact");
     weight_ = particleHandler.getMass() * p.gravity;
-    log.write(fmt::format("# impact: M_w = {} kg, v0 = {} m/s, h0 = {} m, r_p = {} m; time from the start of this run\n"
+    log.write(fmt::format("# impact: M_w = {} kg, v0 = {} m/s, h0 = {} m, r_p = {} m; time: the simulation clock, as "
+                          "in .fstat, .data and .ene (this run starts at t = {} s)\n"
                           "{:>14} {:>14} {:>14} {:>14} {:>14} {:>14} {:>14}\n",
-                          p.wallMass, p.v0, p.releaseHeight, p.projectileRadius, "time", "F_base", "F_base_clipped",
-                          "x_wall", "v_wall", "z_p", "vz_p"));
+                          p.wallMass, p.v0, p.releaseHeight, p.projectileRadius, start_, "time", "F_base",
+                          "F_base_clipped", "x_wall", "v_wall", "z_p", "vz_p"));
 }
 
 /// The wall is freed with M_w and the base friction mu* = eta M_w (Sec. II A), unless the bed comes from release.
@@ -111,7 +112,7 @@ void Impact::launchProjectile() {
                              wStar, p.restWindow, m, zPlace_, vPlace_, p.releaseHeight, p.v0, vImpactAnalytic_,
                              zContact_);
     log.write(fmt::format("# W* = {} N; projectile placed at t = {} s, z = {} m, v = {} m/s (analytic fall from h0)\n",
-                          wStar, placeTime_ - start_, zPlace_, vPlace_));
+                          wStar, placeTime_, zPlace_, vPlace_));
 }
 
 void Impact::actionsBeforeTimeStep() {
@@ -133,13 +134,14 @@ bool Impact::projectileTouches() const {
 void Impact::recordStep() {
     const auto* base = wallHandler.getObject(BASE);
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    const analysis::ImpactRow row{getTime() - start_,
+    const analysis::ImpactRow row{getTime(), // the simulation clock, as the .fstat, .data and .ene have it
                                   base->getNormalForce(), // Eq. 6: F_base, the base's normal forces summed
                                   base->getCompressiveNormalForce(),
                                   wall_->getX(),
                                   projectile_ ? projectile_->getPosition().Z : nan,
                                   projectile_ ? projectile_->getVelocity().Z : nan};
-    log.write(fmt::format("{:>14.9g} {:>14.9g} {:>14.9g} {:>14.9g} {:>14.9g} {:>14.9g} {:>14.9g}\n", row.time, row.force,
+    // the time with 12 digits: steps of 1.1 us stay 1e-12 s apart in the text on a clock of several seconds
+    log.write(fmt::format("{:>14.12g} {:>14.9g} {:>14.9g} {:>14.9g} {:>14.9g} {:>14.9g} {:>14.9g}\n", row.time, row.force,
                           row.forceClipped, row.xWall, wall_->getVelocityX(), row.zProjectile, row.vzProjectile));
     log.endFrame(getNumberOfTimeSteps());
     const bool impact = phase_ == Phase::IMPACT && projectile_;
@@ -162,7 +164,7 @@ void Impact::trackEnergyBalance() {
 
 double Impact::getTargetTime() const {
     if (observed_.inContact())
-        return start_ + std::max(observed_.peak().peak().time, observed_.contactTime() + 2e-3) + p.afterPeak;
+        return std::max(observed_.peak().peak().time, observed_.contactTime() + 2e-3) + p.afterPeak;
     const double flight = p.flight ? (p.releaseHeight - 0.1) / std::max(p.v0, 1.0) : 0;
     return start_ + p.restWindow + flight + 2e-3 + p.afterPeak;
 }

@@ -79,7 +79,8 @@ public:
     // results
     /// W*, F_base^max, its time, the contact, dx_max (analysis/Reduce.h)
     analysis::ImpactReduction observables() const { return observed_.result(); }
-    double placeTime() const { return placeTime_ - start_; }
+    /// The simulation clock at the projectile's placement and at the start of this run [s] (the log's clock).
+    double placeTime() const { return placeTime_; }
     double startTime() const { return start_; }
     double vImpactAnalytic() const { return vImpactAnalytic_; }
     double zPlace() const { return zPlace_; }
@@ -110,7 +111,7 @@ private:
     double start_ = 0, weight_ = 0;
     double zContact_ = 0, zPlace_ = 0, vPlace_ = 0, vImpactAnalytic_ = 0, placeTime_ = 0;
     bool done_ = false;
-    double wallMovedAt_ = -1; ///< the last time [s, the run's clock] the movable wall moved (-1: never)
+    double wallMovedAt_ = -1; ///< the last time [s, the simulation clock] the movable wall moved (-1: never)
     std::uint64_t placeStep_ = 0;
     double energyBase_ = 0, energyError_ = 0;
     bool energyBaseSet_ = false;
