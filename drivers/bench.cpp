@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 /// \file bench.cpp
-/// Throughput benchmark on a settled bed (default data/bed-12568.txt; scene/Bench.h): the scene's contact model
+/// Throughput benchmark on a settled bed (--from FILE, default data/bed-12568.txt; scene/Bench.h): the scene's contact model
 /// (tangential history), five walls, gravity, dt = 1.1e-6 s. After --warmup untimed steps it times --steps steps and
 /// prints particle-timesteps per second, contacts per particle, the share of time in forces, neighbour search,
 /// integration, walls and output, the peak memory and a step's working set per grain and a fingerprint of the final
@@ -33,7 +33,8 @@ struct Options {
 
 po::options_description optionTable(Options& o) {
     po::options_description opts("bench: particle-timesteps per second on a settled bed");
-    opts.add_options()("bed", po::value(&o.bed)->default_value(o.bed), "bed file, columns x y z r [m]")(
+    opts.add_options()("from", po::value(&o.bed)->default_value(o.bed),
+                       "the settled bed: a bed file, columns x y z r [m] (as the other programs' --from)")(
         "steps", po::value(&o.steps)->default_value(o.steps), "timed steps")(
         "warmup", po::value(&o.warmup)->default_value(o.warmup), "untimed steps before (after --settle)")(
 

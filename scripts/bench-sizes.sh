@@ -19,7 +19,7 @@ for r in $(seq "$rounds"); do
     for tile in "1 1" "2 1" "2 2" "3 2" "4 2" "5 2" "5 4" "10 10"; do
       read -r tx ty <<< "$tile"
       steps=$(( 12000000 / (tx * ty * 12568) + 100 ))
-      build/bench --bed "$bed" --threads "$t" --tile "$tx" "$ty" --settle 100 --warmup 20 --steps "$steps" \
+      build/bench --from "$bed" --threads "$t" --tile "$tx" "$ty" --settle 100 --warmup 20 --steps "$steps" \
         --csv "$csv.tmp" > /dev/null
       sed -i "\$s/\$/,$r/" "$csv.tmp"
     done

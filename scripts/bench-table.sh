@@ -30,7 +30,7 @@ echo "round,copy,particle_steps_per_s" > "$pair.tmp"
 median() { sort -g | awk '{a[NR]=$1} END{print (NR%2)?a[(NR+1)/2]:(a[NR/2]+a[NR/2+1])/2}'; }
 one() { # build label threads liggghts-figure round bench-args... (DPM_SIMD from the environment)
   local build=$1 label=$2 t=$3 l=$4 r=$5; shift 5
-  "$build/bench" --bed "$bed" --threads "$t" --liggghts "$l" --csv "$csv.tmp" "$@" > /dev/null
+  "$build/bench" --from "$bed" --threads "$t" --liggghts "$l" --csv "$csv.tmp" "$@" > /dev/null
   sed -i "\$s/\$/,$label,$r/" "$csv.tmp"
 }
 # Rounds outermost: each round runs LIGGGHTS and every configuration once, so that a slow spell of the machine
@@ -40,7 +40,7 @@ for r in $(seq "$rounds"); do
   l2=$(scripts/liggghts/run 2 5000 | awk '{print $(NF-1)}')
   printf '%s,1,%s\n%s,2,%s\n' "$r" "$l1" "$r" "$l2" >> "$lig.tmp"
   # two independent one-thread runs at once (the bench's last line ends with its particle-timesteps/s)
-  build/bench --bed "$bed" --steps 5000 > "$pair.a" & build/bench --bed "$bed" --steps 5000 > "$pair.b"; wait
+  build/bench --from "$bed" --steps 5000 > "$pair.a" & build/bench --from "$bed" --steps 5000 > "$pair.b"; wait
   for c in a b; do echo "$r,$c,$(tail -1 "$pair.$c" | awk '{print $(NF-1)}')" >> "$pair.tmp"; done
   rm -f "$pair.a" "$pair.b"
   # label:build:law -- default: the contact law for the widest instruction set this processor has; sse2: the same

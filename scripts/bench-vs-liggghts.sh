@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 rounds=${1:-3} steps=${2:-5000} threads=${3:-1}
 ours=() peer=()
 for i in $(seq 1 "$rounds"); do
-  o=$(build/bench --bed data/bed-12568.txt --steps "$steps" --threads "$threads" | tail -1)
+  o=$(build/bench --from data/bed-12568.txt --steps "$steps" --threads "$threads" | tail -1)
   p=$(scripts/liggghts/run "$threads" "$steps" | tail -1)
   echo "round $i: $o"
   echo "round $i: $p"

@@ -26,7 +26,7 @@ lig() { # radius -> particle-timesteps/s and LIGGGHTS's neighbour share
      -var zc "$(contact "$1")" -log log -screen none >/dev/null)
   awk -v s="$steps" '/Loop time/ {l=$4; n=$NF} /^Neigh +time/ {nb=$NF} END{gsub(/[()]/,"",nb); printf "%.3e %s", 12569*s/l, nb}' "$work/log"
 }
-ours() { "$here/build/bench" --bed "$bed" --steps "$steps" --threads "$threads" --projectile "$1" | awk '/time share/ {for (i=1;i<=NF;i++) if ($i=="search") nb=$(i+1)} /^bench:/ {x=$(NF-1)} END{printf "%s %s", x, nb}'; }
+ours() { "$here/build/bench" --from "$bed" --steps "$steps" --threads "$threads" --projectile "$1" | awk '/time share/ {for (i=1;i<=NF;i++) if ($i=="search") nb=$(i+1)} /^bench:/ {x=$(NF-1)} END{printf "%s %s", x, nb}'; }
 o5=() o40=() l5=() l40=()
 for i in $(seq 1 "$rounds"); do
   a=$(ours 0.005) b=$(ours 0.04) c=$(lig 0.005) d=$(lig 0.04)

@@ -18,7 +18,7 @@ for f in "$src"/data/*.restart; do
   esac
 done
 cd "$work" || exit 1
-if ! "$bench" --steps 20 --warmup 0 > bench.log 2>&1; then echo "FAIL: bench without --bed:"; cat bench.log; status=1; fi
+if ! "$bench" --steps 20 --warmup 0 > bench.log 2>&1; then echo "FAIL: bench without --from:"; cat bench.log; status=1; fi
 grep -q 'bench: N=12568 ' bench.log || { echo "FAIL: bench's default bed is not the shipped 12 568 grains"; status=1; }
 left=$(ls -A | grep -v '^bench.log$' || true)
 [ -z "$left" ] || { echo "FAIL: bench left files in its working folder: $left"; status=1; }

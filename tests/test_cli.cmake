@@ -45,7 +45,7 @@ cli_error(impact_simd "unknown SIMD variant 'neon' \\(auto, avx512, avx2, sse2\\
           ${CMAKE_COMMAND} -E env DPM_SIMD=neon $<TARGET_FILE:impact>
           --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt --out @TMP@/impact_simd)
 cli_error(bench_threads "number of threads 0 is out of range; allowed: \\[1, 256\\]"
-          $<TARGET_FILE:bench> --threads 0 --bed ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
+          $<TARGET_FILE:bench> --threads 0 --from ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-bed.txt)
 # more threads than the OpenMP runtime may start: before, the passes silently did only the first threads' blocks
 cli_error(impact_thread_limit "number of threads 2 is out of range; allowed: \\[1, 1\\] \\(the OpenMP thread limit, OMP_THREAD_LIMIT\\)"
           ${CMAKE_COMMAND} -E env OMP_THREAD_LIMIT=1 $<TARGET_FILE:impact> --threads 2
