@@ -13,7 +13,9 @@ Sweeps (paper Sec. III-IV):
            h0 = 0.2 m start the projectile lower (h0 = bed height + v^2 / 2g with v0 = 0)
   fig11    the same speeds with grains ten times stiffer (k = 1.2e6 N/m, t_c and the time step from the new stiffness):
            its own fill and release first (Fig. 11)
-  fig12    projectile radius 5, 10, 20, 40 mm at the four v0 (16 impacts; Fig. 12)
+  fig12    projectile radius 5, 10, 20, 40 mm at the four v0 (16 impacts; Fig. 12); the impacts' overlap guard is
+           --fig12-overlap-limit (the 20 and 40 mm projectiles press grains beyond impact's default 50 % of a
+           radius with a stable time step: the linear contact is then past its valid range, docs/speed-accuracy.md)
   ensemble F_max against M_w with the bed's scatter (paper Figs. 7-8): 8 masses (the heaviest and lightest of Table I
            and those around where the walls start to slide), 3 fills (--seeds; seed 1 is the shipped bed), each
            released and hit at 3 points (the centre and 5 mm, a mean grain diameter, either side of it along y, at
@@ -51,6 +53,7 @@ STIFF_TC = 55e-6 * math.sqrt(1.2e5 / STIFF_K)
 ENSEMBLE_MASSES = [3.4914, 2.0948, 1.3966, 1.0474, 0.931, 0.8146, 0.4655, 0.2606]  # from Table I [kg]
 ENSEMBLE_V0S = [10.0, 5.0]
 ENSEMBLE_OFFSETS_Y = [0.0, -0.005, 0.005]  # impact points: y offsets from the centre [m]
+FIG12_OVERLAP_LIMIT = 2.0  # fig12 impacts: --overlap-limit, above their largest overlap / radius (1.83)
 SHIPPED_BED = os.path.join(REPO, "data", "fill.restart")  # build/fill --seed 1, bit for bit (ctest -L long)
 COLUMNS = ["sweep", "run", "status", "fill_seed", "offset_y_m", "wall_mass_kg", "v0_mps", "h0_m", "projectile_radius_m", "stiffness_Npm",
            "v_impact_mps", "W_star_N", "F_max_N", "t_peak_s", "t_contact_s", "dx_max_m", "dx_release_m",
@@ -109,7 +112,8 @@ def table1_masses():
 
 
 def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_after_peak=0.003,
-                release_tolerance=1e-5, release_time_step_factor=0, fill_seed=None, seeds=(1, 2, 3)):
+                release_tolerance=1e-5, release_time_step_factor=0, fill_seed=None, seeds=(1, 2, 3),
+                fig12_overlap_limit=FIG12_OVERLAP_LIMIT):
     tasks, by_name = [], {}
 
     def add(t):
@@ -136,7 +140,7 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_afte
                         args, [fill.name] if fill else []))
 
     def impact(sweep, name, rel, v0, h0=H0, rp=0.005, k=None, after=after_peak, wall_rest=False, offset_y=0.0,
-               seed=None):
+               seed=None, overlap_limit=None):
         args = ["--from", os.path.join(rel.outdir, "release.restart"), "--v0", f"{v0:.10g}", "--h0", f"{h0:.10g}",
                 "--projectile-radius", f"{rp:g}", "--after-peak", f"{after:g}", "--no-restart"]  # 15 MB each
         if wall_rest:  # on until the wall stops: its largest displacement (docs/study-budget.md)
@@ -145,6 +149,8 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_afte
             args += ["--stiffness", f"{k:g}"]
         if offset_y:
             args += ["--offset-y", f"{offset_y:g}"]
+        if overlap_limit is not None:  # impact's blow-up guard on the largest overlap / radius (its default 0.5)
+            args += ["--overlap-limit", f"{overlap_limit:g}"]
         meta = dict(sweep=sweep, run=name, wall_mass_kg=rel.args[3], v0_mps=v0, h0_m=h0, projectile_radius_m=rp,
                     stiffness_Npm=k or 1.2e5, offset_y_m=offset_y,
                     fill_seed=seed if seed is not None else (fill_seed if fill_seed is not None else ""))
@@ -194,7 +200,7 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_afte
             rel = release(REFERENCE_MASS)
             for rp in (0.005, 0.01, 0.02, 0.04):
                 for v0 in V0S:
-                    impact(sweep, f"r{rp * 1e3:g}mm-v{v0:.4g}", rel, v0, rp=rp)
+                    impact(sweep, f"r{rp * 1e3:g}mm-v{v0:.4g}", rel, v0, rp=rp, overlap_limit=fig12_overlap_limit)
         else:
             raise UsageError(f"unknown sweep '{sweep}' (table1, fig9, fig11, fig12, ensemble, reduced)")
     return tasks
@@ -549,6 +555,11 @@ def main():
                     help="the releases' time step dt = factor x t_c (0, the default: the bed's own, the fill's t_c/50; "
                     "the impacts keep t_c/50 whatever the release used). 0.1 is five times cheaper but raises the mean "
                     "F_max of the walls that slide by 13 %% at 10 m/s: docs/speed-accuracy.md")
+    ap.add_argument("--fig12-overlap-limit", type=float, default=FIG12_OVERLAP_LIMIT,
+                    help="fig12's impacts stop (a blow-up) when an overlap exceeds this fraction of a grain's radius "
+                    "(build/impact --overlap-limit, its default 0.5; > 0). The 20 and 40 mm projectiles at 7.07 and "
+                    "10 m/s pass 0.5 with a stable time step, the linear contact far beyond its valid range: "
+                    "docs/speed-accuracy.md lists each run's largest overlap")
     ap.add_argument("--fill-seed", type=int, help="make the bed with build/fill --seed N first, instead of --from "
                     "(seed 1 gives the shipped data/fill.restart, bit for bit)")
     ap.add_argument("--seeds", default="1,2,3", help="ensemble: the fills' seeds (1: the shipped bed, unless --from)")
@@ -573,6 +584,8 @@ def main():
     a = ap.parse_args()
     if a.jobs < 1 or a.jobs > 256:
         raise UsageError(f"--jobs {a.jobs} is out of range; allowed: [1, 256]")
+    if not a.fig12_overlap_limit > 0 or math.isinf(a.fig12_overlap_limit):
+        raise UsageError(f"--fig12-overlap-limit {a.fig12_overlap_limit:g} is out of range; allowed: > 0, finite")
     if not os.path.exists(a.bed):
         raise UsageError(f"--from '{a.bed}' does not exist")
     slurm_opts = [o for o in ("partition", "account", "mem", "time_limit", "preamble") if getattr(a, o)]
@@ -611,12 +624,13 @@ def main():
         return v
     tasks = build_tasks(a.sweeps, a.out, a.bed, a.after_peak, floats("--masses", a.masses), floats("--v0", a.v0),
                         a.table1_after_peak, a.release_tolerance, a.release_time_step_factor, a.fill_seed,
-                        seeds(a.seeds))
+                        seeds(a.seeds), a.fig12_overlap_limit)
     argv = a.sweeps + ["--out", a.out, "--from", a.bed, "--bin", a.bin, "--after-peak", f"{a.after_peak:g}",
                        "--table1-after-peak", f"{a.table1_after_peak:g}", "--release-tolerance",
                        f"{a.release_tolerance:g}", "--release-time-step-factor", f"{a.release_time_step_factor:g}"]
     argv += ["--fill-seed", str(a.fill_seed)] if a.fill_seed is not None else []
     argv += ["--seeds", a.seeds] if "ensemble" in a.sweeps else []
+    argv += ["--fig12-overlap-limit", f"{a.fig12_overlap_limit:g}"] if "fig12" in a.sweeps else []
     argv += (["--masses", a.masses] if a.masses else []) + (["--v0", a.v0] if a.v0 else [])
     if a.dry_run:
         for t in tasks:

@@ -1,7 +1,39 @@
 #!/usr/bin/env python3
-"""Tabulates and plots the runs of scripts/speed-accuracy.sh. Usage: speed-accuracy.py OUT"""
-import json, math, os, subprocess, sys
+"""Tabulates and plots the runs of scripts/speed-accuracy.sh. Usage: speed-accuracy.py OUT
+speed-accuracy.py --fig12 RESULTS_CSV: the largest overlap of each run of a fig12 sweep (drivers/sweep.py fig12), the
+runs past 5 % and 10 % of a grain's radius marked, as docs/speed-accuracy.md shows it."""
+import csv, json, math, os, subprocess, sys
 
+
+def fig12_table(path):
+    rows = [r for r in csv.DictReader(open(path)) if r["sweep"] == "fig12"]
+    key = lambda r: (float(r["projectile_radius_m"]), float(r["v0_mps"]))
+    print("| r_p [mm] | v0 [m/s] | impact speed [m/s] | F_max [N] | max overlap / r | past 5 % | past 10 % "
+          "| overlap limit |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in sorted(rows, key=key):
+        lim = ""
+        run = os.path.join(os.path.dirname(path), r["dir"], "summary.json")
+        if os.path.exists(run):
+            lim = "%g" % json.load(open(run)).get("input_overlap-limit", float("nan"))
+        if r["status"] != "done":
+            print(f"| {float(r['projectile_radius_m']) * 1e3:g} | {float(r['v0_mps']):.4g} | | | {r['status']} | | | |")
+            continue
+        ov = float(r["max_overlap_ratio"])
+        print(f"| {float(r['projectile_radius_m']) * 1e3:g} | {float(r['v0_mps']):.4g} | "
+              f"{float(r['v_impact_mps']):.2f} | "
+              f"{float(r['F_max_N']):.1f} | {100 * ov:.1f} % | {'yes' if ov > 0.05 else 'no'} | "
+              f"{'yes' if ov > 0.10 else 'no'} | {lim} |")
+    done = [r for r in rows if r["status"] == "done"]
+    for lim in (0.05, 0.10):
+        n = sum(float(r["max_overlap_ratio"]) > lim for r in done)
+        print(f"\n{n} of {len(done)} runs pass {100 * lim:g} % of a grain's radius", end="")
+    print()
+
+
+if len(sys.argv) == 3 and sys.argv[1] == "--fig12":
+    fig12_table(sys.argv[2])
+    sys.exit(0)
 out = sys.argv[1]
 TC = 0.55e-4  # the paper's contact time [s]
 runs = {}
