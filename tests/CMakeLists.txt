@@ -132,6 +132,9 @@ add_test(NAME bench_goals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_goals_test.s
 add_test(NAME report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh ${PROJECT_SOURCE_DIR}/scripts/report.py
          $<TARGET_FILE:analyse>)
 set_tests_properties(report PROPERTIES TIMEOUT 120)
+# scripts/wall-stress.py on a short impact: the walls' forces at rest balance the weight, K at rest in Rankine's range.
+add_test(NAME wall_stress COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wall_stress.sh $<TARGET_FILE:impact> ${PROJECT_SOURCE_DIR})
+set_tests_properties(wall_stress PROPERTIES TIMEOUT 180)
 # ... and its comparison table reads "undetermined" for a degenerate fit, not a value beside the paper's.
 add_test(NAME report_degenerate_fit COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_degenerate_fit.py ${PROJECT_SOURCE_DIR})
 # `analyse inspect` on MercuryDPM's own files (tests/data/mercurydpm) and on ours, against values read off their text.
