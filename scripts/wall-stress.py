@@ -111,7 +111,11 @@ def fstat_until(path, t_end):
 def analyse_run(run, window):
     s = read_summary(run)
     log = read_log(os.path.join(run, "impact.log"))
-    t_end = s["t_start_s"] + s["t_contact_s"] + s["t_peak_s"] + window
+    lt = log["time"].to_numpy()
+    # impact.log and summary.json's t_contact_s are on the simulation clock of the .fstat frames; older runs wrote
+    # them from the start of the run (the log's first row 0): shift is what the log's clock lags the frames' by
+    shift = 0.0 if abs(lt[0] - s["t_start_s"]) < 0.5 * s["time_step_s"] else s["t_start_s"]
+    t_end = shift + s["t_contact_s"] + s["t_peak_s"] + window
     c = fstat_until(os.path.join(run, "impact.fstat"), t_end)
     c = c[c["j"] < 0]
     heads = c.attrs["frames"]
@@ -120,13 +124,12 @@ def analyse_run(run, window):
         if not w.empty and not np.allclose(w[["nx", "ny", "nz"]].to_numpy()[0], n, atol=1e-9):
             raise Fail("%s: wall j = %d has normal %s, expected %s (%s)" % (run, j, tuple(
                 w[["nx", "ny", "nz"]].to_numpy()[0]), n, name))
-    t0, tc = s["t_start_s"], s["t_start_s"] + s["t_contact_s"]
-    t_peak_log = s["t_contact_s"] + s["t_peak_s"]  # on impact.log's clock
-    lt = log["time"].to_numpy()
+    tc = shift + s["t_contact_s"]  # the first contact on the frames' clock
+    t_peak_log = s["t_contact_s"] + s["t_peak_s"]  # the peak on impact.log's clock
     times = heads["time"].to_numpy(dtype=float)
     frames = heads["frame"].to_numpy()
-    xw = np.interp(times - t0, lt, log["x_wall"].to_numpy())
-    fr = pd.DataFrame({"time": times - t0, "x_wall": xw})
+    xw = np.interp(times - shift, lt, log["x_wall"].to_numpy())
+    fr = pd.DataFrame({"time": times - shift, "x_wall": xw})  # time on impact.log's clock
     # force on the wall: fn along the wall's normal; its vertical friction -ft t_z (t is the force on the grain)
     for j, (name, _, _) in WALLS.items():
         w = c[c["j"] == j]
@@ -160,8 +163,8 @@ def analyse_run(run, window):
     out = dict(run=os.path.abspath(run), wall_mass_kg=s["wall_mass_kg"], v0_mps=s.get("input_v0", np.nan),
                v_impact_mps=s["v_impact_mps"], offset_y_m=s.get("input_offset-y", 0.0),
                weight_N=s["weight_N"], W_star_N=s["W_star_N"], F_max_N=s["F_max_N"],
-               t_peak_s=t_peak_log, frames_rest=int(rest.sum()), x_wall_rest_m=xr,
-               fstat_t_peak_s=float(fr["time"][ip]), fstat_F_base_peak_N=float(fr["F_base"][ip]))
+               t_peak_log_s=t_peak_log, frames_rest=int(rest.sum()), x_wall_rest_m=xr,
+               fstat_t_peak_log_s=float(fr["time"][ip]), fstat_F_base_peak_N=float(fr["F_base"][ip]))
     for name in ["base"] + SIDES:
         out["F_%s_rest_N" % name] = float(fr["F_" + name][rest].mean())
         out["F_%s_peak_N" % name] = float(fr["F_" + name][ip])
@@ -200,7 +203,7 @@ def analyse_run(run, window):
 
 def plot_run(fr, r, path):
     fig, ax = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
-    t = (fr["time"] - (r["t_peak_s"])) * 1e3
+    t = (fr["time"] - r["t_peak_log_s"]) * 1e3
     for name in ["base"] + SIDES:
         ax[0].plot(t, fr["F_" + name], label="F_" + name if name != "base" else "F_base")
     ax[0].set_ylabel("normal force on the wall [N]")

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# scripts/wall-stress.py on a short impact of the shipped released bed (M_w = 3.4914 kg, v0 = 10 m/s, stopped 0.3 ms
-# after the peak): the walls' forces at rest must be what a bed at rest in this box carries.
+# scripts/wall-stress.py on a short impact of the shipped released bed (M_w = 3.4914 kg, v0 = 10 m/s, stopped 2 ms
+# after the peak, which comes 1.2 ms after contact): the walls' forces at rest must be what a bed at rest in this box
+# carries, and the script must find the peak.
 #  1. the base's normal force over the .fstat frames at rest equals summary.json's W* within 0.1 %: W* is the mean of
 #     impact.log's F_base over the same rest window at every step, the frames sample it every 100 steps, and the bed at
 #     rest moves its base force by about 0.02 % (F_base_rest_sd); a wrong wall index or sign is off by 60 % or more;
@@ -21,12 +22,15 @@
 #     mean over the bed's height, sigma_base the stress at the bottom; the vertical stress grows with depth, between
 #     linearly (no wall friction: the mean is half the bottom's) and saturated (Janssen: the mean equals it), so the
 #     measured ratio lies between K/2 and K. Range [0.167, 3.0]; this bed gives 0.41-0.45.
+#  6. the peak: the .fstat frame of the largest base force after contact lies within 5 % below F_max of summary.json
+#     (the frames come every 100 steps, which loses 1.2 % of the peak, docs/speed-accuracy.md; the rest force, 6 %
+#     of F_max, would fail it), and the movable wall carries more at the peak than at rest.
 # Usage: wall_stress.sh IMPACT_BIN REPO   (a temporary folder of its own, removed when the test passes)
 set -eu
 . "$(dirname "$0")/work_folder.sh"
 impact=$1 repo=$2
 make_work_folder wall-stress
-"$impact" --from "$repo/data/released-3.4914.restart" --after-peak 0.0003 --no-restart --threads 1 \
+"$impact" --from "$repo/data/released-3.4914.restart" --after-peak 0.002 --no-restart --threads 1 \
     --out "$work/imp" > "$work/impact.log" 2>&1 || { tail -3 "$work/impact.log"; echo "FAIL: impact"; exit 1; }
 /usr/bin/python3 "$repo/scripts/wall-stress.py" "$work/imp" --out "$work/ws" > "$work/ws.log" 2>&1 ||
     { cat "$work/ws.log"; echo "FAIL: wall-stress.py exited with status $?"; exit 1; }
@@ -66,5 +70,9 @@ lo, hi = (1 - s) / (1 + s) / 2, (1 + s) / (1 - s)
 for w in ("y0", "yY", "x0", "mw"):
     k = r["K_%s_rest" % w]
     check(lo <= k <= hi, "K at rest, wall %s: %.3f in [K_a/2, K_p] = [%.3f, %.3f]" % (w, k, lo, hi))
+fp, fm = r["fstat_F_base_peak_N"], r["F_max_N"]
+check(0.95 * fm <= fp <= fm * (1 + 1e-9), "peak: .fstat frame %.2f N within 5 %% below F_max %.2f N" % (fp, fm))
+check(r["F_mw_peak_N"] > r["F_mw_rest_N"], "the movable wall carries %.2f N at the peak, %.2f N at rest"
+      % (r["F_mw_peak_N"], r["F_mw_rest_N"]))
 sys.exit(1 if bad else 0)
 EOF
