@@ -219,7 +219,7 @@ def read_ene(path):
 
 def read_log(path):
     """impact.log -> DataFrame, one row per step: ``time F_base F_base_clipped x_wall v_wall z_p vz_p`` (time [s]
-    from the start of the impact run, not the simulation clock of the .fstat and .data; F_base the base's signed
+    on the simulation clock, as the .fstat and .data; F_base the base's signed
     normal force [N], F_base_clipped its compressive part; x_wall, v_wall the movable wall; z_p, vz_p the
     projectile, NaN before it is placed). The '#' line above the header is ``df.attrs["comments"]``.
 

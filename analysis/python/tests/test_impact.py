@@ -21,22 +21,23 @@ def test_peak_is_summary_F_max(run):
     s, p = run["summary"], dpm.peak(run["log"])
     assert p.value == pytest.approx(s["F_max_N"], rel=5e-9, abs=0)
     assert "%.9g" % p.value == "%.9g" % s["F_max_N"]
-    # t_peak_s is counted from first contact; the log from the start of the run (half a time step for rounding)
+    # t_peak_s is counted from first contact; the log and t_contact_s on the simulation clock (half a time step
+    # for rounding)
     assert abs(p.time - s["t_contact_s"] - s["t_peak_s"]) <= 0.5 * s["time_step_s"]
     assert s["input_after-peak"] == 0.002
     # the clipped column has the same peak here (no tensile base contact at the peak)
     assert dpm.peak(run["log"], "F_base_clipped").value == pytest.approx(s["F_max_clipped_N"], rel=5e-9, abs=0)
 
 
-def _log_rows_at(log, t_start, times):
-    """The log row of each .fstat frame time but the last: the .fstat carries the simulation clock, the log the
-    run's own (from t_start_s); the log holds every step, the .fstat every 100th, so each frame has a row of its own
-    step, but for the final frame, the state the run ends in, written one step after the log's last row."""
-    lt = log["time"].to_numpy() + t_start
+def _log_rows_at(log, times):
+    """The log row of each .fstat frame time but the last: both carry the simulation clock; the log holds every
+    step, the .fstat every 100th, so each frame has a row of its own step, but for the final frame, the state the
+    run ends in, written one step after the log's last row."""
+    lt = log["time"].to_numpy()
     k = np.searchsorted(lt, times - 1e-10)
     assert (k[:-1] < len(lt)).all() and k[-1] == len(lt)
     k = k[:-1]
-    # the same step: the times agree to their printing (9 significant digits of a time below 1 s)
+    # the same step: the times agree to their printing (the .fstat's 9 significant digits of a time below 1 s)
     assert np.abs(lt[k] - times[:-1]).max() < 1e-8
     return k
 
@@ -48,7 +49,7 @@ def test_base_force_from_fstat_equals_log(run):
     log, f, s = run["log"], run["fstat"], run["summary"]
     F = dpm.base_force(f)
     assert len(F) == len(f.attrs["frames"]) > 10
-    k = _log_rows_at(log, s["t_start_s"], F.index.to_numpy())
+    k = _log_rows_at(log, F.index.to_numpy())
     for column, fs in (("F_base", F), ("F_base_clipped", dpm.base_force(f, compressive_only=True))):
         ref = log[column].to_numpy()[k]
         rel = np.abs(fs.to_numpy()[:-1] - ref) / np.maximum(1.0, np.abs(ref))
@@ -82,11 +83,11 @@ def test_fstat_frames(run):
 
 def test_data_particle_counts(run, fill_json):
     # summary.json carries no particle count: the bed is the shipped fill's N grains (data/fill.json), joined by
-    # the projectile (info 1) once it is placed at t_start_s + t_place_s
+    # the projectile (info 1) once it is placed at t_place_s
     d, s = dpm.read_data(run["dir"] / "impact.data"), run["summary"]
     heads = d.attrs["frames"]
     assert len(heads) >= 3 and d.attrs["dimension"] == 3
-    placed = s["t_start_s"] + s["t_place_s"]
+    placed = s["t_place_s"]
     assert (heads["time"] < placed).any() and (heads["time"] > placed).any()
     for (t, p), n in zip(dpm.frames(d), heads["N"]):
         assert len(p) == n
@@ -109,6 +110,6 @@ def test_ene(run):
     # the first contact comes 9 steps after placement, so the largest saved kinetic energy lies somewhat below it
     m = 7850 * 4 / 3 * np.pi * s["input_projectile-radius"] ** 3
     ek = 0.5 * m * s["v_place_mps"] ** 2
-    before = e["time"] < s["t_start_s"] + s["t_place_s"]
+    before = e["time"] < s["t_place_s"]
     assert before.any() and e.loc[before, "traKineticEnergy"].max() < 1e-6 * ek
     assert 0.9 * ek < e["traKineticEnergy"].max() < ek
