@@ -14,6 +14,7 @@
 /// so that scripts compare it with the peer code's benchmark. The engine writes no file of the run.
 #include "scene/Bench.h"
 #include "scene/DriverCommon.h"
+#include "scene/Settling.h"
 
 #include <fmt/format.h>
 
@@ -23,10 +24,10 @@ namespace po = driver::po;
 namespace {
 
 struct Options {
-    std::string bed = std::string(DPM_DATA_DIR) + "/bed-12568.txt", csv;
+    std::string bed = std::string(DPM_DATA_DIR) + "/bed-12568.txt", csv, damping = "constant";
     unsigned steps = 5000, warmup = 200, settle = 0;
     int threads = 1;
-    bool adaptThreads = false, reducedMassDamping = false;
+    bool adaptThreads = false;
     double skin = 0, projectile = 0, v0 = 10, liggghts = 0, outer = 3;
     std::vector<unsigned> tile;
 };
@@ -43,13 +44,13 @@ po::options_description optionTable(Options& o) {
         "--threads at every step, the figure asked for)")(
         "skin", po::value(&o.skin)->default_value(0), "Verlet skin [m] (0: 0.1 x mean diameter)")(
         "outer-skin", po::value(&o.outer)->default_value(3), "the outer neighbour list's skin, in skins (1: full rebuilds only)")(
-        "reduced-mass-damping", po::bool_switch(&o.reducedMassDamping), "damping per pair, Eq. 4 (as LIGGGHTS)")(
         "tile", po::value(&o.tile)->multitoken(), "NX NY: a box NX x NY times wider with as many copies of the bed")(
         "settle", po::value(&o.settle)->default_value(0), "untimed steps to settle a tiled bed [default 0]")(
         "projectile", po::value(&o.projectile)->default_value(0), "radius of a projectile hitting the bed [m] (0: none)")(
         "v0", po::value(&o.v0)->default_value(o.v0), "its speed at contact [m/s]")(
         "liggghts", po::value(&o.liggghts)->default_value(0), "LIGGGHTS's particle-timesteps/s, for the ratio")(
         "csv", po::value(&o.csv), "append the result as a row to this CSV file");
+    scene::addDampingOption(opts, o.damping);
     driver::addThreadsOption(opts, o.threads);
     return opts;
 }
@@ -57,7 +58,7 @@ po::options_description optionTable(Options& o) {
 /// The bed, tiled if asked, with every file of the engine off (named in a scratch directory); warmed up.
 void setUp(scene::Bench& b, const Options& o, const std::string& scratch) {
     b.bedFile = o.bed;
-    b.scene.reducedMassDamping = o.reducedMassDamping;
+    scene::applyDampingOption(b.scene, o.damping);
     b.setNumberOfOMPThreads(o.threads);
     b.setThreadAdaptation(o.adaptThreads);
     if (o.steps == 0) fail("--steps must be >= 1");
