@@ -72,7 +72,9 @@ def releases(sweep):
 
 
 def mean_sd(values):
-    return statistics.fmean(values), (statistics.stdev(values) if len(values) > 1 else float("nan"))
+    """(mean, sd) of the finite values; NaN where there are none (sd: fewer than two)."""
+    v = [x for x in values if math.isfinite(x)]
+    return (statistics.fmean(v) if v else float("nan")), (statistics.stdev(v) if len(v) > 1 else float("nan"))
 
 
 def pm(v, fmt):
