@@ -159,6 +159,12 @@ for g in ens["per_v0"]:
     s, se = reg["slope_N_per_kg"], reg["slope_se_N_per_kg"]
     assert abs(s - SLOPE[v0]) < 3 * se, (v0, s, se)
     assert abs(e["diff_N"] - SLOPE[v0] * (0.2606 - 3.4914)) < 3 * e["diff_se_N"], (v0, e)
+    # paired with the heaviest mass on the same fill and point, the fill's term cancels: the lightest mass's mean
+    # difference is the trend's slope x (0.2606 - 3.4914) kg within 3 of its standard errors (the release and point
+    # terms remain); the heaviest is paired with itself (0 exactly)
+    pr = g["masses"][-1]["paired"]
+    assert pr["pairs"] == 9 and abs(pr["diff_N"] - SLOPE[v0] * (0.2606 - 3.4914)) < 3 * pr["diff_se_N"], (v0, pr)
+    assert g["masses"][0]["paired"]["diff_N"] == 0 and g["masses"][0]["paired"]["negative"] == 0, g["masses"][0]
     if kind == "trend":
         assert g["verdict"] == "F_max rises with M_w" and kl["p_rise"] < 0.01, (v0, g["verdict"], kl)
     else:
@@ -189,7 +195,7 @@ for v in 10 5; do
     grep -q "^- v0 = $v m/s: \*\*no significant trend\*\*; slope" "$work/report-flat/report.md" ||
         fail "report.md: a trend where there is none at v0 = $v m/s"
 done
-grep -q "^| 10 | 0.2606 | 9 | 3 | " "$work/report/report.md" || fail "report.md: no n per mass in the ensemble table"
+grep -q "^| 10 | 0.2606 | [^|]* | 9 | 3 | " "$work/report/report.md" || fail "report.md: no n per mass in the ensemble table"
 ok "ensemble: the trend found where there is one, none where there is none"
 
 # 4. every fit fails (analyse exits non-zero): still a report, each fit named as failed with the message

@@ -1,12 +1,18 @@
 """The ensemble sweep (drivers/sweep.py ensemble): F_max against M_w over several fills (fill_seed), each released
 once per mass and hit at several points (offset_y_m), at each v0. Per mass: n, the mean and its standard error, the
-bed-to-bed scatter; per v0: the trend's significance and size.
+bed-to-bed scatter, the wall's slide at release; per v0: the trend's significance and size, and each mass paired
+with the heaviest on the same fill and point.
 
 The runs are nested: the points of one release share its bed, so they are not independent samples of the
 mass's F_max. The unit of the mass effect is the release (one fill at one mass): the tests that respect the nesting
 use the release means (the mean over its points), and the standard error of a mass's mean is that of its release
 means, sd / sqrt(number of releases). Kendall's tau over all runs is given as well; its p-value treats the points as
 independent and is too small when the releases differ more than their points do.
+
+The paired comparison: a wall that does not slide at release leaves the fill's bed as it was, so the same fill hit
+at the same point with the heaviest wall differs only by the wall's mobility during the impact. The difference
+F_max(M_w) - F_max(heaviest) per (fill, point) cancels the bed-to-bed scatter; its standard error is that of the
+per-fill means of the differences (the points of one fill share its bed).
 """
 import math
 
@@ -58,12 +64,15 @@ class EnsembleAnalysis:
             # the scatter between the points of one release, pooled over the releases of this mass
             ss = sum(sum((x - sum(v) / len(v)) ** 2 for x in v) for v in per_fill.values())
             dof = sum(len(v) - 1 for v in per_fill.values())
+            slide = [r["dx_release_m"] for r in runs if isfin(r.get("dx_release_m"))]
             masses.append({"wall_mass_kg": m, "n_runs": len(runs), "n_fills": len(rel), "mean_N": mean_runs,
+                           "dx_release_m": sum(slide) / len(slide) if slide else float("nan"),
                            "sd_runs_N": sd_runs, "mean_of_releases_N": mean_rel, "sd_between_fills_N": sd_fills,
                            "se_N": sd_fills / math.sqrt(len(rel)) if len(rel) > 1 else float("nan"),
                            "sd_within_release_N": math.sqrt(ss / dof) if dof > 0 else float("nan")})
         g = {"v0_mps": v0, "runs": len(rows), "releases": len(releases), "fills": len({str(f) for f, *_ in releases}),
              "masses": masses}
+        self._paired(masses, by_mass)
         g["kendall_runs"] = dict(zip(("tau", "p_rise"), kendall([r["wall_mass_kg"] for r in rows],
                                                                  [r["F_max_N"] for r in rows])))
         g["kendall_releases"] = dict(zip(("tau", "p_rise"), kendall([m for _, m, _, _ in releases],
@@ -90,6 +99,25 @@ class EnsembleAnalysis:
         return g
 
     @staticmethod
+    def _paired(masses, by_mass):
+        """Each mass's F_max minus the heaviest mass's on the same fill and impact point: the mean difference, its
+        standard error from the per-fill means of the differences, the pairs and how many are negative."""
+        key = lambda r: (str(_fill(r)), round(r["offset_y_m"], 9) if isfin(r.get("offset_y_m")) else 0.0)
+        heavy = {key(r): r["F_max_N"] for r in by_mass[masses[0]["wall_mass_kg"]]}
+        for mm in masses:
+            d = [(key(r)[0], r["F_max_N"] - heavy[key(r)]) for r in by_mass[mm["wall_mass_kg"]] if key(r) in heavy]
+            per_fill = {}
+            for f, x in d:
+                per_fill.setdefault(f, []).append(x)
+            means = [sum(v) / len(v) for v in per_fill.values()]
+            _, sd = mean_sd(means)
+            mm["paired"] = {"pairs": len(d), "negative": sum(1 for _, x in d if x < 0),
+                            "diff_N": sum(x for _, x in d) / len(d) if d else float("nan"),
+                            "diff_se_N": sd / math.sqrt(len(means)) if len(means) > 1 else float("nan"),
+                            "rel": (sum(x for _, x in d) / len(d)) / (sum(heavy.values()) / len(heavy))
+                            if d else float("nan")}
+
+    @staticmethod
     def _blocked_regression(releases):
         """F = b0 + b_fill + slope M_w on the release means (one indicator per fill but the first); the slope, its
         standard error, t and p (Student's t with n - 1 - fills' indicators - 1 degrees of freedom)."""
@@ -111,10 +139,14 @@ class EnsembleAnalysis:
         rows = []
         for g in res["per_v0"]:
             for m in g["masses"]:
+                pr = m["paired"]
                 rows.append([float(g["v0_mps"]), m["wall_mass_kg"], m["n_runs"], m["n_fills"], m["mean_N"], m["se_N"],
-                             m["sd_between_fills_N"], m["sd_within_release_N"], m["sd_runs_N"]])
+                             m["sd_between_fills_N"], m["sd_within_release_N"], m["sd_runs_N"], m["dx_release_m"],
+                             pr["diff_N"], pr["diff_se_N"], pr["pairs"], pr["negative"]])
         write_csv(self.out / "ensemble.csv", ["v0_mps", "wall_mass_kg", "n_runs", "n_fills", "mean_F_max_N",
-                                              "se_N", "sd_between_fills_N", "sd_within_release_N", "sd_runs_N"],
+                                              "se_N", "sd_between_fills_N", "sd_within_release_N", "sd_runs_N",
+                                              "dx_release_m", "paired_diff_N", "paired_diff_se_N", "pairs",
+                                              "pairs_negative"],
                   [["" if isinstance(x, float) and not math.isfinite(x) else x for x in r] for r in rows])
 
     def md_ensemble(self):
@@ -128,14 +160,22 @@ class EnsembleAnalysis:
                   "means (sd between fills / √fills), since the points of one release share its bed. Table: "
                   "`ensemble.csv`.")
         md.append("")
-        md.append("| v0 [m/s] | M_w [kg] | n (runs) | fills | mean F_max [N] | s.e. [N] | sd between fills [N] | "
-                  "sd within a release [N] |")
-        md.append("|---|---|---|---|---|---|---|---|")
+        md.append("| v0 [m/s] | M_w [kg] | slide at release [m] | n (runs) | fills | mean F_max [N] | s.e. [N] | "
+                  "sd between fills [N] | sd within a release [N] | paired with the heaviest [N] | pairs < 0 |")
+        md.append("|---|---|---|---|---|---|---|---|---|---|---|")
         for g in res["per_v0"]:
             for m in g["masses"]:
-                md.append("| %s | %s | %d | %d | %s | %s | %s | %s |" % (
-                    fmt(g["v0_mps"]), fm(m["wall_mass_kg"]), m["n_runs"], m["n_fills"], fmt(m["mean_N"]),
-                    fmt(m["se_N"], 2), fmt(m["sd_between_fills_N"], 2), fmt(m["sd_within_release_N"], 2)))
+                pr = m["paired"]
+                md.append("| %s | %s | %s | %d | %d | %s | %s | %s | %s | %s | %d of %d |" % (
+                    fmt(g["v0_mps"]), fm(m["wall_mass_kg"]), fmt(m["dx_release_m"], 3), m["n_runs"], m["n_fills"],
+                    fmt(m["mean_N"]), fmt(m["se_N"], 2), fmt(m["sd_between_fills_N"], 2),
+                    fmt(m["sd_within_release_N"], 2), _pm(pr["diff_N"], pr["diff_se_N"]), pr["negative"],
+                    pr["pairs"]))
+        md.append("")
+        md.append("Paired with the heaviest: F_max(M_w) − F_max(%s kg) on the same fill and impact point, the mean over "
+                  "the pairs ± the standard error of its per-fill means. Where the wall does not slide at release the "
+                  "bed is the fill's own and the difference is the wall's mobility during the impact alone; where it "
+                  "slides, the bed itself has changed." % fm(res["per_v0"][0]["masses"][0]["wall_mass_kg"]))
         md.append("")
         md.append("The trend per v0 (criterion: %s):" % res["criterion"])
         md.append("")
