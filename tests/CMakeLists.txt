@@ -184,6 +184,9 @@ set_tests_properties(read_only PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME sweep_eta COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_eta.py ${PROJECT_SOURCE_DIR})
 # scripts/release-vs-eq9.py on made-up releases: the push at rest, the critical mass, Eq. 9's slide.
 add_test(NAME release_vs_eq9 COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/release_vs_eq9.py ${PROJECT_SOURCE_DIR})
+# scripts/alpha-over-beds.py on made-up fig9 sweeps that follow Eq. 7 exactly: every fit recovers alpha.
+add_test(NAME alpha_over_beds COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/alpha_over_beds.py ${PROJECT_SOURCE_DIR}
+         $<TARGET_FILE:analyse>)
 # The sweep's Slurm scripts without Slurm: #SBATCH options, quoted paths, logs, each impact on its own release.
 add_test(NAME sweep_slurm_scripts COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm_scripts.py
          ${PROJECT_SOURCE_DIR})
