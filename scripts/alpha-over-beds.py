@@ -50,7 +50,7 @@ def main():
             raise SystemExit(f"error: '{path}' has {len(runs)} finished fig9 runs; a fit needs at least 4")
         pts = sorted((float(r["v_impact_mps"]), float(r["F_max_N"])) for r in runs)
         wstar = statistics.fmean(float(r["W_star_N"]) for r in runs)
-        for rng, sel in (("all", pts), (f">= {a.min_speed:g}", [p for p in pts if p[0] >= a.min_speed * (1 - 1e-6)])):
+        for rng, sel in (("all", pts), (f">= {a.min_speed:g}", [p for p in pts if p[0] >= a.min_speed * (1 - 1e-2)])):
             for how, fix in (("W* free", None), ("W* held", wstar)):
                 j = fit(a.analyse, sel, fix)
                 row = dict(bed=os.path.basename(os.path.normpath(sweep)), speeds=rng, points=len(sel), wstar=how,
