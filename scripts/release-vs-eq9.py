@@ -23,13 +23,16 @@ import os
 import statistics
 import sys
 
-ETA, G = 0.21, 9.8                  # 1/kg (Table I), m/s^2
-EQ9_DX0, EQ9_ZETA = 29.8, 102.3     # the paper's fit of Eq. 9 [m], [-]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # reportlib: the paper's constants and laws
+from reportlib import laws  # noqa: E402
+from reportlib.constants import ETA, PAPER  # noqa: E402
+
+G = 9.8  # m/s^2
 
 
 def eq9(mass):
-    """The paper's Eq. 9: Delta x = Delta x_0 exp(-zeta eta M_w) [m]."""
-    return EQ9_DX0 * math.exp(-EQ9_ZETA * ETA * mass)
+    """The paper's Eq. 9 with its fit (Delta x_0 = 29.8 m, zeta = 102.3) [m]."""
+    return laws.eq9(mass, PAPER["dx0"], PAPER["zeta"])
 
 
 def first_push(log):

@@ -33,13 +33,13 @@ row per frame) and wall-stress-run.png, for a sweep (or several runs) wall-stres
 wall-stress-by-mass-all-v0.csv (per M_w, every v0 pooled), k-vs-mass.png and movable-wall.png.
 """
 import argparse
-import math
 import os
 import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "analysis", "python"))
+sys.path.insert(0, HERE)  # reportlib: the paper's constants and laws
 
 import matplotlib  # noqa: E402
 
@@ -49,29 +49,23 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from dpmimpact import read_fstat, read_log, read_results, read_summary  # noqa: E402
+from reportlib import laws  # noqa: E402
+from reportlib.constants import MREF, PAPER, Y0  # noqa: E402
 
-X0, Y0 = 0.1, 0.16  # the box [m] (docs/scene.md)
 BIN = 0.01  # wetted-area bins along a wall [m]
 # wall j in the .fstat -> name, the expected normal (grain into wall), the horizontal coordinate along it
 WALLS = {-1: ("base", (0, 0, -1), None), -2: ("y0", (0, -1, 0), "cx"), -3: ("x0", (-1, 0, 0), "cy"),
          -4: ("yY", (0, 1, 0), "cx"), -5: ("mw", (1, 0, 0), "cy")}
 SIDES = ["y0", "yY", "x0", "mw"]
 LABEL = {"y0": "wall y = 0", "yY": "wall y = Y0", "x0": "fixed wall x = 0", "mw": "movable wall"}
-# the paper's Sec. IV A constants (Eqs. 9-13)
-MUK, DX0, ZETA, ETA, AREA, MREF = 1.59, 29.8, 102.3, 0.21, 0.01, 3.49
-
-
-def h_of(m):
-    x = X0 + DX0 * math.exp(-ZETA * ETA * m)
-    return 2 * AREA * (x + Y0) / (x * x * Y0)
 
 
 def k_tilde(m):
-    h = h_of(m)
-    return MUK / (1 - math.exp(-MUK * h)) - 1 / h
+    """Eq. 13's K~ at M_w = m with the paper's fit (muK, Delta x_0, zeta of Sec. IV A)."""
+    return laws.k_tilde(PAPER["muK"], laws.h_of(m, PAPER["dx0"], PAPER["zeta"]))
 
 
-MU_EFF = MUK / k_tilde(MREF)
+MU_EFF = PAPER["muK"] / k_tilde(MREF)
 
 
 class Fail(Exception):

@@ -5,15 +5,13 @@ bed's alpha to its printed 3 decimals (exact data: nothing but rounding), and th
 Usage: alpha_over_beds.py REPO ANALYSE"""
 import os
 import re
-import shutil
 import subprocess
 import sys
-import tempfile
+
+from work_folder import work_folder
 
 repo, analyse = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-work = tempfile.mkdtemp(prefix="dpm-alpha-beds-")
-ok = False
-try:
+with work_folder("alpha-beds") as work:
     dirs = []
     for name, alpha in (("bedA", 1.5), ("bedB", 1.25)):
         d = os.path.join(work, name)
@@ -38,11 +36,4 @@ try:
     e = subprocess.run([sys.executable, os.path.join(repo, "scripts", "alpha-over-beds.py"), "--analyse", analyse, work],
                        capture_output=True, text=True)
     assert e.returncode != 0 and e.stderr.startswith("error:") and len(e.stderr.strip().splitlines()) == 1, e.stderr
-    ok = True
     print("ok: alpha 1.5 and 1.25 recovered by every fit; their mean 1.375; a folder without runs refused")
-finally:
-    if ok:
-        shutil.rmtree(work)
-    else:
-        print("kept", work)
-sys.exit(0 if ok else 1)

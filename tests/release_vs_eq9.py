@@ -7,15 +7,13 @@ import csv
 import json
 import math
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
+
+from work_folder import work_folder
 
 repo = os.path.abspath(sys.argv[1])
-work = tempfile.mkdtemp(prefix="dpm-release-eq9-")
-ok = False
-try:
+with work_folder("release-eq9") as work:
     for mass, push, dx in ((3.4914, 3.5, 0.0), (0.4655, 1.2, 0.115), (0.2606, 0.9, 0.27)):
         d = os.path.join(work, "sweep", "releases", f"seed1-{mass:g}")
         os.makedirs(d)
@@ -40,11 +38,4 @@ try:
     e = subprocess.run([sys.executable, os.path.join(repo, "scripts", "release-vs-eq9.py"), work], capture_output=True,
                        text=True)
     assert e.returncode != 0 and e.stderr.strip().startswith("error:") and len(e.stderr.strip().splitlines()) == 1, e
-    ok = True
     print("ok: F_rest, M_c, thresholds and Eq. 9 from three releases; no releases refused")
-finally:
-    if ok:
-        shutil.rmtree(work)
-    else:
-        print("kept", work)
-sys.exit(0 if ok else 1)

@@ -8,8 +8,13 @@ def eq7(v, a, alpha, wstar):
     return a * v ** alpha + wstar
 
 
+def eq9(m, dx0, zeta):
+    """Delta x = Delta x_0 exp(-zeta eta M_w) [m]."""
+    return dx0 * math.exp(-zeta * ETA * m)
+
+
 def h_of(m, dx0, zeta):
-    x = X0 + dx0 * math.exp(-zeta * ETA * m)
+    x = X0 + eq9(m, dx0, zeta)
     return 2 * AREA * (x + Y0) / (x * x * Y0)
 
 

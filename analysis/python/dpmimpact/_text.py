@@ -47,6 +47,17 @@ def integer(token, path, line, name, lo, hi):
     return int(v)
 
 
+def _clean(a, nrow, ncol, nan_ok):
+    """Whether a parsed array (or None) has the shape (nrow, ncol) and only finite values, NaN allowed in the columns
+    nan_ok."""
+    if a is None or a.shape != (nrow, ncol):
+        return False
+    bad = ~np.isfinite(a)
+    for c in nan_ok:
+        bad[:, c] &= ~np.isnan(a[:, c])
+    return not bad.any()
+
+
 def numbers(rows, linenos, names, path, nan_ok=()):
     """rows (lists of tokens, all of len(names)) as a 2-D float array; a token that is not a number, or a NaN or
     infinity outside the columns nan_ok (where NaN, not infinity, is a value), raises ValueError naming its line and
@@ -58,12 +69,8 @@ def numbers(rows, linenos, names, path, nan_ok=()):
         a = np.array(rows, dtype=float)
     except ValueError:
         a = None  # find the first bad token below, in file order
-    if a is not None and a.shape == (len(rows), ncol):
-        bad = ~np.isfinite(a)
-        for c in nan_ok:
-            bad[:, c] &= ~np.isnan(a[:, c])
-        if not bad.any():
-            return a
+    if _clean(a, len(rows), ncol, nan_ok):
+        return a
     for k, row in enumerate(rows):
         for c, tok in enumerate(row):
             try:
@@ -90,12 +97,8 @@ def block(lines, linenos, names, path, nan_ok=()):
                         na_values=["nan", "NaN", "-nan"], engine="c").to_numpy()
     except (ValueError, pd.errors.ParserError):
         a = None
-    if a is not None and a.shape == (len(lines), ncol):
-        bad = ~np.isfinite(a)
-        for c in nan_ok:
-            bad[:, c] &= ~np.isnan(a[:, c])
-        if not bad.any():
-            return a
+    if _clean(a, len(lines), ncol, nan_ok):
+        return a
     rows = []
     for k, line in zip(linenos, lines):
         t = line.split()
