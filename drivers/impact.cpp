@@ -41,6 +41,8 @@ po::options_description optionTable(Options& o) {
         "wall-mass", po::value(&p.wallMass)->default_value(p.wallMass),
         "M_w [kg]; a bed from release keeps the mass it was released with")(
         "eta", po::value(&p.eta)->default_value(p.eta), "base friction mu* = eta M_w [1/kg] (unreleased beds)")(
+        "wall-static-ratio", po::value(&p.wallStaticRatio)->default_value(p.wallStaticRatio),
+        "static/kinetic base friction of the wall at rest, >= 1 (unreleased beds; a bed from release keeps its own)")(
         "v0", po::value(&p.v0)->default_value(p.v0), "initial downward velocity of the projectile at h0 [m/s]")(
         "h0", po::value(&p.releaseHeight)->default_value(p.releaseHeight), "release height of its centre [m]")(
         "projectile-radius", po::value(&p.projectileRadius)->default_value(p.projectileRadius), "r_p [m]")(
@@ -81,6 +83,8 @@ po::options_description optionTable(Options& o) {
 void checkOptions(Options& o, const po::variables_map& given) {
     auto& p = o.p;
     p.wallMassGiven = driver::isGiven(given, "wall-mass");
+    p.wallStaticRatioGiven = driver::isGiven(given, "wall-static-ratio");
+    driver::requireInRange("wall-static-ratio", p.wallStaticRatio, 1, 1e3, "");
     p.stiffnessGiven = driver::isGiven(given, "stiffness");
     driver::requireInRange("wall-mass", p.wallMass, 1e-3, 1e3, "kg");
     driver::requireInRange("v0", p.v0, 0, 100, "m/s");
@@ -161,8 +165,9 @@ void report(const scene::Impact& sim, const Options& o, const driver::RunClock& 
         .add("max_overlap_ratio", sim.getMaxOverlap().ratio)
         .add("energy_error", sim.energyError())
         .add("wall_mass_kg", p.wallMass)
-        .add("time_step_s", sim.getTimeStep())
-        .addOptions(given)
+        .add("time_step_s", sim.getTimeStep());
+    if (p.wallStaticRatio != 1) j.add("wall_static_ratio", p.wallStaticRatio); // absent: the scene's 1
+    j.addOptions(given)
         .write(o.out + "/summary.json");
     driver::writeEffectiveOptions(o.out + "/impact.ini", given, "impact");
 }

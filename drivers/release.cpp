@@ -38,6 +38,8 @@ po::options_description optionTable(Options& o) {
         "out", po::value(&o.out)->default_value(o.out), "output directory")(
         "wall-mass", po::value(&o.p.wallMass)->default_value(o.p.wallMass), "mass M_w of the movable wall [kg]")(
         "eta", po::value(&o.p.eta)->default_value(o.p.eta), "base friction mu* = eta M_w [1/kg]")(
+        "wall-static-ratio", po::value(&o.p.wallStaticRatio)->default_value(o.p.wallStaticRatio),
+        "static/kinetic base friction of the wall at rest, >= 1 (1: the scene's; docs/release.md)")(
         "settle-tolerance", po::value(&o.settleTolerance)->default_value(o.settleTolerance),
         "at rest when E_kin < tolerance x M g d and the wall does not slide")(
         "min-time", po::value(&o.minTime)->default_value(o.minTime), "run at least this long after release [s]")(
@@ -59,6 +61,7 @@ po::options_description optionTable(Options& o) {
 void checkOptions(Options& o, const po::variables_map& given) {
     driver::requireInRange("wall-mass", o.p.wallMass, 1e-3, 1e3, "kg");
     driver::requireInRange("eta", o.p.eta, 0, 1e3, "1/kg");
+    driver::requireInRange("wall-static-ratio", o.p.wallStaticRatio, 1, 1e3, "");
     driver::requirePositive("t-max", o.tMax, "s");
     driver::requireInRange("time-step-factor", o.p.timeStepFactor, 1e-4, 1, "");
     driver::requirePositive("checkpoint-every", o.checkpointEvery, "s");
@@ -128,6 +131,7 @@ void report(scene::Release& r, const Options& o, const driver::RunClock& clock, 
         .add("dx_max_m", r.maxDisplacement())
         .add("F_base_N", r.wallHandler.getObject(scene::BASE)->getNormalForce())
         .add("F_wall_N", r.wall()->getForce().X);
+    if (r.p.wallStaticRatio != 1) j.add("wall_static_ratio", r.p.wallStaticRatio); // absent: the scene's 1
     driver::writeRunRecord(j, clock, given, o.out, "release");
 }
 

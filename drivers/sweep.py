@@ -22,7 +22,8 @@ Sweeps (paper Sec. III-IV):
            the same distance from the movable wall) at v0 = 10 and 5 m/s (144 impacts; docs/ensemble.md)
   reduced  a few masses at one velocity (3.4914 and 1.0474 kg, v0 = 10 m/s): the pipeline end to end, for the tests
 The releases run at the bed's own time step (t_c/50; --release-time-step-factor) to 1e-5 M g d
-(--release-tolerance). The table1 impacts stop 3 ms after the peak once the movable wall has been at rest 1 ms
+(--release-tolerance). --wall-static-ratio S releases every wall with a static base friction S times the kinetic one
+(the default 1 is the scene's reading; docs/release.md); use one --out per ratio. The table1 impacts stop 3 ms after the peak once the movable wall has been at rest 1 ms
 (--table1-after-peak; their dx_max is then complete), the others --after-peak after it (docs/study-budget.md).
 Runs start longest first where their order is free; each of the --jobs runs at once gets an equal share of the
 cores (--threads).
@@ -55,7 +56,7 @@ ENSEMBLE_V0S = [10.0, 5.0]
 ENSEMBLE_OFFSETS_Y = [0.0, -0.005, 0.005]  # impact points: y offsets from the centre [m]
 FIG12_OVERLAP_LIMIT = 2.0  # fig12 impacts: --overlap-limit, above their largest overlap / radius (1.83)
 SHIPPED_BED = os.path.join(REPO, "data", "fill.restart")  # build/fill --seed 1, bit for bit (ctest -L long)
-COLUMNS = ["sweep", "run", "status", "fill_seed", "offset_y_m", "wall_mass_kg", "v0_mps", "h0_m", "projectile_radius_m", "stiffness_Npm",
+COLUMNS = ["sweep", "run", "status", "fill_seed", "offset_y_m", "wall_mass_kg", "wall_static_ratio", "v0_mps", "h0_m", "projectile_radius_m", "stiffness_Npm",
            "v_impact_mps", "W_star_N", "F_max_N", "t_peak_s", "t_contact_s", "dx_max_m", "dx_release_m",
            "max_overlap_ratio", "energy_error", "time_step_s", "wall_s", "threads", "dir"]
 
@@ -113,7 +114,7 @@ def table1_masses():
 
 def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_after_peak=0.003,
                 release_tolerance=1e-5, release_time_step_factor=0, fill_seed=None, seeds=(1, 2, 3),
-                fig12_overlap_limit=FIG12_OVERLAP_LIMIT):
+                fig12_overlap_limit=FIG12_OVERLAP_LIMIT, static_ratio=1.0):
     tasks, by_name = [], {}
 
     def add(t):
@@ -135,6 +136,8 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_afte
                 f"{release_tolerance:g}"]
         if release_time_step_factor:  # 0: the bed's own time step
             args += ["--time-step-factor", f"{release_time_step_factor:g}"]
+        if static_ratio != 1:  # the impacts keep the ratio their released bed has
+            args += ["--wall-static-ratio", f"{static_ratio:.10g}"]
         fill = fill or (bed_fill if source == bed else None)
         return add(Task(f"release{tag}-{mass:g}", "release", os.path.join(out, "releases", f"{tag or 'bed'}-{mass:g}"),
                         args, [fill.name] if fill else []))
@@ -225,6 +228,7 @@ def write_results(out, tasks):
             if os.path.exists(rel):  # the wall's displacement during the release (the paper's Eq. 10 width)
                 row["dx_release_m"] = json.load(open(rel)).get("dx_final_m", "")
             row["wall_mass_kg"] = s.get("wall_mass_kg", row["wall_mass_kg"])
+            row["wall_static_ratio"] = s.get("wall_static_ratio", 1.0)  # absent from a summary: the scene's 1
         elif t.status == "failed":
             row["status"] = "failed"
         else:
@@ -560,6 +564,8 @@ def main():
                     "(build/impact --overlap-limit, its default 0.5; > 0). The 20 and 40 mm projectiles at 7.07 and "
                     "10 m/s pass 0.5 with a stable time step, the linear contact far beyond its valid range: "
                     "docs/speed-accuracy.md lists each run's largest overlap")
+    ap.add_argument("--wall-static-ratio", type=float, default=1.0,
+                    help="static/kinetic base friction of every released wall, >= 1 (1: the scene's; docs/release.md)")
     ap.add_argument("--fill-seed", type=int, help="make the bed with build/fill --seed N first, instead of --from "
                     "(seed 1 gives the shipped data/fill.restart, bit for bit)")
     ap.add_argument("--seeds", default="1,2,3", help="ensemble: the fills' seeds (1: the shipped bed, unless --from)")
@@ -586,6 +592,8 @@ def main():
         raise UsageError(f"--jobs {a.jobs} is out of range; allowed: [1, 256]")
     if not a.fig12_overlap_limit > 0 or math.isinf(a.fig12_overlap_limit):
         raise UsageError(f"--fig12-overlap-limit {a.fig12_overlap_limit:g} is out of range; allowed: > 0, finite")
+    if not 1 <= a.wall_static_ratio <= 1e3:
+        raise UsageError(f"--wall-static-ratio {a.wall_static_ratio:g} is out of range; allowed: [1, 1000]")
     if not os.path.exists(a.bed):
         raise UsageError(f"--from '{a.bed}' does not exist")
     slurm_opts = [o for o in ("partition", "account", "mem", "time_limit", "preamble") if getattr(a, o)]
@@ -624,13 +632,14 @@ def main():
         return v
     tasks = build_tasks(a.sweeps, a.out, a.bed, a.after_peak, floats("--masses", a.masses), floats("--v0", a.v0),
                         a.table1_after_peak, a.release_tolerance, a.release_time_step_factor, a.fill_seed,
-                        seeds(a.seeds), a.fig12_overlap_limit)
+                        seeds(a.seeds), a.fig12_overlap_limit, a.wall_static_ratio)
     argv = a.sweeps + ["--out", a.out, "--from", a.bed, "--bin", a.bin, "--after-peak", f"{a.after_peak:g}",
                        "--table1-after-peak", f"{a.table1_after_peak:g}", "--release-tolerance",
                        f"{a.release_tolerance:g}", "--release-time-step-factor", f"{a.release_time_step_factor:g}"]
     argv += ["--fill-seed", str(a.fill_seed)] if a.fill_seed is not None else []
     argv += ["--seeds", a.seeds] if "ensemble" in a.sweeps else []
     argv += ["--fig12-overlap-limit", f"{a.fig12_overlap_limit:g}"] if "fig12" in a.sweeps else []
+    argv += ["--wall-static-ratio", f"{a.wall_static_ratio:.10g}"] if a.wall_static_ratio != 1 else []
     argv += (["--masses", a.masses] if a.masses else []) + (["--v0", a.v0] if a.v0 else [])
     if a.dry_run:
         for t in tasks:

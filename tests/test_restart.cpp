@@ -206,7 +206,7 @@ TEST_CASE("grains beyond the released wall's initial x load: the box is the wall
         q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(0, 0, -1), Vec3D(0, 0, 0), sp));
         q.wallHandler.copyAndAddObject(InfiniteWall(Vec3D(-1, 0, 0), Vec3D(0, 0, 0), sp));
         wall = q.wallHandler.copyAndAddObject(MovableWall(x0, sp));
-        wall->release(0.001, 0.21);
+        wall->release(0.001, 0.21, 2.5); // a static ratio other than 1: written and read back
         for (int i = 0; i < 6; ++i)
             addParticle(q, sp, r, Vec3D(0.002 + 0.004 * (i % 3), 0.002, 0.002 + 0.004 * (i / 3)), Vec3D(0.5, 0, 0));
     };
@@ -222,6 +222,9 @@ TEST_CASE("grains beyond the released wall's initial x load: the box is the wall
     Sim back;
     CHECK_NOTHROW(back.readRestartFile(tmp / "moved.restart"));
     CHECK(back.particleHandler.getNumberOfObjects() == 6);
+    const auto* backWall = dynamic_cast<const MovableWall*>(back.wallHandler.getObject(back.wallHandler.getNumberOfObjects() - 1));
+    REQUIRE(backWall != nullptr);
+    CHECK(backWall->getStaticRatio() == 2.5);
     // the wall's own state must be possible too: a negative mass or eta, or a velocity other than outward along x
     std::ifstream in(tmp / "moved.restart");
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -235,6 +238,7 @@ TEST_CASE("grains beyond the released wall's initial x load: the box is the wall
         const char* error;
     } cases[] = {{"mass", 1, "-1", "mass -1 kg must be finite and >= 0"},
                  {"eta", 1, "-0.5", "eta -0.5 1/kg must be finite and >= 0"},
+                 {"staticRatio", 1, "0.5", "staticRatio 0.5 must be finite and >= 1"},
                  {"velocity", 3, "-0.1 0 0", "velocity (-0.1, 0, 0) m/s must be along +x"},
                  {"velocity", 3, "0.1 0.2 0", "velocity (0.1, 0.2, 0) m/s must be along +x"}};
     for (const auto& c : cases) {

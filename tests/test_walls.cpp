@@ -16,14 +16,15 @@ struct WallRun {
     bool sliding;
 };
 /// A released wall (M = 0.5 kg, eta = 0.21 1/kg: mu* = 0.105, threshold mu* M g = 0.5145 N) pushed with F for tPush,
-/// then left alone until tEnd. No grains: the push is the wall's external force. dt = 1e-5 s.
-WallRun pushWall(double F, double tPush, double tEnd) {
+/// then left alone until tEnd. No grains: the push is the wall's external force. dt = 1e-5 s. staticRatio: the wall at
+/// rest holds up to that many times the kinetic threshold.
+WallRun pushWall(double F, double tPush, double tEnd, double staticRatio = 1) {
     Sim s;
     MovableWall* w = nullptr;
     s.setup = [&](Sim& q) {
         auto* sp = q.speciesHandler.copyAndAddObject(makeSpecies(1e-4, 0.9, 1e-4));
         w = q.wallHandler.copyAndAddObject(MovableWall(0.1, sp));
-        w->release(0.5, 0.21);
+        w->release(0.5, 0.21, staticRatio);
         w->setExternalForce(F);
     };
     s.afterStep = [&](Sim& q) {
@@ -73,3 +74,22 @@ TEST_CASE("pushed above the threshold, the wall accelerates at (F - mu* M g)/M a
     CHECK(after.work == doctest::Approx(after.loss).epsilon(1e-8)); // all work went into friction once at rest
     CHECK(after.work == doctest::Approx(F * 0.5 * a * tPush * tPush).epsilon(1e-8));
 }
+TEST_CASE("with a static ratio s the wall at rest holds up to s mu* M g; once loose, kinetic friction brakes it") {
+    // the reading with a static coefficient above the kinetic one (release --wall-static-ratio): a push between the two
+    // thresholds does not move a wall at rest, and one above the static threshold accelerates it at (F - mu* M g)/M,
+    // as with s = 1 (constant forces: velocity Verlet exact to rounding, tolerance 1e-10 relative)
+    const double M = 0.5, mu = 0.21 * M, g = 9.8, kinetic = mu * M * g, s = 3;
+    for (double F : {2.99 * kinetic, 1.5 * kinetic}) {
+        const auto held = pushWall(F, 1.0, 0.5, s);
+        CHECK(held.x == 0);
+        CHECK(!held.sliding);
+    }
+    const double F = 3.01 * kinetic, tPush = 0.1, a = (F - kinetic) / M;
+    const auto loose = pushWall(F, 1e9, tPush, s);
+    CHECK(loose.sliding);
+    CHECK(loose.x == doctest::Approx(0.5 * a * tPush * tPush).epsilon(1e-10));
+    // a push of twice the kinetic threshold: held with s = 3, sliding at (F - mu* M g)/M with s = 1
+    CHECK(pushWall(2 * kinetic, 1e9, tPush, s).x == 0);
+    CHECK(pushWall(2 * kinetic, 1e9, tPush, 1).x == doctest::Approx(0.5 * kinetic / M * tPush * tPush).epsilon(1e-10));
+}
+

@@ -15,12 +15,15 @@ MovableWall::MovableWall(double x0, const LinearViscoelasticSlidingFrictionSpeci
     x0_ = x0;
 }
 
-void MovableWall::release(double mass, double eta) {
+void MovableWall::release(double mass, double eta, double staticRatio) {
     if (!(mass > 0) || !std::isfinite(mass)) fail("wall mass {} kg is invalid; it must be > 0", mass);
     if (!(eta >= 0) || !std::isfinite(eta)) fail("wall friction parameter eta {} 1/kg is invalid; it must be >= 0", eta);
+    if (!(staticRatio >= 1) || !std::isfinite(staticRatio))
+        fail("wall static friction ratio {} is invalid; it must be finite and >= 1", staticRatio);
     released_ = true;
     mass_ = mass;
     eta_ = eta;
+    staticRatio_ = staticRatio;
     x0_ = position_.X;
     velocity_ = Vec3D{};
     sliding_ = false;
@@ -38,6 +41,8 @@ void MovableWall::checkSettings() const {
     if (!(mass_ >= 0) || !std::isfinite(mass_)) fail("movable wall {}: mass {} kg must be finite and >= 0", index_, mass_);
     if (released_ && !(mass_ > 0)) fail("movable wall {} is released without a mass", index_);
     if (!(eta_ >= 0) || !std::isfinite(eta_)) fail("movable wall {}: eta {} 1/kg must be finite and >= 0", index_, eta_);
+    if (!(staticRatio_ >= 1) || !std::isfinite(staticRatio_))
+        fail("movable wall {}: staticRatio {} must be finite and >= 1", index_, staticRatio_);
     if (!(velocity_.X >= 0) || !std::isfinite(velocity_.X) || velocity_.Y != 0 || velocity_.Z != 0)
         fail("movable wall {}: velocity ({}, {}, {}) m/s must be along +x (the wall moves outward only)", index_,
              velocity_.X, velocity_.Y, velocity_.Z);
@@ -45,8 +50,9 @@ void MovableWall::checkSettings() const {
 
 double MovableWall::acceleration(double F) const {
     const double friction = getFrictionForce();
-    if (sliding_) return (F - friction) / mass_;   // moving outward: kinetic friction brakes it
-    return F > friction ? (F - friction) / mass_ : 0.0; // at rest: it breaks loose only above the static threshold
+    if (sliding_) return (F - friction) / mass_; // moving outward: kinetic friction brakes it
+    // at rest: it breaks loose only above the static threshold, then kinetic friction brakes it
+    return F > getStaticFrictionForce() ? (F - friction) / mass_ : 0.0;
 }
 
 void MovableWall::halfKick(double dt, double F) {
@@ -76,11 +82,13 @@ void MovableWall::integrateAfterForceComputation(double, double dt) {
 }
 
 std::string MovableWall::writeExtra() const {
+    // staticRatio only where it differs from the default 1, so that files of the scene's reading keep their bytes
     return InfiniteWall::writeExtra() +
            fmt::format(" released {} mass {} eta {} sliding {} releasePosition {} externalForce {} workDone {} "
                        "frictionLoss {} externalWork {}",
                        int(released_), exact(mass_), exact(eta_), int(sliding_), exact(x0_), exact(external_),
-                       exact(work_), exact(frictionLoss_), exact(externalWork_));
+                       exact(work_), exact(frictionLoss_), exact(externalWork_)) +
+           (staticRatio_ != 1 ? fmt::format(" staticRatio {}", exact(staticRatio_)) : std::string());
 }
 
 void MovableWall::readExtra(const KeyValueLine& l) {
@@ -94,6 +102,7 @@ void MovableWall::readExtra(const KeyValueLine& l) {
     work_ = l.getDouble("workDone");
     frictionLoss_ = l.getDouble("frictionLoss");
     externalWork_ = l.getDoubleOr("externalWork", 0.0);
+    staticRatio_ = l.getDoubleOr("staticRatio", 1.0);
 }
 
 } // namespace dpm

@@ -50,11 +50,16 @@ void Impact::prepareBed() {
 /// The wall is freed with M_w and the base friction mu* = eta M_w (Sec. II A), unless the bed comes from release.
 void Impact::releaseWall() {
     wall_ = movableWall(*this);
-    if (!wall_->isReleased()) wall_->release(p.wallMass, p.eta);
+    if (!wall_->isReleased()) wall_->release(p.wallMass, p.eta, p.wallStaticRatio);
     else if (p.wallMassGiven && wall_->getMass() != p.wallMass)
         fail("the bed was released with M_w = {} kg; --wall-mass {} kg differs (run release with that mass)",
              wall_->getMass(), p.wallMass);
+    else if (p.wallStaticRatioGiven && wall_->getStaticRatio() != p.wallStaticRatio)
+        fail("the bed was released with a wall static friction ratio {}; --wall-static-ratio {} differs (run release "
+             "with that ratio)",
+             wall_->getStaticRatio(), p.wallStaticRatio);
     p.wallMass = wall_->getMass();
+    p.wallStaticRatio = wall_->getStaticRatio();
 }
 
 /// Another stiffness for all contacts (Sec. IV B, Fig. 11), e kept.

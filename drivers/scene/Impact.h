@@ -28,7 +28,7 @@ namespace dpm::scene {
 /// The scene's parameters and the impact's own.
 struct ImpactParameters : SceneParameters {
     std::string from;                ///< released bed: restart file of release or fill, or an "x y z r" bed file
-    bool wallMassGiven = false, stiffnessGiven = false;
+    bool wallMassGiven = false, wallStaticRatioGiven = false, stiffnessGiven = false;
     double restWindow = 5e-3;        ///< window of the bed at rest for W* [s]
     double placementGap = 1e-4;      ///< gap above the highest grain (or base) beneath the projectile at placement [m]
     double offsetX = 0, offsetY = 0; ///< impact point relative to the centre of the footprint [m]

@@ -37,6 +37,8 @@ struct SceneParameters {
     // movable wall (Sec. II A, IV A)
     double wallMass = 3.4914; ///< M_w [kg] (Table I)
     double eta = 0.21;        ///< mu* = eta M_w [1/kg]
+    double wallStaticRatio = 1; ///< static/kinetic base friction of the wall at rest (1: the scene's; > 1 a reading
+                                ///< the paper leaves open, docs/release.md)
 
     double timeStep() const { return timeStepFactor * collisionTime; }
     /// Grains of another stiffness keep e: t_c scales as sqrt(k_ref/k) (the paper's t_c = 55 us at k = 1.2e5 N/m),

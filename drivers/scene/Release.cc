@@ -21,18 +21,23 @@ void Release::actionsOnRestart() {
     if (!wall_->isReleased()) fail("--resume: the wall in the checkpoint is not released");
     p.wallMass = wall_->getMass(); // what the interrupted run released, for the records
     p.eta = wall_->getEffectiveFriction() / wall_->getMass();
+    p.wallStaticRatio = wall_->getStaticRatio();
 }
 
 void Release::releaseWall() {
     wall_ = movableWall(*this);
     if (wall_->isReleased()) fail("the wall of '{}' is already released (start from the fill's restart)", from);
-    wall_->release(p.wallMass, p.eta);
+    wall_->release(p.wallMass, p.eta, p.wallStaticRatio);
     releaseTime_ = getTime();
     x0_ = wall_->getX();
+    const std::string staticThreshold =
+        p.wallStaticRatio == 1 ? std::string()
+                               : fmt::format(", static threshold {} mu* M_w g = {} N", p.wallStaticRatio,
+                                             wall_->getStaticFrictionForce());
     wallLog.write(fmt::format("# release of the movable wall: M_w = {} kg, eta = {} 1/kg, mu* = {}, friction "
-                              "threshold mu* M_w g = {} N\n{:>14} {:>14} {:>14} {:>14} {:>8}\n",
-                              p.wallMass, p.eta, wall_->getEffectiveFriction(), wall_->getFrictionForce(), "time",
-                              "dx_wall", "v_wall", "F_push", "sliding"));
+                              "threshold mu* M_w g = {} N{}\n{:>14} {:>14} {:>14} {:>14} {:>8}\n",
+                              p.wallMass, p.eta, wall_->getEffectiveFriction(), wall_->getFrictionForce(),
+                              staticThreshold, "time", "dx_wall", "v_wall", "F_push", "sliding"));
 }
 
 void Release::logWall(std::uint64_t step) {
