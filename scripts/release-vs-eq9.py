@@ -1,19 +1,25 @@
 #!/usr/bin/env python3
 """The releases of a sweep against the paper's Eq. 9: how far each movable wall slides, and why.
 
-  scripts/release-vs-eq9.py SWEEP_DIR [--out DIR]
+  scripts/release-vs-eq9.py SWEEP_DIR [SWEEP_DIR ...] [--out DIR] [--floor 1e-5]
 
 For every release under SWEEP_DIR/releases (drivers/sweep.py's layout: releases/<bed>-<M_w>/release.json and
 release-wall.log) it reads the slide (release.json dx_final_m: the container's width change, Eq. 10) and the push
 of the grains on the wall once it rests again (F_wall_N), beside the wall's friction threshold mu* M_w g =
-eta M_w^2 g (SCENE's Coulomb stick-slip). The grains' push on the wall at rest before the release, F_rest, is the
+eta M_w^2 g (SCENE's Coulomb stick-slip), times the static-to-kinetic ratio s the wall was released with
+(release --wall-static-ratio; 1 is the scene's reading). The grains' push on the wall at rest before the release, F_rest, is the
 first F_push of release-wall.log of the bed's releases whose wall did not move (the same bed pushes every wall
 alike; a wall that moves sheds most of it within its first micrometres, before the log's first row). A wall can
-only start sliding where F_rest > eta M_w^2 g, that is below M_c = sqrt(F_rest / (eta g)). Eq. 9 with the paper's
-fit (Delta x_0 = 29.8 m, zeta = 102.3, eta = 0.21 1/kg) gives the slide of the paper's walls.
+only start sliding where F_rest > s eta M_w^2 g, that is below M_c = sqrt(F_rest / (s eta g)). Eq. 9 with the
+paper's fit (Delta x_0 = 29.8 m, zeta = 102.3, eta = 0.21 1/kg) gives the slide of the paper's walls.
 
-Writes DIR/releases.csv (one row per release) and DIR/releases.md (per mass: mean and standard deviation over the
-beds) and prints the table.
+A mass agrees with Eq. 9 when its mean slide is within a factor of 2 of Eq. 9's, or when both are below --floor
+(default 10 um, 1/200 of the smallest grain radius: Eq. 9 never gives 0, and a wall that holds slides exactly 0).
+Several sweep folders (one per reading, e.g. one per --wall-static-ratio) give one table each and a summary line
+per reading: how many masses agree.
+
+Writes DIR/releases.csv (one row per release) and DIR/releases.md (per reading and mass: mean and standard
+deviation over the beds) and prints the tables.
 """
 import argparse
 import csv
@@ -59,8 +65,10 @@ def releases(sweep):
         j = json.load(open(rec))
         m = float(j["input_wall-mass"])
         push = first_push(os.path.join(d, "release-wall.log"))
-        rows.append(dict(bed=name.rsplit("-", 1)[0], wall_mass_kg=m, F_push_first_row_N=push,
-                         threshold_N=ETA * m * m * G, dx_release_m=j["dx_final_m"],
+        ratio = float(j.get("wall_static_ratio", 1.0))  # absent: the scene's 1
+        rows.append(dict(sweep=sweep, bed=name.rsplit("-", 1)[0], wall_mass_kg=m, static_ratio=ratio,
+                         F_push_first_row_N=push, threshold_N=ETA * m * m * G,
+                         static_threshold_N=ratio * ETA * m * m * G, dx_release_m=j["dx_final_m"],
                          F_wall_rest_N=j["F_wall_N"], F_base_rest_N=j["F_base_N"], dx_eq9_m=eq9(m),
                          time_step_factor=j.get("input_time-step-factor", "")))
     if not rows:
@@ -70,7 +78,7 @@ def releases(sweep):
         rest = statistics.fmean(still) if still else float("nan")
         for r in rows:
             if r["bed"] == bed:
-                r["F_rest_N"], r["M_c_kg"] = rest, math.sqrt(rest / (ETA * G))
+                r["F_rest_N"], r["M_c_kg"] = rest, math.sqrt(rest / (r["static_ratio"] * ETA * G))
     return rows
 
 
@@ -85,29 +93,53 @@ def pm(v, fmt):
     return format(v[0], fmt) + ("" if math.isnan(v[1]) else " ± " + format(v[1], fmt))
 
 
-def table(rows):
-    beds = sorted({r["bed"] for r in rows})
-    rest = [next(r["F_rest_N"] for r in rows if r["bed"] == b) for b in beds]
-    head = "F_rest (the push at rest before release) per bed: " + ", ".join(
-        f"{b} {f:.3f} N (M_c = {math.sqrt(f / (ETA * G)):.3f} kg)" for b, f in zip(beds, rest)) + "\n\n"
-    lines = ["| M_w [kg] | beds | eta M_w^2 g [N] | F_rest / eta M_w^2 g | slide [m] | Eq. 9 [m] | "
-             "slide / Eq. 9 | F_wall at rest after [N] |",
-             "|---|---|---|---|---|---|---|---|"]
-    for m in sorted({r["wall_mass_kg"] for r in rows}, reverse=True):
-        rs = [r for r in rows if r["wall_mass_kg"] == m]
-        rest, dx, fw = (mean_sd([r[k] for r in rs]) for k in ("F_rest_N", "dx_release_m", "F_wall_rest_N"))
-        lines.append(f"| {m:g} | {len(rs)} | {ETA * m * m * G:.3f} | {rest[0] / (ETA * m * m * G):.3g} | "
-                     f"{pm(dx, '.3g')} | {eq9(m):.3g} | {dx[0] / eq9(m):.3g} | {pm(fw, '.3f')} |")
-    return head + "\n".join(lines) + "\n\n(mean ± standard deviation over the beds)\n"
+def agrees(dx, m, floor):
+    """Eq. 9's test: the mean slide within a factor of 2 of Eq. 9's, or both below the floor [m]."""
+    e = eq9(m)
+    return (dx < floor and e < floor) or (dx > 0 and 0.5 <= dx / e <= 2)
+
+
+def table(rows, floor):
+    """One table per reading (sweep folder): per mass the mean and sd over the beds; and its summary line."""
+    out = []
+    for sweep in sorted({r["sweep"] for r in rows}, key=lambda x: [r["sweep"] for r in rows].index(x)):
+        rr = [r for r in rows if r["sweep"] == sweep]
+        ratio = sorted({r["static_ratio"] for r in rr})
+        beds = sorted({r["bed"] for r in rr})
+        rest = [next(r["F_rest_N"] for r in rr if r["bed"] == b) for b in beds]
+        head = (f"{sweep}: static/kinetic ratio s = {', '.join(f'{x:g}' for x in ratio)}\n"
+                "F_rest (the push at rest before release) per bed: " + ", ".join(
+                    f"{b} {f:.3f} N (M_c = {math.sqrt(f / (ratio[0] * ETA * G)):.3f} kg)" for b, f in zip(beds, rest))
+                + "\n\n")
+        lines = ["| M_w [kg] | beds | eta M_w^2 g [N] | F_rest / (s eta M_w^2 g) | slide [m] | Eq. 9 [m] | "
+                 "slide / Eq. 9 | agrees | F_wall at rest after [N] |",
+                 "|---|---|---|---|---|---|---|---|---|"]
+        n_ok = 0
+        masses = sorted({r["wall_mass_kg"] for r in rr}, reverse=True)
+        for m in masses:
+            rs = [r for r in rr if r["wall_mass_kg"] == m]
+            rest, dx, fw = (mean_sd([r[k] for r in rs]) for k in ("F_rest_N", "dx_release_m", "F_wall_rest_N"))
+            ok = agrees(dx[0], m, floor)
+            n_ok += ok
+            lines.append(f"| {m:g} | {len(rs)} | {ETA * m * m * G:.3f} | "
+                         f"{rest[0] / (rs[0]['static_ratio'] * ETA * m * m * G):.3g} | {pm(dx, '.3g')} | "
+                         f"{eq9(m):.3g} | {dx[0] / eq9(m):.3g} | {'yes' if ok else 'no'} | {pm(fw, '.3f')} |")
+        out.append(head + "\n".join(lines) + "\n\n(mean ± standard deviation over the beds)\n\n"
+                   f"{sweep}: {n_ok} of {len(masses)} masses agree with Eq. 9 (a factor of 2, or both below "
+                   f"{floor:g} m)\n")
+    return "\n".join(out)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("sweep")
+    ap.add_argument("sweeps", nargs="+", metavar="SWEEP_DIR")
     ap.add_argument("--out", default=None, help="folder for releases.csv and releases.md (default: print only)")
+    ap.add_argument("--floor", type=float, default=1e-5, help="slides below this agree with Eq. 9's below it [m]")
     a = ap.parse_args()
-    rows = releases(a.sweep)
-    text = table(rows)
+    if not a.floor >= 0:
+        raise SystemExit(f"error: --floor {a.floor:g} m is out of range; allowed: >= 0")
+    rows = [r for sweep in a.sweeps for r in releases(sweep)]
+    text = table(rows, a.floor)
     print(text, end="")
     if a.out:
         os.makedirs(a.out, exist_ok=True)

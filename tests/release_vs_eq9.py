@@ -34,8 +34,32 @@ with work_folder("release-eq9") as work:
     eq9 = float(rows[0.4655]["dx_eq9_m"])
     assert 1.3e-3 < eq9 < 1.4e-3, eq9  # 29.8 m exp(-102.3 x 0.21 x 0.4655) = 1.35 mm
     assert "M_c = 1.304 kg" in r.stdout, r.stdout
+    # 3.4914 kg agrees (0 against Eq. 9's 8e-32 m: both below the floor); 0.4655 kg (0.115 m against 1.35 mm) and
+    # 0.2606 kg (0.27 m against 0.11 m, a factor of 2.45) do not
+    assert "1 of 3 masses agree" in r.stdout, r.stdout
+    # a second reading: the walls released with a static ratio s = 4 (release.json wall_static_ratio), one bed whose
+    # heavy wall stays and whose 0.2606 kg wall slides 0.2 m (within a factor of 2 of Eq. 9's 0.11 m)
+    for mass, dx in ((3.4914, 0.0), (0.2606, 0.2)):
+        d = os.path.join(work, "static4", "releases", f"seed1-{mass:g}")
+        os.makedirs(d)
+        json.dump({"input_wall-mass": mass, "dx_final_m": dx, "F_wall_N": 0.1, "F_base_N": 9.0,
+                   "wall_static_ratio": 4.0}, open(os.path.join(d, "release.json"), "w"))
+        with open(os.path.join(d, "release-wall.log"), "w") as f:
+            f.write("0.62 0 0 3.5 0\n")
+    r = subprocess.run([sys.executable, os.path.join(repo, "scripts", "release-vs-eq9.py"), os.path.join(work, "sweep"),
+                        os.path.join(work, "static4"), "--out", os.path.join(work, "out")], capture_output=True,
+                       text=True)
+    assert r.returncode == 0, r.stderr
+    rows = [x for x in csv.DictReader(open(os.path.join(work, "out", "releases.csv"))) if x["static_ratio"] == "4.0"]
+    assert len(rows) == 2, rows
+    for x in rows:
+        m = float(x["wall_mass_kg"])
+        assert close(float(x["static_threshold_N"]), 4 * 0.21 * m * m * 9.8), x
+        assert close(float(x["M_c_kg"]), math.sqrt(3.5 / (4 * 0.21 * 9.8))), x  # M_c falls as 1/sqrt(s)
+    assert "static4: 2 of 2 masses agree" in r.stdout, r.stdout
     # a sweep folder without releases is refused with one line
     e = subprocess.run([sys.executable, os.path.join(repo, "scripts", "release-vs-eq9.py"), work], capture_output=True,
                        text=True)
     assert e.returncode != 0 and e.stderr.strip().startswith("error:") and len(e.stderr.strip().splitlines()) == 1, e
-    print("ok: F_rest, M_c, thresholds and Eq. 9 from three releases; no releases refused")
+    print("ok: F_rest, M_c, thresholds, Eq. 9 and its agreement from three releases and a second reading; no releases "
+          "refused")

@@ -37,6 +37,13 @@ cli_error(impact_damping_restart "--damping applies to an 'x y z r' bed file; th
           $<TARGET_FILE:impact> --damping reduced-mass --out @TMP@/impact_damping_restart)
 cli_error(release_mass "--wall-mass 0 kg is out of range; allowed: \\[0.001, 1000\\] kg"
           $<TARGET_FILE:release> --wall-mass 0 --out @TMP@/release_mass)
+cli_error(release_static_ratio "--wall-static-ratio 0.5 is out of range; allowed: \\[1, 1000\\]$"
+          $<TARGET_FILE:release> --wall-static-ratio 0.5 --out @TMP@/release_static_ratio)
+# a released bed keeps the static ratio its wall was released with (data/released-3.4914.restart: the scene's 1)
+cli_error(impact_static_ratio_released "released with a wall static friction ratio 1; --wall-static-ratio 3 differs"
+          $<TARGET_FILE:impact> --wall-static-ratio 3 --out @TMP@/impact_static_ratio_released)
+cli_error(sweep_static_ratio "--wall-static-ratio 0.5 is out of range; allowed: \\[1, 1000\\]$"
+          python3 ${PROJECT_SOURCE_DIR}/drivers/sweep.py reduced --wall-static-ratio 0.5 --out @TMP@/sweep_static_ratio)
 cli_error(release_resume_missing "cannot open restart file '.*release_resume_missing/release.restart'"
           $<TARGET_FILE:release> --resume --out @TMP@/release_resume_missing)
 cli_error(release_time_step "time step 4.95e-05 s exceeds the stability limit"

@@ -172,13 +172,18 @@ void addThreadsOption(po::options_description& opts, int& threads) {
                        "OMP_NUM_THREADS when set; the same result for any number)");
 }
 
+namespace {
+/// " unit", or nothing for a dimensionless value.
+std::string withUnit(const char* unit) { return *unit ? std::string(" ") + unit : std::string(); }
+} // namespace
+
 void requireInRange(const char* option, double v, double lo, double hi, const char* unit) {
     if (!(v >= lo && v <= hi))
-        fail("--{} {} {} is out of range; allowed: [{}, {}] {}", option, v, unit, lo, hi, unit);
+        fail("--{} {}{} is out of range; allowed: [{}, {}]{}", option, v, withUnit(unit), lo, hi, withUnit(unit));
 }
 
 void requirePositive(const char* option, double v, const char* unit) {
-    if (!(v > 0) || !std::isfinite(v)) fail("--{} {} {} is out of range; it must be > 0", option, v, unit);
+    if (!(v > 0) || !std::isfinite(v)) fail("--{} {}{} is out of range; it must be > 0", option, v, withUnit(unit));
 }
 
 bool isGiven(const po::variables_map& given, const char* option) {
