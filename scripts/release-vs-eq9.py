@@ -7,7 +7,8 @@ For every release under SWEEP_DIR/releases (drivers/sweep.py's layout: releases/
 release-wall.log) it reads the slide (release.json dx_final_m: the container's width change, Eq. 10) and the push
 of the grains on the wall once it rests again (F_wall_N), beside the wall's friction threshold mu* M_w g =
 eta M_w^2 g (SCENE's Coulomb stick-slip), times the static-to-kinetic ratio s the wall was released with
-(release --wall-static-ratio; 1 is the scene's reading). The grains' push on the wall at rest before the release, F_rest, is the
+(release --wall-static-ratio; 1 is the scene's reading), with the eta the release was given (release --eta; the
+scene's 0.21 1/kg otherwise). Eq. 9 is always the paper's, for its eta = 0.21 1/kg. The grains' push on the wall at rest before the release, F_rest, is the
 first F_push of release-wall.log of the bed's releases whose wall did not move (the same bed pushes every wall
 alike; a wall that moves sheds most of it within its first micrometres, before the log's first row). A wall can
 only start sliding where F_rest > s eta M_w^2 g, that is below M_c = sqrt(F_rest / (s eta g)). Eq. 9 with the
@@ -66,9 +67,10 @@ def releases(sweep):
         m = float(j["input_wall-mass"])
         push = first_push(os.path.join(d, "release-wall.log"))
         ratio = float(j.get("wall_static_ratio", 1.0))  # absent: the scene's 1
-        rows.append(dict(sweep=sweep, bed=name.rsplit("-", 1)[0], wall_mass_kg=m, static_ratio=ratio,
-                         F_push_first_row_N=push, threshold_N=ETA * m * m * G,
-                         static_threshold_N=ratio * ETA * m * m * G, dx_release_m=j["dx_final_m"],
+        eta = float(j.get("input_eta", ETA))  # release --eta, if given
+        rows.append(dict(sweep=sweep, bed=name.rsplit("-", 1)[0], wall_mass_kg=m, eta=eta, static_ratio=ratio,
+                         F_push_first_row_N=push, threshold_N=eta * m * m * G,
+                         static_threshold_N=ratio * eta * m * m * G, dx_release_m=j["dx_final_m"],
                          F_wall_rest_N=j["F_wall_N"], F_base_rest_N=j["F_base_N"], dx_eq9_m=eq9(m),
                          time_step_factor=j.get("input_time-step-factor", "")))
     if not rows:
@@ -78,7 +80,7 @@ def releases(sweep):
         rest = statistics.fmean(still) if still else float("nan")
         for r in rows:
             if r["bed"] == bed:
-                r["F_rest_N"], r["M_c_kg"] = rest, math.sqrt(rest / (r["static_ratio"] * ETA * G))
+                r["F_rest_N"], r["M_c_kg"] = rest, math.sqrt(rest / (r["static_ratio"] * r["eta"] * G))
     return rows
 
 
@@ -105,12 +107,14 @@ def table(rows, floor):
     for sweep in sorted({r["sweep"] for r in rows}, key=lambda x: [r["sweep"] for r in rows].index(x)):
         rr = [r for r in rows if r["sweep"] == sweep]
         ratio = sorted({r["static_ratio"] for r in rr})
+        etas = sorted({r["eta"] for r in rr})
         beds = sorted({r["bed"] for r in rr})
         rest = [next(r["F_rest_N"] for r in rr if r["bed"] == b) for b in beds]
-        head = (f"{sweep}: static/kinetic ratio s = {', '.join(f'{x:g}' for x in ratio)}\n"
+        head = (f"{sweep}: eta = {', '.join(f'{x:g}' for x in etas)} 1/kg, static/kinetic ratio s = "
+                f"{', '.join(f'{x:g}' for x in ratio)}\n"
                 "F_rest (the push at rest before release) per bed: " + ", ".join(
-                    f"{b} {f:.3f} N (M_c = {math.sqrt(f / (ratio[0] * ETA * G)):.3f} kg)" for b, f in zip(beds, rest))
-                + "\n\n")
+                    f"{b} {f:.3f} N (M_c = {math.sqrt(f / (ratio[0] * etas[0] * G)):.3f} kg)"
+                    for b, f in zip(beds, rest)) + "\n\n")
         lines = ["| M_w [kg] | beds | eta M_w^2 g [N] | F_rest / (s eta M_w^2 g) | slide [m] | Eq. 9 [m] | "
                  "slide / Eq. 9 | agrees | F_wall at rest after [N] |",
                  "|---|---|---|---|---|---|---|---|---|"]
@@ -121,8 +125,9 @@ def table(rows, floor):
             rest, dx, fw = (mean_sd([r[k] for r in rs]) for k in ("F_rest_N", "dx_release_m", "F_wall_rest_N"))
             ok = agrees(dx[0], m, floor)
             n_ok += ok
-            lines.append(f"| {m:g} | {len(rs)} | {ETA * m * m * G:.3f} | "
-                         f"{rest[0] / (rs[0]['static_ratio'] * ETA * m * m * G):.3g} | {pm(dx, '.3g')} | "
+            kinetic = rs[0]["threshold_N"]
+            lines.append(f"| {m:g} | {len(rs)} | {kinetic:.3f} | "
+                         f"{rest[0] / (rs[0]['static_ratio'] * kinetic):.3g} | {pm(dx, '.3g')} | "
                          f"{eq9(m):.3g} | {dx[0] / eq9(m):.3g} | {'yes' if ok else 'no'} | {pm(fw, '.3f')} |")
         out.append(head + "\n".join(lines) + "\n\n(mean ± standard deviation over the beds)\n\n"
                    f"{sweep}: {n_ok} of {len(masses)} masses agree with Eq. 9 (a factor of 2, or both below "

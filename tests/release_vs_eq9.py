@@ -37,13 +37,14 @@ with work_folder("release-eq9") as work:
     # 3.4914 kg agrees (0 against Eq. 9's 8e-32 m: both below the floor); 0.4655 kg (0.115 m against 1.35 mm) and
     # 0.2606 kg (0.27 m against 0.11 m, a factor of 2.45) do not
     assert "1 of 3 masses agree" in r.stdout, r.stdout
-    # a second reading: the walls released with a static ratio s = 4 (release.json wall_static_ratio), one bed whose
-    # heavy wall stays and whose 0.2606 kg wall slides 0.2 m (within a factor of 2 of Eq. 9's 0.11 m)
+    # a second reading: the walls released with a static ratio s = 4 (release.json wall_static_ratio) and eta = 0.42
+    # 1/kg (release --eta), one bed whose heavy wall stays and whose 0.2606 kg wall slides 0.2 m (within a factor of 2
+    # of Eq. 9's 0.11 m, which stays the paper's, for its eta = 0.21 1/kg)
     for mass, dx in ((3.4914, 0.0), (0.2606, 0.2)):
         d = os.path.join(work, "static4", "releases", f"seed1-{mass:g}")
         os.makedirs(d)
         json.dump({"input_wall-mass": mass, "dx_final_m": dx, "F_wall_N": 0.1, "F_base_N": 9.0,
-                   "wall_static_ratio": 4.0}, open(os.path.join(d, "release.json"), "w"))
+                   "wall_static_ratio": 4.0, "input_eta": 0.42}, open(os.path.join(d, "release.json"), "w"))
         with open(os.path.join(d, "release-wall.log"), "w") as f:
             f.write("0.62 0 0 3.5 0\n")
     r = subprocess.run([sys.executable, os.path.join(repo, "scripts", "release-vs-eq9.py"), os.path.join(work, "sweep"),
@@ -54,8 +55,8 @@ with work_folder("release-eq9") as work:
     assert len(rows) == 2, rows
     for x in rows:
         m = float(x["wall_mass_kg"])
-        assert close(float(x["static_threshold_N"]), 4 * 0.21 * m * m * 9.8), x
-        assert close(float(x["M_c_kg"]), math.sqrt(3.5 / (4 * 0.21 * 9.8))), x  # M_c falls as 1/sqrt(s)
+        assert close(float(x["static_threshold_N"]), 4 * 0.42 * m * m * 9.8), x
+        assert close(float(x["M_c_kg"]), math.sqrt(3.5 / (4 * 0.42 * 9.8))), x  # M_c falls as 1/sqrt(s eta)
     assert "static4: 2 of 2 masses agree" in r.stdout, r.stdout
     # a sweep folder without releases is refused with one line
     e = subprocess.run([sys.executable, os.path.join(repo, "scripts", "release-vs-eq9.py"), work], capture_output=True,
