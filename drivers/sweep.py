@@ -23,7 +23,8 @@ Sweeps (paper Sec. III-IV):
   reduced  a few masses at one velocity (3.4914 and 1.0474 kg, v0 = 10 m/s): the pipeline end to end, for the tests
 The releases run at the bed's own time step (t_c/50; --release-time-step-factor) to 1e-5 M g d
 (--release-tolerance). --wall-static-ratio S releases every wall with a static base friction S times the kinetic one
-(the default 1 is the scene's reading; docs/release.md); use one --out per ratio. The table1 impacts stop 3 ms after the peak once the movable wall has been at rest 1 ms
+(the default 1 is the scene's reading; docs/release.md), and --eta E with mu* = E M_w instead of the paper's 0.21
+1/kg (a test of how the releases scale, not the paper's scene); use one --out per choice. The table1 impacts stop 3 ms after the peak once the movable wall has been at rest 1 ms
 (--table1-after-peak; their dx_max is then complete), the others --after-peak after it (docs/study-budget.md).
 Runs start longest first where their order is free; each of the --jobs runs at once gets an equal share of the
 cores (--threads).
@@ -51,12 +52,13 @@ BED_TOP = 0.0954  # height of the projectile's centre at first contact on the sh
 H0, G = 0.2, 9.8
 STIFF_K = 1.2e6
 STIFF_TC = 55e-6 * math.sqrt(1.2e5 / STIFF_K)
+ETA = 0.21  # the paper's mu* = eta M_w [1/kg] (Sec. II C)
 ENSEMBLE_MASSES = [3.4914, 2.0948, 1.3966, 1.0474, 0.931, 0.8146, 0.4655, 0.2606]  # from Table I [kg]
 ENSEMBLE_V0S = [10.0, 5.0]
 ENSEMBLE_OFFSETS_Y = [0.0, -0.005, 0.005]  # impact points: y offsets from the centre [m]
 FIG12_OVERLAP_LIMIT = 2.0  # fig12 impacts: --overlap-limit, above their largest overlap / radius (1.83)
 SHIPPED_BED = os.path.join(REPO, "data", "fill.restart")  # build/fill --seed 1, bit for bit (ctest -L long)
-COLUMNS = ["sweep", "run", "status", "fill_seed", "offset_y_m", "wall_mass_kg", "wall_static_ratio", "v0_mps", "h0_m", "projectile_radius_m", "stiffness_Npm",
+COLUMNS = ["sweep", "run", "status", "fill_seed", "offset_y_m", "wall_mass_kg", "wall_eta_per_kg", "wall_static_ratio", "v0_mps", "h0_m", "projectile_radius_m", "stiffness_Npm",
            "v_impact_mps", "W_star_N", "F_max_N", "t_peak_s", "t_contact_s", "dx_max_m", "dx_release_m",
            "max_overlap_ratio", "energy_error", "time_step_s", "wall_s", "threads", "dir"]
 
@@ -114,7 +116,7 @@ def table1_masses():
 
 def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_after_peak=0.003,
                 release_tolerance=1e-5, release_time_step_factor=0, fill_seed=None, seeds=(1, 2, 3),
-                fig12_overlap_limit=FIG12_OVERLAP_LIMIT, static_ratio=1.0):
+                fig12_overlap_limit=FIG12_OVERLAP_LIMIT, static_ratio=1.0, eta=ETA):
     tasks, by_name = [], {}
 
     def add(t):
@@ -136,8 +138,10 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_afte
                 f"{release_tolerance:g}"]
         if release_time_step_factor:  # 0: the bed's own time step
             args += ["--time-step-factor", f"{release_time_step_factor:g}"]
-        if static_ratio != 1:  # the impacts keep the ratio their released bed has
+        if static_ratio != 1:  # the impacts keep the ratio and eta their released bed has
             args += ["--wall-static-ratio", f"{static_ratio:.10g}"]
+        if eta != ETA:
+            args += ["--eta", f"{eta:.10g}"]
         fill = fill or (bed_fill if source == bed else None)
         return add(Task(f"release{tag}-{mass:g}", "release", os.path.join(out, "releases", f"{tag or 'bed'}-{mass:g}"),
                         args, [fill.name] if fill else []))
@@ -155,7 +159,7 @@ def build_tasks(sweeps, out, bed, after_peak, masses=None, v0s=None, table1_afte
         if overlap_limit is not None:  # impact's blow-up guard on the largest overlap / radius (its default 0.5)
             args += ["--overlap-limit", f"{overlap_limit:g}"]
         meta = dict(sweep=sweep, run=name, wall_mass_kg=rel.args[3], v0_mps=v0, h0_m=h0, projectile_radius_m=rp,
-                    stiffness_Npm=k or 1.2e5, offset_y_m=offset_y,
+                    stiffness_Npm=k or 1.2e5, offset_y_m=offset_y, wall_eta_per_kg=eta,
                     fill_seed=seed if seed is not None else (fill_seed if fill_seed is not None else ""))
         return add(Task(f"{sweep}/{name}", "impact", os.path.join(out, sweep, name), args, [rel.name], meta))
 
@@ -566,6 +570,8 @@ def main():
                     "docs/speed-accuracy.md lists each run's largest overlap")
     ap.add_argument("--wall-static-ratio", type=float, default=1.0,
                     help="static/kinetic base friction of every released wall, >= 1 (1: the scene's; docs/release.md)")
+    ap.add_argument("--eta", type=float, default=ETA,
+                    help="base friction mu* = eta M_w of every released wall [1/kg] (0.21: the paper's)")
     ap.add_argument("--fill-seed", type=int, help="make the bed with build/fill --seed N first, instead of --from "
                     "(seed 1 gives the shipped data/fill.restart, bit for bit)")
     ap.add_argument("--seeds", default="1,2,3", help="ensemble: the fills' seeds (1: the shipped bed, unless --from)")
@@ -594,6 +600,8 @@ def main():
         raise UsageError(f"--fig12-overlap-limit {a.fig12_overlap_limit:g} is out of range; allowed: > 0, finite")
     if not 1 <= a.wall_static_ratio <= 1e3:
         raise UsageError(f"--wall-static-ratio {a.wall_static_ratio:g} is out of range; allowed: [1, 1000]")
+    if not 0 <= a.eta <= 1e3:
+        raise UsageError(f"--eta {a.eta:g} 1/kg is out of range; allowed: [0, 1000] 1/kg")
     if not os.path.exists(a.bed):
         raise UsageError(f"--from '{a.bed}' does not exist")
     slurm_opts = [o for o in ("partition", "account", "mem", "time_limit", "preamble") if getattr(a, o)]
@@ -632,7 +640,7 @@ def main():
         return v
     tasks = build_tasks(a.sweeps, a.out, a.bed, a.after_peak, floats("--masses", a.masses), floats("--v0", a.v0),
                         a.table1_after_peak, a.release_tolerance, a.release_time_step_factor, a.fill_seed,
-                        seeds(a.seeds), a.fig12_overlap_limit, a.wall_static_ratio)
+                        seeds(a.seeds), a.fig12_overlap_limit, a.wall_static_ratio, a.eta)
     argv = a.sweeps + ["--out", a.out, "--from", a.bed, "--bin", a.bin, "--after-peak", f"{a.after_peak:g}",
                        "--table1-after-peak", f"{a.table1_after_peak:g}", "--release-tolerance",
                        f"{a.release_tolerance:g}", "--release-time-step-factor", f"{a.release_time_step_factor:g}"]
@@ -640,6 +648,7 @@ def main():
     argv += ["--seeds", a.seeds] if "ensemble" in a.sweeps else []
     argv += ["--fig12-overlap-limit", f"{a.fig12_overlap_limit:g}"] if "fig12" in a.sweeps else []
     argv += ["--wall-static-ratio", f"{a.wall_static_ratio:.10g}"] if a.wall_static_ratio != 1 else []
+    argv += ["--eta", f"{a.eta:.10g}"] if a.eta != ETA else []
     argv += (["--masses", a.masses] if a.masses else []) + (["--v0", a.v0] if a.v0 else [])
     if a.dry_run:
         for t in tasks:

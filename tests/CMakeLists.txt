@@ -202,9 +202,9 @@ add_test(NAME sweep_threads_per_job COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THRE
          ${PROJECT_SOURCE_DIR}/drivers/sweep.py reduced --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-dry-run --jobs 2 --dry-run)
 set_tests_properties(sweep_threads_per_job PROPERTIES PASS_REGULAR_EXPRESSION "release .*--threads 2[^0-9]"
                      FAIL_REGULAR_EXPRESSION "--threads [13-9]")
-# --wall-static-ratio reaches every release and no impact (an impact's wall keeps its released bed's ratio)
+# --wall-static-ratio and --eta reach every release and no impact (an impact's wall keeps its released bed's)
 add_test(NAME sweep_static_ratio_args COMMAND python3 ${PROJECT_SOURCE_DIR}/drivers/sweep.py reduced
-         --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-dry-run --wall-static-ratio 3 --dry-run)
+         --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-dry-run --wall-static-ratio 3 --eta 0.5 --dry-run)
 set_tests_properties(sweep_static_ratio_args PROPERTIES
-                     PASS_REGULAR_EXPRESSION "release --from [^\n]*--wall-mass 1.0474 [^\n]*--wall-static-ratio 3 "
-                     FAIL_REGULAR_EXPRESSION "impact [^\n]*--wall-static-ratio")
+                     PASS_REGULAR_EXPRESSION "release --from [^\n]*--wall-mass 1.0474 [^\n]*--wall-static-ratio 3 --eta 0.5 "
+                     FAIL_REGULAR_EXPRESSION "impact [^\n]*(--wall-static-ratio|--eta)")
