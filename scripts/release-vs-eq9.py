@@ -24,81 +24,17 @@ deviation over the beds) and prints the tables.
 """
 import argparse
 import csv
-import json
 import math
 import os
-import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # reportlib: the paper's constants and laws
-from reportlib import laws  # noqa: E402
-from reportlib.constants import ETA, PAPER  # noqa: E402
-
-G = 9.8  # m/s^2
-
-
-def eq9(mass):
-    """The paper's Eq. 9 with its fit (Delta x_0 = 29.8 m, zeta = 102.3) [m]."""
-    return laws.eq9(mass, PAPER["dx0"], PAPER["zeta"])
-
-
-def first_push(log):
-    """F_push [N] of the first data row of a release-wall.log (time dx_wall v_wall F_push sliding)."""
-    with open(log) as f:
-        for line in f:
-            parts = line.split()
-            if not parts or line.startswith("#") or parts[0] == "time":
-                continue
-            return float(parts[3])
-    raise ValueError(f"{log}: no data row")
-
-
-def releases(sweep):
-    root = os.path.join(sweep, "releases")
-    if not os.path.isdir(root):
-        raise SystemExit(f"error: '{sweep}' has no releases folder (drivers/sweep.py --out DIR)")
-    rows = []
-    for name in sorted(os.listdir(root)):
-        d = os.path.join(root, name)
-        rec = os.path.join(d, "release.json")
-        if not os.path.isfile(rec):
-            continue  # not finished
-        j = json.load(open(rec))
-        m = float(j["input_wall-mass"])
-        push = first_push(os.path.join(d, "release-wall.log"))
-        ratio = float(j.get("wall_static_ratio", 1.0))  # absent: the scene's 1
-        eta = float(j.get("input_eta", ETA))  # release --eta, if given
-        rows.append(dict(sweep=sweep, bed=name.rsplit("-", 1)[0], wall_mass_kg=m, eta=eta, static_ratio=ratio,
-                         F_push_first_row_N=push, threshold_N=eta * m * m * G,
-                         static_threshold_N=ratio * eta * m * m * G, dx_release_m=j["dx_final_m"],
-                         F_wall_rest_N=j["F_wall_N"], F_base_rest_N=j["F_base_N"], dx_eq9_m=eq9(m),
-                         time_step_factor=j.get("input_time-step-factor", "")))
-    if not rows:
-        raise SystemExit(f"error: '{root}' holds no finished release (release.json)")
-    for bed in {r["bed"] for r in rows}:
-        still = [r["F_push_first_row_N"] for r in rows if r["bed"] == bed and r["dx_release_m"] == 0]
-        rest = statistics.fmean(still) if still else float("nan")
-        for r in rows:
-            if r["bed"] == bed:
-                r["F_rest_N"], r["M_c_kg"] = rest, math.sqrt(rest / (r["static_ratio"] * r["eta"] * G))
-    return rows
-
-
-def mean_sd(values):
-    """(mean, sd) of the finite values; NaN where there are none (sd: fewer than two)."""
-    v = [x for x in values if math.isfinite(x)]
-    return (statistics.fmean(v) if v else float("nan")), (statistics.stdev(v) if len(v) > 1 else float("nan"))
+from reportlib.releases import FLOOR, G, agrees, eq9, mean_sd, releases  # noqa: E402
 
 
 def pm(v, fmt):
     """'mean ± sd', or the mean alone for one bed."""
     return format(v[0], fmt) + ("" if math.isnan(v[1]) else " ± " + format(v[1], fmt))
-
-
-def agrees(dx, m, floor):
-    """Eq. 9's test: the mean slide within a factor of 2 of Eq. 9's, or both below the floor [m]."""
-    e = eq9(m)
-    return (dx < floor and e < floor) or (dx > 0 and 0.5 <= dx / e <= 2)
 
 
 def table(rows, floor):
@@ -139,7 +75,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("sweeps", nargs="+", metavar="SWEEP_DIR")
     ap.add_argument("--out", default=None, help="folder for releases.csv and releases.md (default: print only)")
-    ap.add_argument("--floor", type=float, default=1e-5, help="slides below this agree with Eq. 9's below it [m]")
+    ap.add_argument("--floor", type=float, default=FLOOR, help="slides below this agree with Eq. 9's below it [m]")
     a = ap.parse_args()
     if not a.floor >= 0:
         raise SystemExit(f"error: --floor {a.floor:g} m is out of range; allowed: >= 0")
