@@ -184,8 +184,9 @@ set_tests_properties(read_only PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME sweep_eta COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_eta.py ${PROJECT_SOURCE_DIR})
 # scripts/release-vs-eq9.py on made-up releases: the push at rest, the critical mass, Eq. 9's slide.
 add_test(NAME release_vs_eq9 COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/release_vs_eq9.py ${PROJECT_SOURCE_DIR})
-# scripts/friction-readings.py on two made-up ensemble sweeps: agreement with Eq. 9, F_max's mean, s.e. and pairs.
-add_test(NAME friction_readings COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/friction_readings.py ${PROJECT_SOURCE_DIR})
+# scripts/friction-readings.py on two made-up ensemble sweeps: agreement with Eq. 9, F_max's mean, s.e. and pairs
+# (Debian's Python: the readers need numpy and pandas, as in wall_stress.sh).
+add_test(NAME friction_readings COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/friction_readings.py ${PROJECT_SOURCE_DIR})
 # scripts/alpha-over-beds.py on made-up fig9 sweeps that follow Eq. 7 exactly: every fit recovers alpha.
 add_test(NAME alpha_over_beds COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/alpha_over_beds.py ${PROJECT_SOURCE_DIR}
          $<TARGET_FILE:analyse>)
