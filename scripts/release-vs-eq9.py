@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The releases of a sweep against the paper's Eq. 9: how far each movable wall slides, and why.
 
-  scripts/release-vs-eq9.py SWEEP_DIR [SWEEP_DIR ...] [--out DIR] [--floor 1e-5]
+  scripts/release-vs-eq9.py SWEEP_DIR [SWEEP_DIR ...] [--out DIR] [--floor 1e-5] [--at T]
 
 For every release under SWEEP_DIR/releases (drivers/sweep.py's layout: releases/<bed>-<M_w>/release.json and
 release-wall.log) it reads the slide (release.json dx_final_m: the container's width change, Eq. 10) and the push
@@ -18,6 +18,9 @@ A mass agrees with Eq. 9 when its mean slide is within a factor of 2 of Eq. 9's,
 (default 10 um, 1/200 of the smallest grain radius: Eq. 9 never gives 0, and a wall that holds slides exactly 0).
 Several sweep folders (one per reading, e.g. one per --wall-static-ratio) give one table each and a summary line
 per reading: how many masses agree.
+
+--at T takes each wall's displacement T seconds after the release instead of its final slide: the reading where the
+paper's impacts started before the walls came to rest.
 
 Writes DIR/releases.csv (one row per release) and DIR/releases.md (per reading and mass: mean and standard
 deviation over the beds) and prints the tables.
@@ -76,10 +79,13 @@ def main():
     ap.add_argument("sweeps", nargs="+", metavar="SWEEP_DIR")
     ap.add_argument("--out", default=None, help="folder for releases.csv and releases.md (default: print only)")
     ap.add_argument("--floor", type=float, default=FLOOR, help="slides below this agree with Eq. 9's below it [m]")
+    ap.add_argument("--at", type=float, default=None, help="the slide T seconds after the release, not the final one")
     a = ap.parse_args()
     if not a.floor >= 0:
         raise SystemExit(f"error: --floor {a.floor:g} m is out of range; allowed: >= 0")
-    rows = [r for sweep in a.sweeps for r in releases(sweep)]
+    if a.at is not None and not a.at >= 0:
+        raise SystemExit(f"error: --at {a.at:g} s is out of range; allowed: >= 0")
+    rows = [r for sweep in a.sweeps for r in releases(sweep, a.at)]
     text = table(rows, a.floor)
     print(text, end="")
     if a.out:

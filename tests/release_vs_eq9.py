@@ -21,7 +21,7 @@ with work_folder("release-eq9") as work:
                   open(os.path.join(d, "release.json"), "w"))
         with open(os.path.join(d, "release-wall.log"), "w") as f:
             f.write("# release of the movable wall\n          time dx_wall v_wall F_push sliding\n")
-            f.write(f"0.62 0 0 {push} 0\n0.63 0 0 {push / 2} 0\n")
+            f.write(f"0.62 0 0 {push} 0\n0.72 {dx} 0 {push / 2} 0\n")
     r = subprocess.run([sys.executable, os.path.join(repo, "scripts", "release-vs-eq9.py"), os.path.join(work, "sweep"),
                         "--out", os.path.join(work, "out")], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
@@ -37,6 +37,13 @@ with work_folder("release-eq9") as work:
     # 3.4914 kg agrees (0 against Eq. 9's 8e-32 m: both below the floor); 0.4655 kg (0.115 m against 1.35 mm) and
     # 0.2606 kg (0.27 m against 0.11 m, a factor of 2.45) do not
     assert "1 of 3 masses agree" in r.stdout, r.stdout
+    # --at 0.05: each wall halfway along its log's straight line from 0 to its slide
+    r = subprocess.run([sys.executable, os.path.join(repo, "scripts", "release-vs-eq9.py"), os.path.join(work, "sweep"),
+                        "--at", "0.05", "--out", os.path.join(work, "at")], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    at = {float(x["wall_mass_kg"]): float(x["dx_release_m"]) for x in csv.DictReader(open(os.path.join(work, "at",
+                                                                                                         "releases.csv")))}
+    assert close(at[0.4655], 0.0575) and close(at[0.2606], 0.135) and at[3.4914] == 0, at
     # a second reading: the walls released with a static ratio s = 4 (release.json wall_static_ratio) and eta = 0.42
     # 1/kg (release --eta), one bed whose heavy wall stays and whose 0.2606 kg wall slides 0.2 m (within a factor of 2
     # of Eq. 9's 0.11 m, which stays the paper's, for its eta = 0.21 1/kg)

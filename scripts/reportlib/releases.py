@@ -36,10 +36,34 @@ def first_push(log):
     raise ValueError(f"{log}: no data row")
 
 
-def releases(sweep):
+def slide_at(log, at):
+    """The wall's displacement [m] `at` seconds after the first row of a release-wall.log (linear between rows; the
+    last row's once the log ends, the wall then at rest). The first row comes --log-every steps after the release
+    (0.11 ms at the default 100 x t_c/50)."""
+    t0 = prev = None
+    with open(log) as f:
+        for line in f:
+            parts = line.split()
+            if not parts or line.startswith("#") or parts[0] == "time":
+                continue
+            t, x = float(parts[0]), float(parts[1])
+            t0 = t if t0 is None else t0
+            if t - t0 >= at:
+                if prev is None or t == prev[0]:
+                    return x
+                return prev[1] + (x - prev[1]) * (t0 + at - prev[0]) / (t - prev[0])
+            prev = (t, x)
+    if prev is None:
+        raise ValueError(f"{log}: no data row")
+    return prev[1]
+
+
+def releases(sweep, at=None):
     """One dict per finished release of SWEEP: its bed, mass, eta, static ratio, slide, thresholds, the pushes, and
-    Eq. 9's slide. F_rest (the bed's push at rest) is the mean first F_push of the bed's releases whose wall did not
-    move; M_c = sqrt(F_rest / (s eta g)). SystemExit with one line when there is none."""
+    Eq. 9's slide. The slide is the release's final one, or with `at` [s] the wall's displacement that long after the
+    release (the reading where the impact starts before the wall rests). F_rest (the bed's push at rest) is the mean
+    first F_push of the bed's releases whose wall did not move; M_c = sqrt(F_rest / (s eta g)). SystemExit with one
+    line when there is none."""
     root = os.path.join(sweep, "releases")
     if not os.path.isdir(root):
         raise SystemExit(f"error: '{sweep}' has no releases folder (drivers/sweep.py --out DIR)")
@@ -51,18 +75,20 @@ def releases(sweep):
             continue  # not finished
         j = json.load(open(rec))
         m = float(j["input_wall-mass"])
-        push = first_push(os.path.join(d, "release-wall.log"))
+        log = os.path.join(d, "release-wall.log")
+        push = first_push(log)
         ratio = float(j.get("wall_static_ratio", 1.0))  # absent: the scene's 1
         eta = float(j.get("input_eta", ETA))  # release --eta, if given
         rows.append(dict(sweep=sweep, bed=name.rsplit("-", 1)[0], wall_mass_kg=m, eta=eta, static_ratio=ratio,
                          F_push_first_row_N=push, threshold_N=eta * m * m * G,
-                         static_threshold_N=ratio * eta * m * m * G, dx_release_m=j["dx_final_m"],
-                         F_wall_rest_N=j["F_wall_N"], F_base_rest_N=j["F_base_N"], dx_eq9_m=eq9(m),
+                         static_threshold_N=ratio * eta * m * m * G,
+                         dx_release_m=j["dx_final_m"] if at is None else slide_at(log, at),
+                         dx_final_m=j["dx_final_m"], F_wall_rest_N=j["F_wall_N"], F_base_rest_N=j["F_base_N"], dx_eq9_m=eq9(m),
                          time_step_factor=j.get("input_time-step-factor", "")))
     if not rows:
         raise SystemExit(f"error: '{root}' holds no finished release (release.json)")
     for bed in {r["bed"] for r in rows}:
-        still = [r["F_push_first_row_N"] for r in rows if r["bed"] == bed and r["dx_release_m"] == 0]
+        still = [r["F_push_first_row_N"] for r in rows if r["bed"] == bed and r["dx_final_m"] == 0]
         rest = statistics.fmean(still) if still else float("nan")
         for r in rows:
             if r["bed"] == bed:
