@@ -3,6 +3,7 @@
 F_max(M_w) then does.
 
   /usr/bin/python3 scripts/friction-readings.py LABEL=SWEEP_DIR [LABEL=SWEEP_DIR ...] [--v0 10] --out DIR
+  (the last "=" ends the label, so a label may hold one: "s = 3=ensemble-s3")
 
 Each SWEEP_DIR is an `ensemble` sweep of drivers/sweep.py made with one reading (e.g. the default, one with
 --wall-static-ratio S, one with --eta E). Per reading and mass:
@@ -116,7 +117,7 @@ def main():
     a = ap.parse_args()
     results = {}
     for spec in a.readings:
-        label, sep, sweep = spec.partition("=")
+        label, sep, sweep = spec.rpartition("=")  # a label may hold "=" (s = 3), a folder not
         if not sep or not label or not sweep:
             raise SystemExit(f"error: '{spec}' is not LABEL=SWEEP_DIR")
         results[label] = reading(label, sweep, a.v0)
