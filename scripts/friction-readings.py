@@ -15,7 +15,6 @@ Each SWEEP_DIR is an `ensemble` sweep of drivers/sweep.py made with one reading 
 Writes DIR/readings.csv, DIR/readings.md (printed too) and DIR/readings.png (slide and F_max against M_w).
 """
 import argparse
-import csv
 import os
 import sys
 
@@ -25,7 +24,7 @@ sys.path.insert(1, os.path.join(os.path.dirname(HERE), "analysis", "python"))  #
 from reportlib.common import isfin  # noqa: E402
 from reportlib.ensemble import EnsembleAnalysis  # noqa: E402
 from reportlib.inputs import InputError, read_results  # noqa: E402
-from reportlib.releases import FLOOR, agrees, eq9, per_mass, releases  # noqa: E402
+from reportlib.releases import FLOOR, agrees, eq9, per_mass, releases, write_table  # noqa: E402
 
 
 def reading(label, sweep, v0):
@@ -123,14 +122,7 @@ def main():
         results[label] = reading(label, sweep, a.v0)
     text = table(results, a.v0)
     print(text, end="")
-    os.makedirs(a.out, exist_ok=True)
-    rows = [r for rr, _ in results.values() for r in rr]
-    with open(os.path.join(a.out, "readings.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-    with open(os.path.join(a.out, "readings.md"), "w") as f:
-        f.write(text)
+    write_table(a.out, "readings", [r for rr, _ in results.values() for r in rr], text)
     figure(results, a.v0, os.path.join(a.out, "readings.png"))
     return 0
 

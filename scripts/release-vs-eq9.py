@@ -26,13 +26,12 @@ Writes DIR/releases.csv (one row per release) and DIR/releases.md (per reading a
 deviation over the beds) and prints the tables.
 """
 import argparse
-import csv
 import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # reportlib: the paper's constants and laws
-from reportlib.releases import FLOOR, G, agrees, eq9, mean_sd, releases  # noqa: E402
+from reportlib.releases import FLOOR, agrees, eq9, mean_sd, releases, write_table  # noqa: E402
 
 
 def pm(v, fmt):
@@ -43,17 +42,16 @@ def pm(v, fmt):
 def table(rows, floor):
     """One table per reading (sweep folder): per mass the mean and sd over the beds; and its summary line."""
     out = []
-    for sweep in sorted({r["sweep"] for r in rows}, key=lambda x: [r["sweep"] for r in rows].index(x)):
+    for sweep in dict.fromkeys(r["sweep"] for r in rows):  # in the order given
         rr = [r for r in rows if r["sweep"] == sweep]
         ratio = sorted({r["static_ratio"] for r in rr})
         etas = sorted({r["eta"] for r in rr})
         beds = sorted({r["bed"] for r in rr})
-        rest = [next(r["F_rest_N"] for r in rr if r["bed"] == b) for b in beds]
+        rest = [next((r["F_rest_N"], r["M_c_kg"]) for r in rr if r["bed"] == b) for b in beds]
         head = (f"{sweep}: eta = {', '.join(f'{x:g}' for x in etas)} 1/kg, static/kinetic ratio s = "
                 f"{', '.join(f'{x:g}' for x in ratio)}\n"
                 "F_rest (the push at rest before release) per bed: " + ", ".join(
-                    f"{b} {f:.3f} N (M_c = {math.sqrt(f / (ratio[0] * etas[0] * G)):.3f} kg)"
-                    for b, f in zip(beds, rest)) + "\n\n")
+                    f"{b} {f:.3f} N (M_c = {mc:.3f} kg)" for b, (f, mc) in zip(beds, rest)) + "\n\n")
         lines = ["| M_w [kg] | beds | eta M_w^2 g [N] | F_rest / (s eta M_w^2 g) | slide [m] | Eq. 9 [m] | "
                  "slide / Eq. 9 | agrees | F_wall at rest after [N] |",
                  "|---|---|---|---|---|---|---|---|---|"]
@@ -89,13 +87,7 @@ def main():
     text = table(rows, a.floor)
     print(text, end="")
     if a.out:
-        os.makedirs(a.out, exist_ok=True)
-        with open(os.path.join(a.out, "releases.csv"), "w", newline="") as f:
-            w = csv.DictWriter(f, list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
-        with open(os.path.join(a.out, "releases.md"), "w") as f:
-            f.write(text)
+        write_table(a.out, "releases", rows, text)
     return 0
 
 

@@ -2,6 +2,7 @@
 against the paper's Eq. 9: each wall's slide, the grains' push at rest before the release, the wall's friction
 thresholds and the critical mass below which a wall can start sliding. Used by scripts/release-vs-eq9.py and
 scripts/friction-readings.py; standard library only."""
+import csv
 import json
 import math
 import os
@@ -108,3 +109,14 @@ def per_mass(rows):
     for m in sorted({r["wall_mass_kg"] for r in rows}, reverse=True):
         out[m] = mean_sd([r["dx_release_m"] for r in rows if r["wall_mass_kg"] == m])
     return out
+
+
+def write_table(out, stem, rows, text):
+    """OUT/STEM.csv (one row per dict, the first one's keys as the header) and OUT/STEM.md (the text)."""
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, stem + ".csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    with open(os.path.join(out, stem + ".md"), "w") as f:
+        f.write(text)
